@@ -1,0 +1,7 @@
+# Defaults of the heartbeat example node (ROS 2 params-file format).
+heartbeat:
+  ros__parameters:
+    rate_hz: 2.0
+    message: "alive"
+    mode: "normal"
+    verbose_mode: false

@@ -1,0 +1,156 @@
+"""Non-blocking service and action calls with timeouts, for timers and behaviour-tree leaves.
+
+Each call object is started once and then polled; ``poll()`` never blocks. ``wait()`` blocks the calling
+thread (for tools and tests running outside the executor's callbacks).
+"""
+from __future__ import annotations
+
+import enum
+import time
+from typing import Any, Optional
+
+from action_msgs.msg import GoalStatus
+from rclpy.action import ActionClient
+from rclpy.client import Client
+
+
+class CallState(enum.Enum):
+    """Where a call stands."""
+    WAITING_FOR_SERVER = "waiting_for_server"
+    PENDING = "pending"          # request sent / goal running
+    SUCCEEDED = "succeeded"
+    FAILED = "failed"            # the server answered failure (aborted goal, rejected goal, exception)
+    TIMEOUT = "timeout"
+    UNAVAILABLE = "unavailable"  # no server within the server timeout
+    CANCELED = "canceled"
+
+    @property
+    def done(self) -> bool:
+        return self not in (CallState.WAITING_FOR_SERVER, CallState.PENDING)
+
+
+class ServiceCall:
+    """One request to a service: waits for the server up to ``server_timeout``, then for the answer."""
+
+    def __init__(self, client: Client, request: Any, server_timeout: float = 2.0,
+                 response_timeout: float = 10.0):
+        self.client = client
+        self.request = request
+        self.server_timeout = server_timeout
+        self.response_timeout = response_timeout
+        self.state = CallState.WAITING_FOR_SERVER
+        self.response: Any = None
+        self.error = ""
+        self._t0 = time.monotonic()
+        self._future = None
+
+    def poll(self) -> CallState:
+        """Advance the call; returns its state."""
+        now = time.monotonic()
+        if self.state is CallState.WAITING_FOR_SERVER:
+            if self.client.service_is_ready():
+                self._future = self.client.call_async(self.request)
+                self.state, self._t0 = CallState.PENDING, now
+            elif now - self._t0 > self.server_timeout:
+                self.state = CallState.UNAVAILABLE
+                self.error = f"service {self.client.srv_name} not available within {self.server_timeout:.1f} s"
+        if self.state is CallState.PENDING:
+            if self._future.done():
+                exc = self._future.exception()
+                if exc is not None:
+                    self.state, self.error = CallState.FAILED, f"service call raised: {exc}"
+                else:
+                    self.response = self._future.result()
+                    self.state = CallState.SUCCEEDED
+            elif now - self._t0 > self.response_timeout:
+                self._future.cancel()
+                self.state = CallState.TIMEOUT
+                self.error = f"service {self.client.srv_name} did not answer within {self.response_timeout:.1f} s"
+        return self.state
+
+    def wait(self, period: float = 0.01) -> CallState:
+        """Block (outside executor callbacks) until the call is done."""
+        while not self.poll().done:
+            time.sleep(period)
+        return self.state
+
+
+class ActionCall:
+    """One goal to an action server: send, poll feedback and result, cancel on demand."""
+
+    def __init__(self, client: ActionClient, goal: Any, server_timeout: float = 2.0,
+                 result_timeout: Optional[float] = None, on_feedback=None):
+        self.client = client
+        self.goal = goal
+        self.server_timeout = server_timeout
+        self.result_timeout = result_timeout
+        self.on_feedback = on_feedback
+        self.state = CallState.WAITING_FOR_SERVER
+        self.result: Any = None
+        self.status: int = GoalStatus.STATUS_UNKNOWN
+        self.feedback: Any = None
+        self.error = ""
+        self._t0 = time.monotonic()
+        self._goal_future = None
+        self._result_future = None
+        self._goal_handle = None
+        self._cancel_sent = False
+
+    @property
+    def server_name(self) -> str:
+        return getattr(self.client, "_action_name", "?")
+
+    def _feedback(self, msg: Any) -> None:
+        self.feedback = msg.feedback
+        if self.on_feedback is not None:
+            self.on_feedback(msg.feedback)
+
+    def poll(self) -> CallState:
+        """Advance the goal; returns its state."""
+        now = time.monotonic()
+        if self.state is CallState.WAITING_FOR_SERVER:
+            if self.client.server_is_ready():
+                self._goal_future = self.client.send_goal_async(self.goal, feedback_callback=self._feedback)
+                self.state, self._t0 = CallState.PENDING, now
+            elif now - self._t0 > self.server_timeout:
+                self.state = CallState.UNAVAILABLE
+                self.error = f"action server {self.server_name} not available within {self.server_timeout:.1f} s"
+                return self.state
+        if self.state is CallState.PENDING:
+            if self._goal_handle is None and self._goal_future.done():
+                handle = self._goal_future.result()
+                if handle is None or not handle.accepted:
+                    self.state, self.error = CallState.FAILED, f"goal rejected by {self.server_name}"
+                    return self.state
+                self._goal_handle = handle
+                self._result_future = handle.get_result_async()
+                if self._cancel_sent:
+                    handle.cancel_goal_async()
+            if self._result_future is not None and self._result_future.done():
+                wrapped = self._result_future.result()
+                self.result, self.status = wrapped.result, wrapped.status
+                if self.status == GoalStatus.STATUS_SUCCEEDED:
+                    self.state = CallState.SUCCEEDED
+                elif self.status == GoalStatus.STATUS_CANCELED:
+                    self.state = CallState.CANCELED
+                else:
+                    self.state = CallState.FAILED
+                    self.error = getattr(self.result, "message", "") or getattr(self.result, "error_msg", "") \
+                        or f"goal ended with status {self.status}"
+            elif self.result_timeout is not None and now - self._t0 > self.result_timeout:
+                self.cancel()
+                self.state = CallState.TIMEOUT
+                self.error = f"{self.server_name} gave no result within {self.result_timeout:.1f} s"
+        return self.state
+
+    def cancel(self) -> None:
+        """Request cancellation (now, or as soon as the goal is accepted)."""
+        self._cancel_sent = True
+        if self._goal_handle is not None and not self.state.done:
+            self._goal_handle.cancel_goal_async()
+
+    def wait(self, period: float = 0.01) -> CallState:
+        """Block (outside executor callbacks) until the goal is done."""
+        while not self.poll().done:
+            time.sleep(period)
+        return self.state

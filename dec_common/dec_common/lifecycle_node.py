@@ -1,0 +1,243 @@
+"""The lifecycle node every pepper-tour module is built on.
+
+A subclass lists its parameters once in ``PARAMETERS`` and implements four hooks:
+
+* ``acquire(params)``  - on_configure: create publishers, servers, clients, load files
+* ``start()``          - on_activate: subscriptions, timers (lifecycle publishers are enabled by the base)
+* ``stop()``           - on_deactivate: cancel what ``start`` began
+* ``release()``        - on_cleanup and on_shutdown: destroy what ``acquire`` created
+
+A bad parameter value makes ``configure`` fail with a log line naming the key and the allowed values; an
+exception in a hook makes the transition fail (not the process), and a failed ``acquire`` releases what it
+made so configure can be retried.
+"""
+from __future__ import annotations
+
+import traceback
+from typing import Any, Callable, Optional, Sequence
+
+from lifecycle_msgs.msg import Transition
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.parameter import Parameter
+
+from .parameters import ParameterError, ParamSpec, validate_all, with_common
+
+_TRANSITION_IDS = {
+    Transition.TRANSITION_CONFIGURE, Transition.TRANSITION_CLEANUP, Transition.TRANSITION_ACTIVATE,
+    Transition.TRANSITION_DEACTIVATE, Transition.TRANSITION_UNCONFIGURED_SHUTDOWN,
+    Transition.TRANSITION_INACTIVE_SHUTDOWN, Transition.TRANSITION_ACTIVE_SHUTDOWN,
+}
+
+
+def descriptor_for(spec: ParamSpec) -> ParameterDescriptor:
+    """A ROS parameter descriptor carrying the spec's description and allowed values.
+
+    Typing is dynamic and ranges live in ``additional_constraints`` on purpose: rclpy would raise while the
+    node is constructed for a wrong value in a params file, and the contract here is that ``configure``
+    fails with a message naming the key instead.
+    """
+    text = f"{spec.description} Allowed: {spec.allowed_text()}."
+    return ParameterDescriptor(description=text, read_only=spec.read_only,
+                               additional_constraints=spec.allowed_text(), dynamic_typing=True)
+
+
+def _ros_type(spec: ParamSpec) -> Parameter.Type:
+    if spec.value_type is list:
+        return {str: Parameter.Type.STRING_ARRAY, int: Parameter.Type.INTEGER_ARRAY,
+                float: Parameter.Type.DOUBLE_ARRAY, bool: Parameter.Type.BOOL_ARRAY}[spec.list_of or str]
+    return {bool: Parameter.Type.BOOL, int: Parameter.Type.INTEGER, float: Parameter.Type.DOUBLE,
+            str: Parameter.Type.STRING}[spec.value_type]
+
+
+class DecLifecycleNode(LifecycleNode):
+    """Lifecycle node with a typed parameter table, verbose mode and guarded transitions."""
+
+    #: the node's parameters; ``verbose_mode`` is added automatically
+    PARAMETERS: Sequence[ParamSpec] = ()
+
+    def __init__(self, node_name: str, **kwargs: Any):
+        kwargs.setdefault("allow_undeclared_parameters", False)
+        super().__init__(node_name, **kwargs)
+        self.param_specs = {s.name: s for s in with_common(self.PARAMETERS)}
+        for spec in self.param_specs.values():
+            default = list(spec.default) if spec.value_type is list else spec.default
+            declared = self.declare_parameter(spec.name, default, descriptor_for(spec))
+            if spec.value_type is list and declared.value == [] and declared.type_ != _ros_type(spec):
+                # an empty list has no element type; give it the declared one
+                self.set_parameters([Parameter(spec.name, _ros_type(spec), [])])
+        self.params: dict[str, Any] = {}
+        self.verbose = False
+        self._configured = False
+        self._guard_change_state()
+        self.add_on_set_parameters_callback(self._check_parameter_update)
+
+    # ------------------------------------------------------------------ parameters
+    def _check_parameter_update(self, params: list[Parameter]) -> SetParametersResult:
+        for param in params:
+            spec = self.param_specs.get(param.name)
+            if spec is None:
+                continue
+            try:
+                spec.validate(param.value)
+            except ParameterError as exc:
+                return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
+
+    def read_parameters(self) -> dict[str, Any]:
+        """Current values of every declared parameter, validated; raises ParameterError naming keys."""
+        values = {}
+        for name in self.param_specs:
+            values[name] = self.get_parameter(name).value
+        return validate_all(self.param_specs.values(), values)
+
+    def debug(self, message: str) -> None:
+        """Log at info level in verbose mode, else at debug level."""
+        (self.get_logger().info if self.verbose else self.get_logger().debug)(message)
+
+    # ------------------------------------------------------------------ hooks for subclasses
+    def acquire(self, params: dict[str, Any]) -> None:
+        """Create the node's resources (on_configure)."""
+
+    def start(self) -> None:
+        """Begin work (on_activate)."""
+
+    def stop(self) -> None:
+        """Stop work (on_deactivate)."""
+
+    def release(self) -> None:
+        """Destroy the resources made by ``acquire`` (on_cleanup, on_shutdown)."""
+
+    # ------------------------------------------------------------------ transitions
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """SUCCESS when parameters are valid and resources were made; FAILURE (resources freed) otherwise."""
+        try:
+            self.params = self.read_parameters()
+        except ParameterError as exc:
+            self.get_logger().error(f"configure failed: {exc}")
+            return TransitionCallbackReturn.FAILURE
+        self.verbose = bool(self.params["verbose_mode"])
+        if not self._run_hook("acquire", lambda: self.acquire(self.params)):
+            self._run_hook("release", self.release)
+            return TransitionCallbackReturn.FAILURE
+        self._configured = True
+        self.get_logger().info("configured")
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """SUCCESS when ``start`` ran; FAILURE leaves the node inactive."""
+        ret = super().on_activate(state)
+        if not self._run_hook("start", self.start):
+            self._run_hook("stop", self.stop)
+            super().on_deactivate(state)
+            return TransitionCallbackReturn.FAILURE
+        self.get_logger().info("activated")
+        return ret
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Always SUCCESS: stopping must not leave the node half active."""
+        self._run_hook("stop", self.stop)
+        self.get_logger().info("deactivated")
+        return super().on_deactivate(state)
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Always SUCCESS once resources are released."""
+        self._run_hook("release", self.release)
+        self._configured = False
+        self.get_logger().info("cleaned up")
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Stop and release whatever is held, from any primary state."""
+        if state.label == "active":
+            self._run_hook("stop", self.stop)
+        if self._configured:
+            self._run_hook("release", self.release)
+            self._configured = False
+        self.get_logger().info("shut down")
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_error(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Release everything and go back to unconfigured."""
+        self.get_logger().error(f"error during a transition from '{state.label}'; releasing resources")
+        self._run_hook("stop", self.stop)
+        if self._configured:
+            self._run_hook("release", self.release)
+            self._configured = False
+        return TransitionCallbackReturn.SUCCESS
+
+    def _run_hook(self, name: str, hook: Callable[[], None]) -> bool:
+        try:
+            hook()
+            return True
+        except Exception as exc:  # a hook error fails the transition, never the process
+            self.get_logger().error(f"{name} failed: {type(exc).__name__}: {exc}")
+            if self.verbose:
+                self.get_logger().error(traceback.format_exc())
+            return False
+
+    # ------------------------------------------------------------------ rclpy 7.1.6 guard
+    def _guard_change_state(self) -> None:
+        """An invalid transition id in a change_state request kills rclpy 7.1.6 nodes (ros2/rclpy#1209):
+        answer it with success=False instead."""
+        service = getattr(self, "_service_change_state", None)
+        if service is None:
+            return
+        original = service.callback
+
+        def guarded(request, response):
+            if not request.transition.label:
+                available = {t[0] for t in self._state_machine.available_transitions}
+                if request.transition.id not in available:
+                    known = "known" if request.transition.id in _TRANSITION_IDS else "unknown"
+                    self.get_logger().warning(
+                        f"change_state refused: {known} transition id {request.transition.id} is not "
+                        f"available from state '{self._state_machine.current_state[1]}'")
+                    response.success = False
+                    return response
+            try:
+                return original(request, response)
+            except Exception as exc:
+                self.get_logger().error(f"change_state failed: {exc}")
+                response.success = False
+                return response
+
+        service.callback = guarded
+
+    @property
+    def state_label(self) -> str:
+        """Label of the current primary or transition state (e.g. 'active')."""
+        return self._state_machine.current_state[1]
+
+
+def spin_node(node_factory: Callable[[], LifecycleNode], args: Optional[list[str]] = None,
+              threads: int = 0) -> None:
+    """main() body of every node: init, spin on a multi-threaded executor, shut down cleanly on Ctrl-C."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = node_factory()
+        executor = MultiThreadedExecutor(num_threads=threads or None)
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            _shutdown_lifecycle(node)
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.try_shutdown()
+
+
+def _shutdown_lifecycle(node: LifecycleNode) -> None:
+    """Run the shutdown transition so resources are released even when the process is interrupted."""
+    try:
+        if isinstance(node, LifecycleNode) and node._state_machine.current_state[1] in (
+                "unconfigured", "inactive", "active"):
+            node.trigger_shutdown()
+    except Exception:
+        pass

@@ -1,0 +1,198 @@
+"""Test helpers shared by every package: in-process executors, node processes, lifecycle clients."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+from typing import Any, Callable, Iterable, Optional, Sequence
+
+import rclpy
+from lifecycle_msgs.msg import State, Transition
+from lifecycle_msgs.srv import ChangeState, GetState
+from rclpy.context import Context
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.node import Node
+
+TRANSITIONS = {
+    "configure": Transition.TRANSITION_CONFIGURE,
+    "cleanup": Transition.TRANSITION_CLEANUP,
+    "activate": Transition.TRANSITION_ACTIVATE,
+    "deactivate": Transition.TRANSITION_DEACTIVATE,
+    "shutdown": Transition.TRANSITION_UNCONFIGURED_SHUTDOWN,
+}
+
+
+def wait_for(predicate: Callable[[], bool], timeout: float, period: float = 0.02) -> bool:
+    """Poll ``predicate`` until true or ``timeout`` seconds pass; returns its last value."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        time.sleep(period)
+    return bool(predicate())
+
+
+class RosHarness:
+    """An rclpy context with a multi-threaded executor spinning in a background thread.
+
+    Use as a context manager; nodes created with ``make_node`` or passed to ``add_node`` are spun and
+    destroyed on exit.
+    """
+
+    def __init__(self, args: Optional[list[str]] = None, threads: int = 4):
+        self.context = Context()
+        rclpy.init(args=args, context=self.context)
+        self.executor = MultiThreadedExecutor(num_threads=threads, context=self.context)
+        self.nodes: list[Node] = []
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _spin(self) -> None:
+        try:
+            self.executor.spin()
+        except Exception:  # shut down under us
+            pass
+
+    def add_node(self, node: Node) -> Node:
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def make_node(self, name: str, **kwargs: Any) -> Node:
+        """A plain helper node in this harness's context."""
+        return self.add_node(Node(name, context=self.context, **kwargs))
+
+    def close(self) -> None:
+        for node in reversed(self.nodes):
+            self.executor.remove_node(node)
+            node.destroy_node()
+        self.executor.shutdown(timeout_sec=2.0)
+        rclpy.try_shutdown(context=self.context)
+        self._thread.join(timeout=5.0)
+
+    def __enter__(self) -> "RosHarness":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+
+class LifecycleClient:
+    """Drive a lifecycle node through its standard services from a test node."""
+
+    def __init__(self, node: Node, target: str):
+        self.node = node
+        self.target = target.rstrip("/")
+        if not self.target.startswith("/"):
+            self.target = "/" + self.target
+        self._change = node.create_client(ChangeState, f"{self.target}/change_state")
+        self._get = node.create_client(GetState, f"{self.target}/get_state")
+
+    def wait_for_services(self, timeout: float = 10.0) -> bool:
+        return self._change.wait_for_service(timeout_sec=timeout) and \
+            self._get.wait_for_service(timeout_sec=timeout)
+
+    def _call(self, client, request, timeout: float):
+        future = client.call_async(request)
+        if not wait_for(future.done, timeout):
+            raise TimeoutError(f"{client.srv_name} did not answer within {timeout} s")
+        return future.result()
+
+    def change_state(self, transition: str | int, timeout: float = 10.0) -> bool:
+        """Request a transition by label ('configure', ...) or by raw id; returns success."""
+        request = ChangeState.Request()
+        if isinstance(transition, str):
+            request.transition.id = TRANSITIONS[transition]
+            request.transition.label = transition
+        else:
+            request.transition.id = transition
+        return bool(self._call(self._change, request, timeout).success)
+
+    def get_state(self, timeout: float = 10.0) -> str:
+        """Label of the node's current state."""
+        return self._call(self._get, GetState.Request(), timeout).current_state.label
+
+
+def ros_env(extra: Optional[dict] = None) -> dict:
+    """The environment for a child ROS process: the caller's (already isolated by the test setup)."""
+    env = dict(os.environ)
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    env.setdefault("PYTHONUNBUFFERED", "1")
+    if extra:
+        env.update(extra)
+    return env
+
+
+class NodeProcess:
+    """A node (or any command) in its own process group; ``stop()`` always leaves nothing behind.
+
+    ``command`` is a list; use ``NodeProcess.module("pkg.module_node", ros_args=[...])`` for a node main.
+    Output goes to a log file whose text is available as ``output()`` for failure messages.
+    """
+
+    def __init__(self, command: Sequence[str], env: Optional[dict] = None, cwd: Optional[str] = None):
+        self.command = list(command)
+        self._log = tempfile.NamedTemporaryFile(prefix="node-", suffix=".log", delete=False)
+        self.proc = subprocess.Popen(self.command, stdout=self._log, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL, env=ros_env(env), cwd=cwd,
+                                     start_new_session=True)
+
+    @classmethod
+    def module(cls, module: str, ros_args: Iterable[str] = (), **kwargs: Any) -> "NodeProcess":
+        ros_args = list(ros_args)
+        cmd = [sys.executable, "-m", module] + (["--ros-args", *ros_args] if ros_args else [])
+        return cls(cmd, **kwargs)
+
+    @property
+    def pid(self) -> int:
+        return self.proc.pid
+
+    def alive(self) -> bool:
+        return self.proc.poll() is None
+
+    def output(self) -> str:
+        self._log.flush()
+        return Path(self._log.name).read_text(errors="replace")
+
+    def signal(self, sig: int) -> None:
+        try:
+            os.killpg(self.proc.pid, sig)
+        except ProcessLookupError:
+            pass
+
+    def stop(self, timeout: float = 8.0) -> Optional[int]:
+        """SIGINT, then SIGTERM, then SIGKILL to the whole process group; returns the exit code."""
+        for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
+            if self.proc.poll() is not None:
+                break
+            self.signal(sig)
+            try:
+                self.proc.wait(timeout=wait)
+            except subprocess.TimeoutExpired:
+                continue
+        # children that outlived the leader
+        self.signal(signal.SIGKILL)
+        self._log.close()
+        return self.proc.returncode
+
+    def cleanup_log(self) -> None:
+        try:
+            os.unlink(self._log.name)
+        except OSError:
+            pass
+
+    def __enter__(self) -> "NodeProcess":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.stop()
+        self.cleanup_log()
+
+
+PRIMARY_STATES = {State.PRIMARY_STATE_UNCONFIGURED: "unconfigured", State.PRIMARY_STATE_INACTIVE: "inactive",
+                  State.PRIMARY_STATE_ACTIVE: "active", State.PRIMARY_STATE_FINALIZED: "finalized"}
