@@ -1,0 +1,97 @@
+"""DecActionServer (validation with a message, pre-emption, cancel, feedback) and the polled calls."""
+import pytest
+from rclpy.action import ActionClient
+from std_srvs.srv import Trigger
+
+from dec_common.action_server import DecActionServer
+from dec_common.calls import ActionCall, CallState, ServiceCall
+from dec_common.testing import RosHarness, wait_for
+from dec_interfaces.action import Gesture
+
+
+def validate(goal):
+    if goal.gesture_duration < 0:
+        return "gesture_duration must not be negative"
+    return None
+
+
+def execute(ctx):
+    seconds = ctx.goal.gesture_duration / 1000.0
+    while ctx.elapsed < seconds:
+        ctx.feedback(elapsed_seconds=ctx.elapsed)
+        if not ctx.wait(0.01):
+            return False, "stopped", {"actual_duration_seconds": ctx.elapsed}
+    return True, "done", {"actual_duration_seconds": ctx.elapsed}
+
+
+@pytest.fixture
+def setup():
+    with RosHarness() as harness:
+        server_node = harness.make_node("server")
+        server = DecActionServer(server_node, Gesture, "/test_gesture", execute, validate=validate,
+                                 feedback_period=0.02)
+        client_node = harness.make_node("client")
+        client = ActionClient(client_node, Gesture, "/test_gesture")
+        yield harness, server, client_node, client
+
+
+def goal(ms):
+    return Gesture.Goal(gesture_type="iconic", gesture_name="wave", gesture_duration=ms)
+
+
+def test_success_with_feedback(setup):
+    _, _, _, client = setup
+    feedback = []
+    call = ActionCall(client, goal(300), server_timeout=10.0, on_feedback=feedback.append)
+    assert call.wait() is CallState.SUCCEEDED
+    assert call.result.success and call.result.message == "done"
+    assert call.result.actual_duration_seconds >= 0.3
+    assert len(feedback) >= 3
+
+
+def test_invalid_goal_is_aborted_with_the_reason(setup):
+    _, _, _, client = setup
+    call = ActionCall(client, goal(-5), server_timeout=10.0)
+    assert call.wait() is CallState.FAILED
+    assert call.result.success is False
+    assert call.error == "gesture_duration must not be negative"
+
+
+def test_new_goal_preempts_the_running_one(setup):
+    _, _, _, client = setup
+    first = ActionCall(client, goal(5000), server_timeout=10.0)
+    assert wait_for(lambda: first.poll() is CallState.PENDING and first._goal_handle is not None, 10.0)
+    second = ActionCall(client, goal(100), server_timeout=10.0)
+    assert second.wait() is CallState.SUCCEEDED
+    assert first.wait() is CallState.FAILED and first.result.message == "stopped"
+
+
+def test_cancel(setup):
+    _, _, _, client = setup
+    call = ActionCall(client, goal(5000), server_timeout=10.0)
+    assert wait_for(lambda: call.poll() is CallState.PENDING and call._goal_handle is not None, 10.0)
+    call.cancel()
+    assert call.wait() is CallState.CANCELED
+
+
+def test_result_timeout_cancels(setup):
+    _, _, _, client = setup
+    call = ActionCall(client, goal(5000), server_timeout=10.0, result_timeout=0.3)
+    assert call.wait() is CallState.TIMEOUT and "no result within" in call.error
+
+
+def test_missing_servers_fail_fast_with_their_name(setup):
+    harness, _, client_node, _ = setup
+    missing_action = ActionCall(ActionClient(client_node, Gesture, "/nobody_home"), goal(1), server_timeout=0.3)
+    assert missing_action.wait() is CallState.UNAVAILABLE and "/nobody_home" in missing_action.error
+    missing_service = ServiceCall(client_node.create_client(Trigger, "/no_service"), Trigger.Request(),
+                                  server_timeout=0.3)
+    assert missing_service.wait() is CallState.UNAVAILABLE and "/no_service" in missing_service.error
+
+
+def test_service_call_succeeds(setup):
+    harness, _, client_node, _ = setup
+    server = harness.make_node("trigger_server")
+    server.create_service(Trigger, "/poke", lambda req, resp: Trigger.Response(success=True, message="ok"))
+    call = ServiceCall(client_node.create_client(Trigger, "/poke"), Trigger.Request(), server_timeout=10.0)
+    assert call.wait() is CallState.SUCCEEDED and call.response.message == "ok"
