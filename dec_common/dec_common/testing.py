@@ -12,29 +12,12 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Optional, Sequence
 
 import rclpy
-from lifecycle_msgs.msg import State, Transition
-from lifecycle_msgs.srv import ChangeState, GetState
+from lifecycle_msgs.msg import State
 from rclpy.context import Context
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 
-TRANSITIONS = {
-    "configure": Transition.TRANSITION_CONFIGURE,
-    "cleanup": Transition.TRANSITION_CLEANUP,
-    "activate": Transition.TRANSITION_ACTIVATE,
-    "deactivate": Transition.TRANSITION_DEACTIVATE,
-    "shutdown": Transition.TRANSITION_UNCONFIGURED_SHUTDOWN,
-}
-
-
-def wait_for(predicate: Callable[[], bool], timeout: float, period: float = 0.02) -> bool:
-    """Poll ``predicate`` until true or ``timeout`` seconds pass; returns its last value."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        time.sleep(period)
-    return bool(predicate())
+from .lifecycle_client import TRANSITIONS, LifecycleClient, wait_for  # noqa: F401 (re-exported for tests)
 
 
 class RosHarness:
@@ -80,42 +63,6 @@ class RosHarness:
 
     def __exit__(self, *exc: Any) -> None:
         self.close()
-
-
-class LifecycleClient:
-    """Drive a lifecycle node through its standard services from a test node."""
-
-    def __init__(self, node: Node, target: str):
-        self.node = node
-        self.target = target.rstrip("/")
-        if not self.target.startswith("/"):
-            self.target = "/" + self.target
-        self._change = node.create_client(ChangeState, f"{self.target}/change_state")
-        self._get = node.create_client(GetState, f"{self.target}/get_state")
-
-    def wait_for_services(self, timeout: float = 10.0) -> bool:
-        return self._change.wait_for_service(timeout_sec=timeout) and \
-            self._get.wait_for_service(timeout_sec=timeout)
-
-    def _call(self, client, request, timeout: float):
-        future = client.call_async(request)
-        if not wait_for(future.done, timeout):
-            raise TimeoutError(f"{client.srv_name} did not answer within {timeout} s")
-        return future.result()
-
-    def change_state(self, transition: str | int, timeout: float = 10.0) -> bool:
-        """Request a transition by label ('configure', ...) or by raw id; returns success."""
-        request = ChangeState.Request()
-        if isinstance(transition, str):
-            request.transition.id = TRANSITIONS[transition]
-            request.transition.label = transition
-        else:
-            request.transition.id = transition
-        return bool(self._call(self._change, request, timeout).success)
-
-    def get_state(self, timeout: float = 10.0) -> str:
-        """Label of the node's current state."""
-        return self._call(self._get, GetState.Request(), timeout).current_state.label
 
 
 def ros_env(extra: Optional[dict] = None) -> dict:

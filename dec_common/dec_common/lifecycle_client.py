@@ -1,0 +1,79 @@
+"""Drive another node's lifecycle through its standard services (for launchers, tools and tests)."""
+from __future__ import annotations
+
+import time
+from typing import Callable
+
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetAvailableTransitions, GetState
+from rclpy.node import Node
+
+#: transition labels accepted by change_state, as ros2 lifecycle set names them
+TRANSITIONS = {
+    "configure": Transition.TRANSITION_CONFIGURE,
+    "cleanup": Transition.TRANSITION_CLEANUP,
+    "activate": Transition.TRANSITION_ACTIVATE,
+    "deactivate": Transition.TRANSITION_DEACTIVATE,
+    "shutdown": Transition.TRANSITION_UNCONFIGURED_SHUTDOWN,
+}
+
+
+def wait_for(predicate: Callable[[], bool], timeout: float, period: float = 0.02) -> bool:
+    """Poll ``predicate`` until true or ``timeout`` seconds pass; returns its last value."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        time.sleep(period)
+    return bool(predicate())
+
+
+class LifecycleClient:
+    """Drive a lifecycle node through its standard services from a test node."""
+
+    def __init__(self, node: Node, target: str):
+        self.node = node
+        self.target = target.rstrip("/")
+        if not self.target.startswith("/"):
+            self.target = "/" + self.target
+        self._change = node.create_client(ChangeState, f"{self.target}/change_state")
+        self._get = node.create_client(GetState, f"{self.target}/get_state")
+        self._transitions = node.create_client(GetAvailableTransitions,
+                                               f"{self.target}/get_available_transitions")
+
+    def wait_for_services(self, timeout: float = 10.0) -> bool:
+        return self._change.wait_for_service(timeout_sec=timeout) and \
+            self._get.wait_for_service(timeout_sec=timeout)
+
+    def _call(self, client, request, timeout: float):
+        future = client.call_async(request)
+        if not wait_for(future.done, timeout):
+            raise TimeoutError(f"{client.srv_name} did not answer within {timeout} s")
+        return future.result()
+
+    def change_state(self, transition: str | int, timeout: float = 10.0) -> bool:
+        """Request a transition by label ('configure', ...) or by raw id; returns success."""
+        request = ChangeState.Request()
+        if isinstance(transition, str):
+            request.transition.id = TRANSITIONS.get(transition, 0)
+            request.transition.label = transition
+        else:
+            request.transition.id = transition
+        return bool(self._call(self._change, request, timeout).success)
+
+    def get_state(self, timeout: float = 10.0) -> str:
+        """Label of the node's current state."""
+        return self._call(self._get, GetState.Request(), timeout).current_state.label
+
+    def available_transitions(self, timeout: float = 10.0) -> list[tuple[str, int, str]]:
+        """(label, id, goal state label) of each transition possible from the current state."""
+        response = self._call(self._transitions, GetAvailableTransitions.Request(), timeout)
+        return [(t.transition.label, t.transition.id, t.goal_state.label)
+                for t in response.available_transitions]
+
+    def destroy(self) -> None:
+        """Destroy the service clients."""
+        for client in (self._change, self._get, self._transitions):
+            self.node.destroy_client(client)
+
+

@@ -1,0 +1,408 @@
+"""rosbag2 record / play / info on the rosbags library (mcap and sqlite3, as ros2 bag writes them).
+
+Python API for tests and tools:
+
+* ``BagRecorder(node, path, topics)`` records raw CDR bytes of chosen (or all) topics;
+* ``BagPlayer(node, path, ...)`` republishes the recorded bytes with the recorded timing;
+* ``replay_and_collect(path, collect)`` replays a bag and returns what the listed topics carried.
+"""
+from __future__ import annotations
+
+import re
+import threading
+import time
+from dataclasses import dataclass, field
+from datetime import datetime
+from pathlib import Path
+from typing import Any, Iterable, Optional
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from .interfaces import definition_file
+
+
+class BagError(RuntimeError):
+    """A bag that cannot be read or written, or a topic whose type is unknown here."""
+
+
+STORAGES = ("mcap", "sqlite3")
+
+
+# ---------------------------------------------------------------------- types
+def make_typestore():
+    """The Jazzy typestore; custom types are added on demand from their .msg files."""
+    from rosbags.typesys import Stores, get_typestore
+    return get_typestore(Stores.ROS2_JAZZY)
+
+
+_FIELD_TYPE = re.compile(r"^\s*([A-Za-z0-9_/]+)(?:\[[^\]]*\]|<[^>]*>)?\s+\w+")
+_PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
+               "uint32", "int64", "uint64", "string", "wstring"}
+
+
+def ensure_type(typestore, msgtype: str, _seen: Optional[set] = None) -> None:
+    """Register ``msgtype`` (pkg/msg/Name) and the types it uses from the installed .msg files."""
+    from rosbags.typesys import get_types_from_msg
+    if msgtype in typestore.fielddefs:
+        return
+    seen = _seen if _seen is not None else set()
+    if msgtype in seen:
+        return
+    seen.add(msgtype)
+    try:
+        text = definition_file(msgtype).read_text()
+    except FileNotFoundError as exc:
+        raise BagError(f"type {msgtype} is not known to this workspace: {exc}") from None
+    pkg = msgtype.split("/")[0]
+    for line in text.splitlines():
+        body = line.split("#", 1)[0]
+        m = _FIELD_TYPE.match(body)
+        if not m or "=" in body:
+            continue
+        base = m.group(1)
+        if base in _PRIMITIVES:
+            continue
+        nested = base if "/" in base else f"{pkg}/{base}"
+        if base == "Header":
+            nested = "std_msgs/Header"
+        if nested.count("/") == 1:
+            nested = nested.replace("/", "/msg/")
+        ensure_type(typestore, nested, seen)
+    typestore.register(get_types_from_msg(text, msgtype))
+
+
+# ---------------------------------------------------------------------- QoS
+def _subscription_qos(node: Node, topic: str) -> QoSProfile:
+    infos = node.get_publishers_info_by_topic(topic)
+    qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000)
+    if infos and any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for i in infos):
+        qos.reliability = ReliabilityPolicy.BEST_EFFORT
+    if infos and all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos):
+        qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
+    return qos
+
+
+# ---------------------------------------------------------------------- record
+class BagRecorder:
+    """Record topics of a running system into a rosbag2 bag (mcap by default, or sqlite3).
+
+    ``topics=None`` records every topic (action and other hidden topics excluded); topics that appear
+    later are picked up by a periodic discovery.
+    """
+
+    def __init__(self, node: Node, path: str | Path, topics: Optional[Iterable[str]] = None,
+                 storage: str = "mcap", discovery_period: float = 0.25):
+        from rosbags.rosbag2 import StoragePlugin, Writer
+        if storage not in STORAGES:
+            raise BagError(f"storage must be one of {', '.join(STORAGES)}, not '{storage}'")
+        self.node = node
+        self.path = Path(path)
+        self.wanted = None if topics is None else set(topics)
+        self.typestore = make_typestore()
+        plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3
+        try:
+            self.writer = Writer(self.path, version=Writer.VERSION_LATEST, storage_plugin=plugin)
+        except Exception as exc:
+            raise BagError(f"cannot write bag {self.path}: {exc}") from None
+        self.writer.open()
+        self.counts: dict[str, int] = {}
+        self._lock = threading.Lock()
+        self._subs = {}
+        self._conns = {}
+        self._closed = False
+        self._timer = node.create_timer(discovery_period, self.discover)
+        self.discover()
+
+    def discover(self) -> None:
+        """Subscribe to wanted topics that have appeared since the last look."""
+        from dec_common.messages import get_interface
+        for topic, types in self.node.get_topic_names_and_types():
+            if topic in self._subs or "/_action/" in topic:
+                continue
+            if self.wanted is not None and topic not in self.wanted:
+                continue
+            if self.wanted is None and topic in ("/rosout", "/parameter_events"):
+                continue
+            msgtype = types[0]
+            try:
+                ensure_type(self.typestore, msgtype)
+                cls = get_interface(msgtype)
+            except Exception as exc:
+                self.node.get_logger().warning(f"not recording {topic}: {exc}")
+                self._subs[topic] = None
+                continue
+            with self._lock:
+                if self._closed:
+                    return
+                self._conns[topic] = self.writer.add_connection(topic, msgtype, typestore=self.typestore)
+                self.counts[topic] = 0
+            self._subs[topic] = self.node.create_subscription(
+                cls, topic, lambda data, t=topic: self._write(t, data), _subscription_qos(self.node, topic),
+                raw=True)
+
+    def _write(self, topic: str, data: bytes) -> None:
+        stamp = time.time_ns()
+        with self._lock:
+            if self._closed:
+                return
+            self.writer.write(self._conns[topic], stamp, data)
+            self.counts[topic] += 1
+
+    def missing(self) -> list[str]:
+        """Wanted topics not seen yet."""
+        return sorted((self.wanted or set()) - {t for t, s in self._subs.items() if s is not None})
+
+    def close(self) -> dict[str, int]:
+        """Stop recording and finish the bag; returns messages per topic."""
+        self.node.destroy_timer(self._timer)
+        for sub in self._subs.values():
+            if sub is not None:
+                self.node.destroy_subscription(sub)
+        with self._lock:
+            if not self._closed:
+                self._closed = True
+                self.writer.close()
+        return dict(self.counts)
+
+
+# ---------------------------------------------------------------------- play
+@dataclass
+class PlayStats:
+    """What a play did: messages per topic and the timing error of each publish (seconds, late > 0)."""
+    published: dict[str, int] = field(default_factory=dict)
+    timing_errors: list[float] = field(default_factory=list)
+    loops: int = 0
+
+
+def open_reader(path: str | Path):
+    from rosbags.rosbag2 import Reader
+    path = Path(path)
+    if not (path / "metadata.yaml").is_file():
+        raise BagError(f"{path} is not a rosbag2 bag (no metadata.yaml)")
+    try:
+        reader = Reader(path)
+        reader.open()
+    except Exception as exc:
+        raise BagError(f"cannot read bag {path}: {exc}") from None
+    return reader
+
+
+class BagPlayer:
+    """Publish a bag's recorded bytes with its timing (scaled by ``rate``)."""
+
+    def __init__(self, node: Node, path: str | Path, rate: float = 1.0, topics: Optional[Iterable[str]] = None,
+                 start_offset: float = 0.0, loop: bool = False, clock_hz: Optional[float] = None):
+        from dec_common.messages import get_interface
+        if rate <= 0:
+            raise BagError("rate must be > 0")
+        self.node = node
+        self.reader = open_reader(path)
+        self.rate = rate
+        self.start_offset = start_offset
+        self.loop = loop
+        self.clock_hz = clock_hz
+        wanted = set(topics) if topics else None
+        self.connections = [c for c in self.reader.connections if wanted is None or c.topic in wanted]
+        if wanted and not self.connections:
+            raise BagError(f"none of {sorted(wanted)} is in the bag (topics: "
+                           f"{', '.join(sorted({c.topic for c in self.reader.connections}))})")
+        self.publishers = {}
+        for conn in self.connections:
+            if conn.topic in self.publishers:
+                continue
+            try:
+                cls = get_interface(conn.msgtype)
+            except Exception as exc:
+                raise BagError(f"cannot play {conn.topic}: type {conn.msgtype} unknown here ({exc})") from None
+            self.publishers[conn.topic] = node.create_publisher(cls, conn.topic, self._qos(conn))
+        self._clock_pub = None
+        self._bag_now_ns = 0
+        if clock_hz:
+            from rosgraph_msgs.msg import Clock
+            self._clock_pub = node.create_publisher(Clock, "/clock", 10)
+
+    @staticmethod
+    def _qos(conn) -> QoSProfile:
+        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100)
+        offered = getattr(conn.ext, "offered_qos_profiles", None) or []
+        if offered:
+            first = offered[0]
+            if getattr(first.reliability, "name", "") == "BEST_EFFORT":
+                qos.reliability = ReliabilityPolicy.BEST_EFFORT
+            if getattr(first.durability, "name", "") == "TRANSIENT_LOCAL":
+                qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
+        return qos
+
+    def wait_for_subscribers(self, timeout: float) -> None:
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if all(p.get_subscription_count() > 0 for p in self.publishers.values()):
+                return
+            time.sleep(0.02)
+
+    def _clock_loop(self, stop: threading.Event) -> None:
+        from builtin_interfaces.msg import Time
+        from rosgraph_msgs.msg import Clock
+        period = 1.0 / self.clock_hz
+        while not stop.wait(period):
+            ns = self._bag_now_ns
+            if ns:
+                self._clock_pub.publish(Clock(clock=Time(sec=ns // 10**9, nanosec=ns % 10**9)))
+
+    def play(self, stop: Optional[threading.Event] = None) -> PlayStats:
+        """Play once (or until stopped when looping); returns timing statistics."""
+        stop = stop or threading.Event()
+        stats = PlayStats(published={t: 0 for t in self.publishers})
+        clock_stop = threading.Event()
+        clock_thread = None
+        if self._clock_pub is not None:
+            clock_thread = threading.Thread(target=self._clock_loop, args=(clock_stop,), daemon=True)
+            clock_thread.start()
+        start_ns = self.reader.start_time + int(self.start_offset * 1e9)
+        try:
+            while not stop.is_set():
+                wall0 = time.perf_counter()
+                for conn, stamp, data in self.reader.messages(self.connections, start=start_ns):
+                    target = wall0 + (stamp - start_ns) / 1e9 / self.rate
+                    while True:
+                        remaining = target - time.perf_counter()
+                        if remaining <= 0 or stop.is_set():
+                            break
+                        # sleep coarsely, then spin the last millisecond for precise timing
+                        time.sleep(remaining - 0.001 if remaining > 0.002 else 0)
+                    if stop.is_set():
+                        break
+                    self._bag_now_ns = stamp
+                    self.publishers[conn.topic].publish(bytes(data))
+                    stats.timing_errors.append(time.perf_counter() - target)
+                    stats.published[conn.topic] += 1
+                stats.loops += 1
+                if not self.loop:
+                    break
+        finally:
+            clock_stop.set()
+            if clock_thread is not None:
+                clock_thread.join(timeout=1.0)
+        return stats
+
+    def close(self) -> None:
+        for pub in self.publishers.values():
+            self.node.destroy_publisher(pub)
+        if self._clock_pub is not None:
+            self.node.destroy_publisher(self._clock_pub)
+        self.reader.close()
+
+
+# ---------------------------------------------------------------------- info
+def _size(path: Path) -> str:
+    total = sum(p.stat().st_size for p in path.rglob("*") if p.is_file())
+    for unit in ("B", "KiB", "MiB", "GiB"):
+        if total < 1024 or unit == "GiB":
+            return f"{total:.1f} {unit}" if unit != "B" else f"{total} B"
+        total /= 1024
+    return ""
+
+
+def _stamp(ns: int) -> str:
+    return f"{datetime.fromtimestamp(ns / 1e9).strftime('%b %d %Y %H:%M:%S.%f')[:-3]} ({ns / 1e9:.9f})"
+
+
+def info_text(path: str | Path) -> str:
+    """What ros2 bag info prints: files, size, storage, duration, start, end, messages, topics."""
+    path = Path(path)
+    reader = open_reader(path)
+    try:
+        files = sorted(p.name for p in path.iterdir() if p.suffix in (".mcap", ".db3"))
+        storage = "mcap" if any(f.endswith(".mcap") for f in files) else "sqlite3"
+        lines = [f"Files:             {' '.join(files)}",
+                 f"Bag size:          {_size(path)}",
+                 f"Storage id:        {storage}",
+                 f"Duration:          {reader.duration / 1e9:.9f}s",
+                 f"Start:             {_stamp(reader.start_time) if reader.message_count else '-'}",
+                 f"End:               {_stamp(reader.end_time) if reader.message_count else '-'}",
+                 f"Messages:          {reader.message_count}"]
+        topics = sorted(reader.topics.items())
+        first = True
+        for topic, info in topics:
+            head = "Topic information: " if first else "                   "
+            first = False
+            lines.append(f"{head}Topic: {topic} | Type: {info.msgtype} | Count: {info.msgcount} | "
+                         f"Serialization Format: cdr")
+        if not topics:
+            lines.append("Topic information: ")
+        return "\n".join(lines)
+    finally:
+        reader.close()
+
+
+# ---------------------------------------------------------------------- CLI and test helpers
+def record_cli(args) -> int:
+    from .graph import CliNode
+    if not args.all and not args.topics:
+        raise BagError("name the topics to record, or pass --all")
+    output = Path(args.output or time.strftime("rosbag2_%Y_%m_%d-%H_%M_%S"))
+    with CliNode("dec_bag_record") as cli:
+        recorder = BagRecorder(cli.node, output, None if args.all else args.topics, args.storage)
+        print(f"[dec bag] recording to {output} ({args.storage}); Ctrl-C to stop", flush=True)
+        end = time.monotonic() + args.duration if args.duration else None
+        warned = time.monotonic() + args.max_wait
+        try:
+            while end is None or time.monotonic() < end:
+                time.sleep(0.05)
+                if warned and time.monotonic() > warned:
+                    warned = 0
+                    for topic in recorder.missing():
+                        print(f"[dec bag] waiting for topic {topic} (no publisher yet)", flush=True)
+        except KeyboardInterrupt:
+            pass
+        counts = recorder.close()
+    print(f"[dec bag] recorded {sum(counts.values())} messages on {len(counts)} topics to {output}")
+    return 0
+
+
+def play_cli(args) -> int:
+    from .graph import CliNode
+    with CliNode("dec_bag_play") as cli:
+        player = BagPlayer(cli.node, args.bag_path, rate=args.rate, topics=args.topics,
+                           start_offset=args.start_offset, loop=args.loop, clock_hz=args.clock)
+        player.wait_for_subscribers(args.wait_for_subscribers)
+        stop = threading.Event()
+        try:
+            stats = player.play(stop)
+        except KeyboardInterrupt:
+            stop.set()
+            return 130
+        finally:
+            player.close()
+    errors = sorted(stats.timing_errors)
+    if errors:
+        p95 = errors[int(0.95 * (len(errors) - 1))]
+        print(f"[dec bag] published {sum(stats.published.values())} messages; timing error p95 "
+              f"{p95 * 1000:.2f} ms")
+    return 0
+
+
+def replay_and_collect(path: str | Path, collect: dict[str, Any], rate: float = 1.0,
+                       settle: float = 0.5, linger: float = 0.5, harness=None) -> tuple[dict, PlayStats]:
+    """Replay a bag and return {topic: [(receive time, message), ...]} for the topics in ``collect``
+    (topic -> message class), e.g. to feed recorded sensor data into nodes and read their output."""
+    from dec_common.testing import RosHarness
+    own = harness is None
+    harness = harness or RosHarness()
+    try:
+        node = harness.make_node("bag_replay_collector")
+        got: dict[str, list] = {t: [] for t in collect}
+        for topic, cls in collect.items():
+            node.create_subscription(cls, topic, lambda m, t=topic: got[t].append((time.perf_counter(), m)),
+                                     QoSProfile(depth=1000))
+        player = BagPlayer(node, path, rate=rate)
+        player.wait_for_subscribers(settle + 5.0)
+        time.sleep(settle)
+        stats = player.play()
+        time.sleep(linger)
+        player.close()
+        return got, stats
+    finally:
+        if own:
+            harness.close()

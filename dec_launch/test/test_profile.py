@@ -1,0 +1,78 @@
+"""Launch profiles: fields, includes, overrides and the errors a broken profile gives (no ROS)."""
+import pytest
+
+from dec_launch.executables import NotFoundError, find_executable, resolve_params_file
+from dec_launch.launcher import node_command
+from dec_launch.profile import ProfileError, load_profile, parse_set
+
+
+def write(tmp_path, name, text):
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_shipped_profile_loads_in_order():
+    profile = load_profile("heartbeat_trio")
+    assert [n.name for n in profile.nodes] == ["beat_a", "beat_b", "beat_c"]
+    a = profile.node("beat_a")
+    assert a.respawn and a.max_respawns == 2 and a.respawn_delay == 0.5
+    assert a.env["DEC_PROFILE"] == "heartbeat_trio"
+    assert profile.node("beat_c").fqn == "/robot/beat_c"
+
+
+def test_include_override_and_set(tmp_path):
+    write(tmp_path, "base", """
+nodes:
+  - {name: one, package: dec_common, executable: heartbeat, parameters: {rate_hz: 1.0}}
+  - {name: two, package: dec_common, executable: heartbeat, order: -5}
+""")
+    top = write(tmp_path, "top", """
+include: [base]
+overrides: {one.rate_hz: 3.0}
+nodes:
+  - {name: three, package: dec_common, executable: heartbeat, managed: false}
+""")
+    profile = load_profile(str(top), parse_set(["three.message=hi", "one.mode=normal"]))
+    assert [n.name for n in profile.nodes] == ["two", "one", "three"]
+    assert profile.node("one").parameters == {"rate_hz": 3.0, "mode": "normal"}
+    assert profile.node("three").parameters == {"message": "hi"} and not profile.node("three").managed
+
+
+def test_errors_name_file_and_node(tmp_path):
+    bad = write(tmp_path, "bad", "nodes:\n  - {name: x, package: p, executable: e, respwan: true}\n")
+    with pytest.raises(ProfileError, match=r"bad.yaml: nodes\[0\] \(x\): unknown keys \['respwan'\]"):
+        load_profile(str(bad))
+    bad.write_text("nodes:\n  - {name: x, package: p}\n")
+    with pytest.raises(ProfileError, match="'executable' is required"):
+        load_profile(str(bad))
+    bad.write_text("nodes:\n  - {name: x, package: p, executable: e, max_respawns: many}\n")
+    with pytest.raises(ProfileError, match="node 'x': 'max_respawns' has the wrong type"):
+        load_profile(str(bad))
+    bad.write_text("include: [bad]\n")
+    with pytest.raises(ProfileError, match="include cycle"):
+        load_profile(str(bad))
+    bad.write_text("nodes:\n  - {name: x, package: p, executable: e}\noverrides: {y.a: 1}\n")
+    with pytest.raises(ProfileError, match="override 'y.a' names no node"):
+        load_profile(str(bad))
+    with pytest.raises(ProfileError, match="no launch profile 'nope'.*available: .*heartbeat_trio"):
+        load_profile("nope")
+    with pytest.raises(ProfileError, match="must look like node.parameter=value"):
+        parse_set(["rate=3"])
+
+
+def test_command_line_and_lookup(tmp_path):
+    profile = load_profile("heartbeat_trio")
+    cmd = node_command(profile.node("beat_b"), tmp_path)
+    assert cmd[0].endswith("lib/dec_common/heartbeat")
+    assert ["-r", "__node:=beat_b"] == cmd[2:4] and "/beat_b/beat:=/heartbeats/b" in cmd
+    params = tmp_path / "params" / "beat_b.yaml"
+    assert "message: b" in params.read_text() and str(params) in cmd
+    assert ["-r", "__ns:=/robot"] == node_command(profile.node("beat_c"), tmp_path)[4:6]
+    assert resolve_params_file("dec_common_configuration.yaml", "dec_common").is_file()
+    with pytest.raises(NotFoundError, match="has no executable 'nope' \\(it has: heartbeat\\)"):
+        find_executable("dec_common", "nope")
+    with pytest.raises(NotFoundError, match="package 'no_pkg' not found"):
+        find_executable("no_pkg", "x")
+    with pytest.raises(NotFoundError, match="params file 'missing.yaml' not found"):
+        resolve_params_file("missing.yaml", "dec_common")
