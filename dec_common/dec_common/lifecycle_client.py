@@ -45,11 +45,20 @@ class LifecycleClient:
         return self._change.wait_for_service(timeout_sec=timeout) and \
             self._get.wait_for_service(timeout_sec=timeout)
 
-    def _call(self, client, request, timeout: float):
-        future = client.call_async(request)
-        if not wait_for(future.done, timeout):
-            raise TimeoutError(f"{client.srv_name} did not answer within {timeout} s")
-        return future.result()
+    def _call(self, client, request, timeout: float, resend_every: float = 0.0):
+        """Call and wait. ``resend_every`` > 0 re-sends an idempotent request: right after a node
+        restarts, the graph can still show its dead predecessor and a request can be lost."""
+        end = time.monotonic() + timeout
+        while True:
+            future = client.call_async(request)
+            step_end = min(end, time.monotonic() + resend_every) if resend_every > 0 else end
+            while not future.done() and time.monotonic() < step_end:
+                time.sleep(0.01)
+            if future.done():
+                return future.result()
+            client.remove_pending_request(future)
+            if time.monotonic() >= end:
+                raise TimeoutError(f"{client.srv_name} did not answer within {timeout} s")
 
     def change_state(self, transition: str | int, timeout: float = 10.0) -> bool:
         """Request a transition by label ('configure', ...) or by raw id; returns success."""
@@ -63,11 +72,11 @@ class LifecycleClient:
 
     def get_state(self, timeout: float = 10.0) -> str:
         """Label of the node's current state."""
-        return self._call(self._get, GetState.Request(), timeout).current_state.label
+        return self._call(self._get, GetState.Request(), timeout, resend_every=1.0).current_state.label
 
     def available_transitions(self, timeout: float = 10.0) -> list[tuple[str, int, str]]:
         """(label, id, goal state label) of each transition possible from the current state."""
-        response = self._call(self._transitions, GetAvailableTransitions.Request(), timeout)
+        response = self._call(self._transitions, GetAvailableTransitions.Request(), timeout, resend_every=1.0)
         return [(t.transition.label, t.transition.id, t.goal_state.label)
                 for t in response.available_transitions]
 

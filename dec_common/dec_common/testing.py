@@ -85,6 +85,7 @@ class NodeProcess:
     def __init__(self, command: Sequence[str], env: Optional[dict] = None, cwd: Optional[str] = None):
         self.command = list(command)
         self._log = tempfile.NamedTemporaryFile(prefix="node-", suffix=".log", delete=False)
+        self._final_output: Optional[str] = None
         self.proc = subprocess.Popen(self.command, stdout=self._log, stderr=subprocess.STDOUT,
                                      stdin=subprocess.DEVNULL, env=ros_env(env), cwd=cwd,
                                      start_new_session=True)
@@ -103,7 +104,11 @@ class NodeProcess:
         return self.proc.poll() is None
 
     def output(self) -> str:
-        self._log.flush()
+        """Everything the process printed so far (kept after the log file is removed)."""
+        if self._final_output is not None:
+            return self._final_output
+        if not self._log.closed:
+            self._log.flush()
         return Path(self._log.name).read_text(errors="replace")
 
     def signal(self, sig: int) -> None:
@@ -128,6 +133,7 @@ class NodeProcess:
         return self.proc.returncode
 
     def cleanup_log(self) -> None:
+        self._final_output = self.output()
         try:
             os.unlink(self._log.name)
         except OSError:

@@ -97,12 +97,14 @@ def cmd_launch(args: argparse.Namespace) -> int:
 def cmd_node(args: argparse.Namespace) -> int:
     from .graph import CliNode, split_node_name
     with CliNode() as cli:
-        cli.settle(args.spin_time)
         if args.verb == "list":
+            cli.settle(args.spin_time)
             for name in cli.nodes():
                 print(name)
             return EXIT_OK
         fqn = args.node if args.node.startswith("/") else "/" + args.node
+        cli.settle(args.spin_time, until=lambda: fqn in cli.nodes())
+        time.sleep(0.3)  # endpoints follow the participant
         if fqn not in cli.nodes():
             raise CliError(f"unable to find node '{fqn}'")
         name, ns = split_node_name(fqn)
@@ -168,12 +170,18 @@ def cmd_topic(args: argparse.Namespace) -> int:
                 print(f"{name} [{', '.join(types)}]" if args.show_types else name)
             return EXIT_OK
         if args.verb == "info":
-            cli.settle(args.spin_time)
+            cli.settle(args.spin_time, until=lambda: args.topic in cli.topics(True))
             types = cli.topics(True).get(args.topic)
             if not types:
                 raise CliError(f"unknown topic '{args.topic}'")
-            pubs = cli.node.get_publishers_info_by_topic(args.topic)
-            subs = cli.node.get_subscriptions_info_by_topic(args.topic)
+            def endpoints():
+                return (cli.node.get_publishers_info_by_topic(args.topic),
+                        cli.node.get_subscriptions_info_by_topic(args.topic))
+
+            # endpoint owners are known only once the node's discovery info has arrived too
+            cli.settle(args.spin_time, until=lambda: all(i.node_name != "_NODE_NAME_UNKNOWN_"
+                                                         for group in endpoints() for i in group))
+            pubs, subs = endpoints()
             print(f"Type: {', '.join(types)}")
             print(f"Publisher count: {len(pubs)}")
             if args.verbose:
@@ -345,8 +353,9 @@ def cmd_action(args: argparse.Namespace) -> int:
                 print(f"{name} [{', '.join(types)}]" if args.show_types else name)
             return EXIT_OK
         if args.verb == "info":
-            cli.settle(args.spin_time)
             name = args.action_name
+            cli.settle(args.spin_time, until=lambda: name in cli.actions())
+            time.sleep(0.3)
             servers, clients = [], []
             for node_fqn in cli.nodes():
                 from .graph import split_node_name
@@ -567,7 +576,7 @@ def build_parser() -> argparse.ArgumentParser:
     verbs = parser.add_subparsers(dest="command", required=True, metavar="VERB")
 
     def spin(p):
-        p.add_argument("--spin-time", type=float, default=2.0, help="seconds to wait for discovery")
+        p.add_argument("--spin-time", type=float, default=3.0, help="seconds to wait for discovery")
 
     p = verbs.add_parser("run", help="run an executable of a package")
     p.add_argument("package")

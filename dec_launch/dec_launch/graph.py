@@ -47,16 +47,21 @@ class CliNode:
         self.close()
 
     # ---------------------------------------------------------------- discovery helpers
-    def settle(self, seconds: float) -> None:
-        """Give discovery time: wait until the graph stops changing or ``seconds`` pass."""
+    def settle(self, seconds: float, until=None) -> None:
+        """Give discovery time: wait until ``until()`` is true (when given) or the graph has other nodes
+        and stopped changing, or ``seconds`` pass."""
         end = time.monotonic() + seconds
+        if until is not None:
+            while time.monotonic() < end and not until():
+                time.sleep(0.05)
+            return
         last, stable_since = None, time.monotonic()
         while time.monotonic() < end:
             now = (tuple(self.node.get_node_names_and_namespaces()), tuple(self.node.get_topic_names_and_types()),
                    tuple(self.node.get_service_names_and_types()))
             if now != last:
                 last, stable_since = now, time.monotonic()
-            elif time.monotonic() - stable_since > 0.5 and len(now[0]) > 1:
+            elif time.monotonic() - stable_since > 1.0 and len(now[0]) > 1:
                 return
             time.sleep(0.05)
 

@@ -243,10 +243,24 @@ class Launcher:
                 return line.split("]: ", 1)[-1].strip()
         return ""
 
+    def _current_state(self, node: NodeProcessState, timeout: float) -> str:
+        """get_state, retried: after a restart the graph may still show the dead process's service for a
+        while, and a request sent before the new server matched is lost."""
+        client = self._client(node)
+        deadline = time.monotonic() + timeout
+        while True:
+            if not node.alive:
+                raise LaunchError(f"node '{node.spec.name}' exited with code {node.proc.returncode}")
+            try:
+                return client.get_state(timeout=1.0)
+            except TimeoutError:
+                if time.monotonic() > deadline or self.stop_event.is_set():
+                    raise LaunchError(f"node '{node.spec.name}' does not answer get_state") from None
+
     def _bring_up(self, node: NodeProcessState) -> None:
         """Wait for the node's services, then configure and activate it."""
         self._wait_for_lifecycle(node)
-        state = self._client(node).get_state(timeout=self.transition_timeout)
+        state = self._current_state(node, node.spec.startup_timeout)
         if state == "unconfigured":
             self._transition(node, "configure")
         if state in ("unconfigured", "inactive"):
@@ -271,6 +285,7 @@ class Launcher:
         managed = [n for n in self.nodes if n.spec.managed]
         for node in managed:
             self._wait_for_lifecycle(node)
+            self._current_state(node, node.spec.startup_timeout)
         for node in managed:
             self._transition(node, "configure")
         for node in managed:
@@ -301,7 +316,8 @@ class Launcher:
         if node.restart_at is not None:
             if time.monotonic() >= node.restart_at:
                 node.restart_at = None
-                self._restart(node)
+                node.bringing_up = True
+                threading.Thread(target=self._restart, args=(node,), daemon=True).start()
             return
         if node.proc is None or node.alive or node.expected_exit:
             return
@@ -326,7 +342,6 @@ class Launcher:
                  f"{node.spec.max_respawns})")
 
     def _restart(self, node: NodeProcessState) -> None:
-        node.bringing_up = True
         t0 = time.monotonic()
         try:
             self._spawn(node)
@@ -339,7 +354,7 @@ class Launcher:
             self.say(f"restart of {node.spec.name} failed: {exc}")
             if node.alive:
                 self._stop_process(node)
-                node.expected_exit = False
+            node.expected_exit = False  # counts as another crash
         finally:
             node.bringing_up = False
 
