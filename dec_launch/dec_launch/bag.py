@@ -8,6 +8,7 @@ Python API for tests and tools:
 """
 from __future__ import annotations
 
+import queue
 import re
 import threading
 import time
@@ -88,7 +89,9 @@ class BagRecorder:
     """Record topics of a running system into a rosbag2 bag (mcap by default, or sqlite3).
 
     ``topics=None`` records every topic (action and other hidden topics excluded); topics that appear
-    later are picked up by a periodic discovery.
+    later are picked up by a periodic discovery. Subscription callbacks only queue the bytes: one writer
+    thread owns the bag (sqlite3 connections must stay in the thread that made them, and disk I/O must
+    not hold up the executor).
     """
 
     def __init__(self, node: Node, path: str | Path, topics: Optional[Iterable[str]] = None,
@@ -105,18 +108,51 @@ class BagRecorder:
             self.writer = Writer(self.path, version=Writer.VERSION_LATEST, storage_plugin=plugin)
         except Exception as exc:
             raise BagError(f"cannot write bag {self.path}: {exc}") from None
-        self.writer.open()
         self.counts: dict[str, int] = {}
-        self._lock = threading.Lock()
+        self.errors: list[str] = []
+        self._queue: queue.Queue = queue.Queue()
         self._subs = {}
-        self._conns = {}
         self._closed = False
+        opened = threading.Event()
+        self._thread = threading.Thread(target=self._writer_loop, args=(opened,), daemon=True)
+        self._thread.start()
+        opened.wait(10.0)
+        if self.errors:
+            raise BagError(self.errors[0])
         self._timer = node.create_timer(discovery_period, self.discover)
         self.discover()
+
+    def _writer_loop(self, opened: threading.Event) -> None:
+        try:
+            self.writer.open()
+        except Exception as exc:
+            self.errors.append(f"cannot write bag {self.path}: {exc}")
+            opened.set()
+            return
+        opened.set()
+        connections = {}
+        while True:
+            item = self._queue.get()
+            kind = item[0]
+            try:
+                if kind == "close":
+                    self.writer.close()
+                    return
+                if kind == "connection":
+                    _, topic, msgtype = item
+                    connections[topic] = self.writer.add_connection(topic, msgtype, typestore=self.typestore)
+                else:
+                    _, topic, stamp, data = item
+                    self.writer.write(connections[topic], stamp, data)
+                    self.counts[topic] += 1
+            except Exception as exc:  # keep recording the other topics
+                self.errors.append(f"{kind} {item[1]}: {exc}")
 
     def discover(self) -> None:
         """Subscribe to wanted topics that have appeared since the last look."""
         from dec_common.messages import get_interface
+        if self._closed:
+            return
         for topic, types in self.node.get_topic_names_and_types():
             if topic in self._subs or "/_action/" in topic:
                 continue
@@ -132,22 +168,11 @@ class BagRecorder:
                 self.node.get_logger().warning(f"not recording {topic}: {exc}")
                 self._subs[topic] = None
                 continue
-            with self._lock:
-                if self._closed:
-                    return
-                self._conns[topic] = self.writer.add_connection(topic, msgtype, typestore=self.typestore)
-                self.counts[topic] = 0
+            self.counts[topic] = 0
+            self._queue.put(("connection", topic, msgtype))
             self._subs[topic] = self.node.create_subscription(
-                cls, topic, lambda data, t=topic: self._write(t, data), _subscription_qos(self.node, topic),
-                raw=True)
-
-    def _write(self, topic: str, data: bytes) -> None:
-        stamp = time.time_ns()
-        with self._lock:
-            if self._closed:
-                return
-            self.writer.write(self._conns[topic], stamp, data)
-            self.counts[topic] += 1
+                cls, topic, lambda data, t=topic: self._queue.put(("message", t, time.time_ns(), data)),
+                _subscription_qos(self.node, topic), raw=True)
 
     def missing(self) -> list[str]:
         """Wanted topics not seen yet."""
@@ -159,10 +184,13 @@ class BagRecorder:
         for sub in self._subs.values():
             if sub is not None:
                 self.node.destroy_subscription(sub)
-        with self._lock:
-            if not self._closed:
-                self._closed = True
-                self.writer.close()
+        if not self._closed:
+            self._closed = True
+            self._queue.put(("close",))
+            self._thread.join(timeout=30.0)
+        if self.errors:
+            self.node.get_logger().error(f"bag {self.path}: {len(self.errors)} write error(s), first: "
+                                         f"{self.errors[0]}")
         return dict(self.counts)
 
 

@@ -1,0 +1,127 @@
+"""Record std, sensor and dec_interfaces messages, replay them: same messages, same order, same timing."""
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from sensor_msgs.msg import Image
+from std_msgs.msg import String
+
+from dec_common.messages import message_to_dict
+from dec_common.testing import NodeProcess, RosHarness, wait_for
+from dec_interfaces.msg import Face, FaceDetection
+from dec_launch.bag import BagError, BagPlayer, BagRecorder, info_text, open_reader, replay_and_collect
+
+TOPICS = {"/bag_test/text": String, "/bag_test/image": Image, "/bag_test/faces": FaceDetection}
+
+
+def make_messages():
+    """(delay before publishing in s, topic, message) with distinct contents."""
+    out = []
+    for i in range(12):
+        out.append((0.05, "/bag_test/text", String(data=f"line {i}")))
+        if i % 3 == 0:
+            img = Image(height=4, width=6, encoding="rgb8", step=18)
+            img.data = (np.arange(72, dtype=np.uint8) + i).tobytes()
+            img.header.frame_id = f"cam{i}"
+            out.append((0.02, "/bag_test/image", img))
+        if i % 4 == 0:
+            det = FaceDetection(faces=[Face(label_id=str(i), width=20.0 + i, mutual_gaze=bool(i % 8))])
+            det.header.frame_id = "camera"
+            out.append((0.01, "/bag_test/faces", det))
+    return out
+
+
+def record(tmp_path, storage):
+    path = tmp_path / f"bag_{storage}"
+    messages = make_messages()
+    with RosHarness() as harness:
+        pub_node = harness.make_node("bag_test_publisher")
+        pubs = {t: pub_node.create_publisher(c, t, 100) for t, c in TOPICS.items()}
+        rec_node = harness.make_node("bag_test_recorder")
+        recorder = BagRecorder(rec_node, path, list(TOPICS), storage=storage, discovery_period=0.05)
+        assert wait_for(lambda: not recorder.missing() and all(p.get_subscription_count() for p in pubs.values()),
+                        10.0), recorder.missing()
+        sent_times = []
+        for delay, topic, msg in messages:
+            time.sleep(delay)
+            pubs[topic].publish(msg)
+            sent_times.append(time.perf_counter())
+        assert wait_for(lambda: sum(recorder.counts.values()) == len(messages), 5.0), recorder.counts
+        counts = recorder.close()
+    return path, messages, sent_times, counts
+
+
+@pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
+def test_record_then_replay_gives_same_messages_in_order_with_timing(tmp_path, storage):
+    path, messages, sent_times, counts = record(tmp_path, storage)
+    assert counts == {"/bag_test/text": 12, "/bag_test/image": 4, "/bag_test/faces": 3}
+    assert (path / "metadata.yaml").is_file()
+    assert any(p.suffix == (".mcap" if storage == "mcap" else ".db3") for p in path.iterdir())
+    text = info_text(path)
+    assert f"Storage id:        {storage}" in text and "Messages:          19" in text
+    assert "Topic: /bag_test/faces | Type: dec_interfaces/msg/FaceDetection | Count: 3" in text
+
+    got, stats = replay_and_collect(path, TOPICS)
+    assert stats.published == counts
+    # same messages, per topic in order
+    for topic in TOPICS:
+        expected = [message_to_dict(m) for _, t, m in messages if t == topic]
+        assert [message_to_dict(m) for _, m in got[topic]] == expected, topic
+    # same global order and timing: arrival gaps match the recorded gaps
+    arrivals = sorted((stamp, topic, message_to_dict(m)) for topic, items in got.items() for stamp, m in items)
+    assert [(t, d) for _, t, d in arrivals] == [(t, message_to_dict(m)) for _, t, m in messages]
+    # tolerances are loose on purpose (a loaded 2-core CI machine); the benchmark measures the precision
+    sent_gaps = np.diff(sent_times)
+    got_gaps = np.diff([a[0] for a in arrivals])
+    assert np.median(np.abs(got_gaps - sent_gaps)) < 0.01, (sent_gaps, got_gaps)
+    assert np.max(np.abs(got_gaps - sent_gaps)) < 0.1, (sent_gaps, got_gaps)
+    assert abs((arrivals[-1][0] - arrivals[0][0]) - (sent_times[-1] - sent_times[0])) < 0.1
+
+
+def test_play_options_rate_topics_offset(tmp_path):
+    path, messages, sent_times, _ = record(tmp_path, "mcap")
+    duration = sent_times[-1] - sent_times[0]
+    with RosHarness() as harness:
+        node = harness.make_node("player")
+        player = BagPlayer(node, path, rate=2.0, topics=["/bag_test/text"])
+        t0 = time.perf_counter()
+        stats = player.play()
+        elapsed = time.perf_counter() - t0
+        player.close()
+        assert stats.published == {"/bag_test/text": 12}
+        assert elapsed < duration * 0.75
+        reader = open_reader(path)
+        total = reader.duration / 1e9
+        reader.close()
+        player = BagPlayer(node, path, start_offset=total / 2)
+        stats = player.play()
+        player.close()
+        assert 0 < sum(stats.published.values()) < 19
+        with pytest.raises(BagError, match="none of \\['/nope'\\] is in the bag"):
+            BagPlayer(node, path, topics=["/nope"])
+    with pytest.raises(BagError, match="not a rosbag2 bag"):
+        open_reader(tmp_path)
+
+
+@pytest.mark.process
+def test_cli_record_info_play(tmp_path):
+    out = tmp_path / "cli_bag"
+    with NodeProcess([sys.executable, "-m", "dec_launch.cli", "topic", "pub", "/bag_cli", "std_msgs/msg/String",
+                      "{data: from cli}", "--rate", "20"]) as pub:
+        rec = subprocess.run([sys.executable, "-m", "dec_launch.cli", "bag", "record", "/bag_cli", "-o", str(out),
+                              "-s", "sqlite3", "--duration", "3"], capture_output=True, text=True, timeout=60)
+    assert rec.returncode == 0, rec.stdout + rec.stderr
+    info = subprocess.run([sys.executable, "-m", "dec_launch.cli", "bag", "info", str(out)], capture_output=True,
+                          text=True, timeout=60)
+    assert "Storage id:        sqlite3" in info.stdout and "Topic: /bag_cli | Type: std_msgs/msg/String" in info.stdout
+    count = int(info.stdout.split("Count: ")[1].split()[0])
+    assert count >= 10
+    with RosHarness() as harness:
+        got = []
+        harness.make_node("l").create_subscription(String, "/bag_cli", lambda m: got.append(m.data), 100)
+        play = subprocess.run([sys.executable, "-m", "dec_launch.cli", "bag", "play", str(out), "--clock", "50",
+                               "--wait-for-subscribers", "5"], capture_output=True, text=True, timeout=60)
+        assert play.returncode == 0, play.stdout + play.stderr
+        assert wait_for(lambda: len(got) == count, 5.0) and set(got) == {"from cli"}
