@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import queue
 import re
+import sys
 import threading
 import time
 from dataclasses import dataclass, field
@@ -197,9 +198,11 @@ class BagRecorder:
 # ---------------------------------------------------------------------- play
 @dataclass
 class PlayStats:
-    """What a play did: messages per topic and the timing error of each publish (seconds, late > 0)."""
+    """What a play did: messages per topic, the timing error of each publish (seconds, late > 0, taken
+    when the message is handed to the middleware) and how long each publish call took."""
     published: dict[str, int] = field(default_factory=dict)
     timing_errors: list[float] = field(default_factory=list)
+    publish_durations: list[float] = field(default_factory=list)
     loops: int = 0
 
 
@@ -288,10 +291,15 @@ class BagPlayer:
             clock_thread = threading.Thread(target=self._clock_loop, args=(clock_stop,), daemon=True)
             clock_thread.start()
         start_ns = self.reader.start_time + int(self.start_offset * 1e9)
+        # the read-ahead thread must not hold the GIL for long when a message is due
+        switch_interval = sys.getswitchinterval()
+        sys.setswitchinterval(0.0005)
         try:
             while not stop.is_set():
-                wall0 = time.perf_counter()
-                for conn, stamp, data in self.reader.messages(self.connections, start=start_ns):
+                wall0 = None
+                for conn, stamp, data in self._prefetched(start_ns, stop):
+                    if wall0 is None:  # the clock starts with the first message in hand
+                        wall0 = time.perf_counter() - (stamp - start_ns) / 1e9 / self.rate
                     target = wall0 + (stamp - start_ns) / 1e9 / self.rate
                     while True:
                         remaining = target - time.perf_counter()
@@ -302,17 +310,49 @@ class BagPlayer:
                     if stop.is_set():
                         break
                     self._bag_now_ns = stamp
-                    self.publishers[conn.topic].publish(bytes(data))
-                    stats.timing_errors.append(time.perf_counter() - target)
+                    handed = time.perf_counter()
+                    stats.timing_errors.append(handed - target)  # when it is handed to DDS
+                    self.publishers[conn.topic].publish(data)
+                    stats.publish_durations.append(time.perf_counter() - handed)
                     stats.published[conn.topic] += 1
                 stats.loops += 1
                 if not self.loop:
                     break
         finally:
+            sys.setswitchinterval(switch_interval)
             clock_stop.set()
             if clock_thread is not None:
                 clock_thread.join(timeout=1.0)
         return stats
+
+    def _prefetched(self, start_ns: int, stop: threading.Event, depth: int = 64):
+        """The bag's messages, read ahead by a thread: storage reads come in chunks, and reading a chunk
+        inline would delay the messages behind it."""
+        items: queue.Queue = queue.Queue(maxsize=depth)
+        done = object()
+
+        def read() -> None:
+            try:
+                for conn, stamp, data in self.reader.messages(self.connections, start=start_ns):
+                    while not stop.is_set():
+                        try:
+                            items.put((conn, stamp, bytes(data)), timeout=0.1)
+                            break
+                        except queue.Full:
+                            continue
+                    if stop.is_set():
+                        return
+            finally:
+                items.put(done)
+
+        reader = threading.Thread(target=read, daemon=True)
+        reader.start()
+        while True:
+            item = items.get()
+            if item is done:
+                break
+            yield item
+        reader.join(timeout=1.0)
 
     def close(self) -> None:
         for pub in self.publishers.values():
@@ -391,7 +431,7 @@ def record_cli(args) -> int:
 
 def play_cli(args) -> int:
     from .graph import CliNode
-    with CliNode("dec_bag_play") as cli:
+    with CliNode("dec_bag_play", spin=False) as cli:
         player = BagPlayer(cli.node, args.bag_path, rate=args.rate, topics=args.topics,
                            start_offset=args.start_offset, loop=args.loop, clock_hz=args.clock)
         player.wait_for_subscribers(args.wait_for_subscribers)

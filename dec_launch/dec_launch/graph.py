@@ -18,15 +18,18 @@ ACTION_MARK = "/_action/"
 class CliNode:
     """rclpy context + node + executor thread; use as a context manager."""
 
-    def __init__(self, name: str = "dec_cli"):
+    def __init__(self, name: str = "dec_cli", spin: bool = True):
         self.context = Context()
         # no rclpy signal handler: Ctrl-C must reach the verb (to cancel a goal) with the context alive
         rclpy.init(context=self.context, args=[], signal_handler_options=SignalHandlerOptions.NO)
         self.node = Node(f"{name}_{os.getpid()}", context=self.context, start_parameter_services=False)
         self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
         self.executor.add_node(self.node)
+        # a node that only publishes needs no executor; an idle one in the same process still costs
+        # latency (the bag player's timing)
         self._thread = threading.Thread(target=self._spin, daemon=True)
-        self._thread.start()
+        if spin:
+            self._thread.start()
 
     def _spin(self) -> None:
         try:
@@ -38,7 +41,8 @@ class CliNode:
         self.executor.shutdown(timeout_sec=1.0)
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
-        self._thread.join(timeout=2.0)
+        if self._thread.is_alive():
+            self._thread.join(timeout=2.0)
 
     def __enter__(self) -> "CliNode":
         return self

@@ -76,6 +76,7 @@ class Launcher:
     """Run one profile. ``run()`` returns the exit code: 0 only for a clean run."""
 
     def __init__(self, profile: Profile, run_dir: Optional[Path] = None, echo: bool = True,
+                 # echo: print the nodes' output (always written to their log files)
                  out: TextIO = sys.stdout, transition_timeout: float = 15.0):
         self.profile = profile
         self.run_dir = Path(run_dir) if run_dir else default_run_dir(profile.name)
@@ -96,8 +97,7 @@ class Launcher:
     def say(self, message: str) -> None:
         line = f"[launch] {message}"
         with self._out_lock:
-            if self.echo:
-                print(line, file=self.out, flush=True)
+            print(line, file=self.out, flush=True)
             if self._launch_log is not None:
                 self._launch_log.write(line + "\n")
                 self._launch_log.flush()
