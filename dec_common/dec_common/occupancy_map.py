@@ -1,0 +1,133 @@
+"""Occupancy maps in the Nav2 map_server format (YAML + image), as a numpy grid (no rclpy).
+
+Trinary interpretation as map_server does it: p = gray / 255 (1 - p unless negate); p >= occupied_thresh
+-> 100, p <= free_thresh -> 0, else -1 (unknown); a transparent pixel is unknown. Image row 0 is the top
+of the map (largest y); the grid here is stored bottom-up so grid[row, col] is at y = origin_y + row * res.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+OCCUPIED, FREE, UNKNOWN = 100, 0, -1
+
+
+class MapError(ValueError):
+    """A map YAML or image that cannot be used; the message names the file and the key."""
+
+
+@dataclass
+class OccupancyMap:
+    """A 2-D grid: values 0 (free), 100 (occupied), -1 (unknown); cell (row, col) bottom-up."""
+    grid: np.ndarray
+    resolution: float
+    origin: tuple[float, float, float]
+    source: str = ""
+
+    @property
+    def width_m(self) -> float:
+        return self.grid.shape[1] * self.resolution
+
+    @property
+    def height_m(self) -> float:
+        return self.grid.shape[0] * self.resolution
+
+    def world_to_cell(self, x, y):
+        """(row, col) arrays of the cells holding world points (may be outside the grid)."""
+        col = np.floor((np.asarray(x) - self.origin[0]) / self.resolution).astype(int)
+        row = np.floor((np.asarray(y) - self.origin[1]) / self.resolution).astype(int)
+        return row, col
+
+    def occupied(self, x, y, unknown_is_occupied: bool = True) -> np.ndarray:
+        """True where the world points fall on an occupied cell or outside the map."""
+        row, col = self.world_to_cell(x, y)
+        inside = (row >= 0) & (row < self.grid.shape[0]) & (col >= 0) & (col < self.grid.shape[1])
+        values = np.full(np.shape(row), OCCUPIED, dtype=np.int16)
+        values[inside] = self.grid[row[inside], col[inside]]
+        blocked = values == OCCUPIED
+        if unknown_is_occupied:
+            blocked |= values == UNKNOWN
+        return blocked
+
+    def disc_is_free(self, x: float, y: float, radius: float) -> bool:
+        """Whether a disc of ``radius`` at (x, y) touches no occupied or unknown cell."""
+        n = max(2, int(math.ceil(radius / self.resolution)))
+        offsets = np.linspace(-radius, radius, 2 * n + 1)
+        dx, dy = np.meshgrid(offsets, offsets)
+        inside = dx ** 2 + dy ** 2 <= radius ** 2
+        return not bool(self.occupied(x + dx[inside], y + dy[inside]).any())
+
+
+def load_map(path: str | Path) -> OccupancyMap:
+    """Load a Nav2 map YAML and its image; MapError names what is wrong."""
+    import cv2
+    path = Path(path)
+    try:
+        meta = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise MapError(f"{path}: cannot read map YAML: {exc}") from exc
+    if not isinstance(meta, dict):
+        raise MapError(f"{path}: a map YAML must be a mapping")
+    for key in ("image", "resolution", "origin"):
+        if key not in meta:
+            raise MapError(f"{path}: missing key '{key}'")
+    origin = meta["origin"]
+    if not isinstance(origin, list) or len(origin) != 3:
+        raise MapError(f"{path}: 'origin' must be [x, y, yaw] (exactly 3 values), got {origin!r}")
+    resolution = float(meta["resolution"])
+    if resolution <= 0:
+        raise MapError(f"{path}: 'resolution' must be > 0")
+    occupied_thresh = float(meta.get("occupied_thresh", 0.65))
+    free_thresh = float(meta.get("free_thresh", 0.196))
+    negate = bool(int(meta.get("negate", 0))) if not isinstance(meta.get("negate"), bool) else meta["negate"]
+    mode = meta.get("mode", "trinary")
+    if mode not in ("trinary", "scale", "raw"):
+        raise MapError(f"{path}: 'mode' must be trinary, scale or raw, got {mode!r}")
+    image_path = (path.parent / meta["image"]) if not Path(meta["image"]).is_absolute() else Path(meta["image"])
+    image = cv2.imread(str(image_path), cv2.IMREAD_UNCHANGED)
+    if image is None:
+        raise MapError(f"{path}: cannot read map image {image_path}")
+    alpha = None
+    if image.ndim == 3:
+        if image.shape[2] == 4:
+            alpha = image[:, :, 3]
+        gray = image[:, :, :3].mean(axis=2)
+    else:
+        gray = image.astype(float)
+    if mode == "raw":
+        grid = gray.astype(np.int16)
+    else:
+        p = gray / 255.0
+        if not negate:
+            p = 1.0 - p
+        grid = np.full(p.shape, UNKNOWN, dtype=np.int16)
+        grid[p >= occupied_thresh] = OCCUPIED
+        grid[p <= free_thresh] = FREE
+        if mode == "scale":
+            between = (p > free_thresh) & (p < occupied_thresh)
+            grid[between] = np.round(99 * (p[between] - free_thresh) / (occupied_thresh - free_thresh))
+    if alpha is not None:
+        grid[alpha < 255] = UNKNOWN
+    grid = np.flipud(grid).copy()
+    return OccupancyMap(grid=grid, resolution=resolution,
+                        origin=(float(origin[0]), float(origin[1]), float(origin[2])), source=str(path))
+
+
+def save_map(occupancy: OccupancyMap, yaml_path: str | Path, image_name: str | None = None) -> Path:
+    """Write a trinary PGM + YAML pair (254 free, 0 occupied, 205 unknown)."""
+    import cv2
+    yaml_path = Path(yaml_path)
+    image_name = image_name or yaml_path.with_suffix(".pgm").name
+    img = np.full(occupancy.grid.shape, 205, dtype=np.uint8)
+    img[occupancy.grid == FREE] = 254
+    img[occupancy.grid == OCCUPIED] = 0
+    cv2.imwrite(str(yaml_path.parent / image_name), np.flipud(img))
+    yaml_path.write_text(yaml.safe_dump({
+        "image": image_name, "mode": "trinary", "resolution": occupancy.resolution,
+        "origin": list(occupancy.origin), "negate": 0, "occupied_thresh": 0.65, "free_thresh": 0.196},
+        sort_keys=False))
+    return yaml_path

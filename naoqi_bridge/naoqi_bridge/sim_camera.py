@@ -1,0 +1,278 @@
+"""Rendering the simulated exhibition for Pepper's cameras and laser (numpy, no rclpy).
+
+The room walls come from the occupancy map (ray cast per azimuth, then looked up per pixel), the floor and
+ceiling are planes, exhibits and visitors are upright textured quads z-tested against them. The camera
+follows the base pose and the head joints, so head motion moves what the camera sees.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable, Optional
+
+import numpy as np
+
+from dec_common.occupancy_map import FREE, OccupancyMap
+
+from .sim_scene import Quad, Scene
+
+TORSO_HEIGHT = 0.820                      # torso above the floor at zero hip/knee angles (m)
+NECK_OFFSET = np.array([-0.038, 0.0, 0.1699])
+CAMERA_TOP_OFFSET = np.array([0.0868, 0.0, 0.1631])
+PEPPER_FRONT_FOV = (55.20, 44.30)         # degrees, horizontal x vertical
+REALSENSE_FOV = (69.50, 42.50)
+
+
+@dataclass
+class CameraModel:
+    """A pinhole camera from its field of view."""
+    width: int
+    height: int
+    hfov_deg: float
+    vfov_deg: float
+
+    @property
+    def fx(self) -> float:
+        return (self.width / 2.0) / math.tan(math.radians(self.hfov_deg) / 2.0)
+
+    @property
+    def fy(self) -> float:
+        return (self.height / 2.0) / math.tan(math.radians(self.vfov_deg) / 2.0)
+
+    @property
+    def cx(self) -> float:
+        return (self.width - 1) / 2.0
+
+    @property
+    def cy(self) -> float:
+        return (self.height - 1) / 2.0
+
+    def K(self) -> list[float]:
+        return [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0]
+
+
+def rotation(yaw: float, pitch: float) -> np.ndarray:
+    """World-from-body rotation for a heading ``yaw`` and a downward ``pitch`` (NAOqi HeadPitch sign)."""
+    cy, sy, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    return rz @ ry
+
+
+def camera_pose(x: float, y: float, theta: float, head_yaw: float, head_pitch: float,
+                offset: np.ndarray = CAMERA_TOP_OFFSET) -> tuple[np.ndarray, np.ndarray]:
+    """(position, world-from-camera-body rotation) of a head camera for a base pose and head angles."""
+    base = np.array([x, y, TORSO_HEIGHT])
+    r_base = rotation(theta, 0.0)
+    r_head = rotation(theta + head_yaw, head_pitch)
+    position = base + r_base @ NECK_OFFSET + r_head @ offset
+    return position, r_head
+
+
+def cast_rays(room: OccupancyMap, x: float, y: float, angles: np.ndarray, max_range: float,
+              step: Optional[float] = None, blocked: Optional[np.ndarray] = None) -> np.ndarray:
+    """Distance from (x, y) along each angle to the first non-free cell (max_range if none)."""
+    step = step or room.resolution * 0.75
+    grid_blocked = blocked if blocked is not None else room.grid != FREE
+    padded = _padded(grid_blocked)
+    h, w = grid_blocked.shape
+    ts = np.arange(step, max_range + step, step, dtype=np.float32) / np.float32(room.resolution)
+    angles = np.asarray(angles, dtype=np.float32)
+    c0 = np.float32((x - room.origin[0]) / room.resolution)
+    r0 = np.float32((y - room.origin[1]) / room.resolution)
+    col = (c0 + np.cos(angles)[:, None] * ts[None, :]).astype(np.int32)
+    row = (r0 + np.sin(angles)[:, None] * ts[None, :]).astype(np.int32)
+    np.clip(col, -1, w, out=col)
+    np.clip(row, -1, h, out=row)
+    hit = padded.ravel()[(row + 1) * (w + 2) + (col + 1)]   # outside the map counts as a wall
+    first = np.argmax(hit, axis=1)
+    any_hit = hit[np.arange(len(angles)), first]
+    dist = np.where(any_hit, ts[first] * np.float32(room.resolution), np.float32(max_range))
+    return dist.astype(np.float32)
+
+
+_PADDED: dict = {}
+
+
+def _padded(blocked: np.ndarray) -> np.ndarray:
+    key = id(blocked)
+    cached = _PADDED.get(key)
+    if cached is None or cached[0] is not blocked:
+        padded = np.ones((blocked.shape[0] + 2, blocked.shape[1] + 2), dtype=bool)
+        padded[1:-1, 1:-1] = blocked
+        _PADDED[key] = cached = (blocked, padded)
+    return cached[1]
+
+
+@dataclass
+class Billboard:
+    """A visitor drawn as an upright quad turned towards the camera."""
+    x: float
+    y: float
+    height: float
+    texture: np.ndarray
+    width: float
+
+
+class Renderer:
+    """Colour and depth images of the scene for one camera model."""
+
+    def __init__(self, scene: Scene, camera: CameraModel, max_range: float = 12.0,
+                 background_scale: float = 0.5):
+        """``background_scale``: resolution of the walls, floor and ceiling relative to the image (they
+        carry little detail and are upscaled); exhibits and visitors are always drawn at full resolution."""
+        self.scene = scene
+        self.camera = camera
+        self.max_range = max_range
+        self._blocked = scene.room.grid != FREE
+        self._full_dirs, self._full_inv_norm = self._body_dirs(camera.width, camera.height, 1.0)
+        self.bg_size = (max(8, int(round(camera.width * background_scale))),
+                        max(6, int(round(camera.height * background_scale))))
+        self.bins = self.bg_size[0]
+        bg_dirs, _ = self._body_dirs(self.bg_size[0], self.bg_size[1], self.bg_size[0] / camera.width)
+        self._dirs_t = np.ascontiguousarray(bg_dirs.reshape(-1, 3).T)
+        self._palette = np.array([scene.wall_color, scene.wall_color * 0.8, scene.floor_colors[0],
+                                  scene.floor_colors[1], scene.ceiling_color], dtype=np.float32)
+
+    def _body_dirs(self, width: int, height: int, scale: float) -> tuple[np.ndarray, np.ndarray]:
+        """Unit body-frame ray directions (x forward, y left, z up) for an image of this size, and the
+        optical-axis component (depth per unit range) of each."""
+        cam = self.camera
+        u = (np.arange(width, dtype=np.float32) + 0.5) / scale - 0.5
+        v = (np.arange(height, dtype=np.float32) + 0.5) / scale - 0.5
+        uu, vv = np.meshgrid(u, v)
+        d = np.stack([np.ones_like(uu), -(uu - cam.cx) / cam.fx, -(vv - cam.cy) / cam.fy], axis=-1)
+        norm = np.linalg.norm(d, axis=-1, keepdims=True)
+        return (d / norm).astype(np.float32), (1.0 / norm[..., 0]).astype(np.float32)
+
+    def render(self, position: np.ndarray, rot: np.ndarray, billboards: Iterable[Billboard] = ()) \
+            -> tuple[np.ndarray, np.ndarray]:
+        """(RGB uint8 H x W x 3, depth float32 metres along the optical axis, 0 = no return).
+
+        Written for speed on one core: flat arrays, a palette lookup instead of masked writes."""
+        cam = self.camera
+        scene = self.scene
+        d = rot.astype(np.float32) @ self._dirs_t          # world directions, 3 x N (rows contiguous)
+        dx, dy, dz = d[0], d[1], d[2]
+        horiz = np.sqrt(dx * dx + dy * dy)
+        horiz += 1e-9
+        azimuth = np.arctan2(dy, dx)
+        a_min, a_max = float(azimuth.min()), float(azimuth.max())
+        if a_max - a_min > math.pi:  # the view straddles +-pi
+            azimuth[azimuth < 0] += np.float32(2 * math.pi)
+            a_min, a_max = float(azimuth.min()), float(azimuth.max())
+        angles = np.linspace(a_min, a_max, self.bins, dtype=np.float32)
+        wall_dist = cast_rays(scene.room, float(position[0]), float(position[1]), angles, self.max_range,
+                              blocked=self._blocked)
+        scale = np.float32((self.bins - 1) / max(a_max - a_min, 1e-9))
+        idx = ((azimuth - np.float32(a_min)) * scale + np.float32(0.5)).astype(np.int32)
+        np.clip(idx, 0, self.bins - 1, out=idx)
+        rng_wall = wall_dist[idx] / horiz
+        cz = np.float32(position[2])
+        down = dz < 0
+        numer = np.where(down, -cz, np.float32(scene.wall_height) - cz)
+        with np.errstate(divide="ignore"):
+            rng_plane = numer / dz
+        rng_plane[~np.isfinite(rng_plane)] = np.float32(1e6)
+        is_wall = rng_wall <= rng_plane
+        rng = np.minimum(rng_wall, rng_plane)
+        hx = dx * rng
+        hx += np.float32(position[0])
+        hy = dy * rng
+        hy += np.float32(position[1])
+        # labels: 0 wall, 1 wall panel joint, 2/3 floor tiles, 4 ceiling
+        f = hx + hy
+        f -= np.floor(f)
+        hz = dz * rng
+        hz += cz - np.float32(1.0)
+        joint = (f < 0.03) | (f > 0.97) | (np.abs(hz) < 0.02)
+        checker = (np.floor(hx * 2) + np.floor(hy * 2)).astype(np.int32) & 1
+        label = np.where(is_wall, joint.astype(np.uint8),
+                         np.where(down, (2 + checker).astype(np.uint8), np.uint8(4)))
+        color = self._palette[label]
+        shade = np.float32(1.15) - np.float32(0.05) * rng
+        np.clip(shade, 0.55, 1.0, out=shade)
+        color *= shade[:, None]
+        import cv2
+        bw, bh = self.bg_size
+        full = (cam.width, cam.height)
+        img = cv2.resize(color.reshape(bh, bw, 3), full, interpolation=cv2.INTER_LINEAR)
+        rng_img = cv2.resize(rng.reshape(bh, bw), full, interpolation=cv2.INTER_NEAREST)
+        no_return = rng_img > self.max_range
+        depth = rng_img * self._full_inv_norm
+        for quad in scene.quads:
+            self._draw_quad(img, depth, position, rot, quad.x, quad.y, quad.yaw, quad.width,
+                            quad.z_min, quad.z_max, quad.texture, two_sided=False)
+        for b in billboards:
+            yaw = math.atan2(position[1] - b.y, position[0] - b.x)
+            self._draw_quad(img, depth, position, rot, b.x, b.y, yaw, b.width, 0.0, b.height,
+                            b.texture, two_sided=True)
+        depth[no_return & (depth > self.max_range * 0.999)] = 0.0
+        np.clip(img, 0, 255, out=img)
+        return img.astype(np.uint8), depth
+
+    def _draw_quad(self, img, depth, position, rot, qx, qy, yaw, width, z0, z1, texture,
+                   two_sided: bool) -> None:
+        """Draw an upright textured quad: the texture is warped by the quad's homography (OpenCV) and
+        z-tested per pixel; the plane's depth is a ratio of linear functions of the pixel coordinates."""
+        import cv2
+        cam = self.camera
+        n = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+        t = np.array([-math.sin(yaw), math.cos(yaw), 0.0])
+        q = np.array([qx, qy, 0.0])
+        if not two_sided and float((position - q) @ n) <= 0:
+            return  # seen from behind
+        # corners: top-left, top-right, bottom-right, bottom-left as the viewer sees the front
+        corners = [q - t * width / 2 + [0, 0, z1], q + t * width / 2 + [0, 0, z1],
+                   q + t * width / 2 + [0, 0, z0], q - t * width / 2 + [0, 0, z0]]
+        body = [rot.T @ (c - position) for c in corners]   # x forward, y left, z up
+        if any(b[0] <= 0.05 for b in body):
+            return  # crossing the image plane: too close to draw as a perspective warp
+        uv = np.float32([[cam.cx - cam.fx * b[1] / b[0], cam.cy - cam.fy * b[2] / b[0]] for b in body])
+        u0, v0 = np.floor(uv.min(axis=0)).astype(int)
+        u1, v1 = np.ceil(uv.max(axis=0)).astype(int)
+        u0, v0, u1, v1 = max(u0, 0), max(v0, 0), min(u1, cam.width - 1), min(v1, cam.height - 1)
+        if u0 > u1 or v0 > v1:
+            return
+        th, tw = texture.shape[:2]
+        src = np.float32([[0, 0], [tw - 1, 0], [tw - 1, th - 1], [0, th - 1]])
+        homography = cv2.getPerspectiveTransform(src, uv - np.float32([u0, v0]))
+        box = (u1 - u0 + 1, v1 - v0 + 1)
+        warped = cv2.warpPerspective(texture, homography, box, flags=cv2.INTER_LINEAR,
+                                     borderMode=cv2.BORDER_CONSTANT, borderValue=(0, 0, 0, 0))
+        # plane depth: z = ((q - p) . n) / (n_body . (1, -(u - cx)/fx, -(v - cy)/fy))
+        nb = rot.T @ n
+        num = float((q - position) @ n)
+        us = np.arange(u0, u1 + 1, dtype=np.float32)
+        vs = np.arange(v0, v1 + 1, dtype=np.float32)
+        den = (np.float32(nb[0]) - np.float32(nb[1]) * (us[None, :] - cam.cx) / np.float32(cam.fx)
+               - np.float32(nb[2]) * (vs[:, None] - cam.cy) / np.float32(cam.fy))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z = np.float32(num) / den
+        region_depth = depth[v0:v1 + 1, u0:u1 + 1]
+        draw = (warped[..., 3] > 127) & (z > 0) & (z < region_depth)
+        if not draw.any():
+            return
+        shade = np.clip(1.15 - 0.05 * z, 0.6, 1.0)
+        region = img[v0:v1 + 1, u0:u1 + 1]
+        region[draw] = warped[..., :3][draw] * shade[draw][:, None]
+        region_depth[draw] = z[draw]
+
+
+def laser_scan(room: OccupancyMap, x: float, y: float, theta: float, angles: np.ndarray,
+               obstacles: Iterable[tuple[float, float, float]] = (), max_range: float = 5.0,
+               min_range: float = 0.1) -> np.ndarray:
+    """Ranges of a planar laser at the base: walls from the map, visitors as circles (x, y, radius)."""
+    world = angles + theta
+    ranges = cast_rays(room, x, y, world, max_range)
+    for ox, oy, radius in obstacles:
+        # ray-circle intersection
+        fx, fy = x - ox, y - oy
+        dxs, dys = np.cos(world), np.sin(world)
+        b = fx * dxs + fy * dys
+        c = fx * fx + fy * fy - radius * radius
+        disc = b * b - c
+        hit = disc >= 0
+        tt = -b - np.sqrt(np.where(hit, disc, 0.0))
+        ranges = np.where(hit & (tt > 0) & (tt < ranges), tt, ranges)
+    return np.clip(ranges, min_range, max_range).astype(np.float32)
