@@ -77,7 +77,7 @@ if [[ ! -f "$VENV/.pepper-tour-cmake-fixed" ]]; then
   py_include="$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["include"])')"
   np_include="$(_ROS_WHEELS_BOOTSTRAP_COMPLETE=1 "$VENV/bin/python" -c 'import numpy; print(numpy.get_include())')"
   log "repairing hard-coded /opt/python paths in the wheels' CMake files"
-  grep -rl --include='*.cmake' '/opt/python' "$VENV/share" 2>/dev/null | while read -r f; do
+  { grep -rl --include='*.cmake' '/opt/python' "$VENV/share" 2>/dev/null || true; } | while read -r f; do
     sed -i -e "s#/opt/python/cp311-cp311/lib/python3.11/site-packages/numpy/_core/include#$np_include#g" \
            -e "s#/opt/python/cp311-cp311/include/python3.11#$py_include#g" "$f"
   done

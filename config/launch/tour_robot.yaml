@@ -1,4 +1,7 @@
 description: >
-  The museum tour on a real Pepper: the same modules as tour_sim with the NAOqi bridge's naoqi backend
-  (robot_ip, port, user and password from the bridge's parameters; see the README).
+  The museum tour on a real Pepper: the tour_sim modules with the NAOqi bridge's naoqi backend.
+  Set the robot's address: dec launch tour_robot --set naoqi_bridge.robot_ip=192.168.1.20
+  (NAOqi 2.9: --set naoqi_bridge.transport=tcps --set naoqi_bridge.port=9503 plus user and password).
 include: [tour_sim]
+overrides:
+  naoqi_bridge.backend: naoqi

@@ -50,6 +50,12 @@ def _ros_type(spec: ParamSpec) -> Parameter.Type:
             str: Parameter.Type.STRING}[spec.value_type]
 
 
+#: rclpy keeps the node's entities in these attributes; a subclass that assigns one silently
+#: disconnects its services or timers from the executor
+_RCLPY_ENTITY_LISTS = frozenset({"_publishers", "_subscriptions", "_clients", "_services", "_timers",
+                                 "_guards", "_waitables"})
+
+
 class DecLifecycleNode(LifecycleNode):
     """Lifecycle node with a typed parameter table, verbose mode and guarded transitions."""
 
@@ -63,14 +69,21 @@ class DecLifecycleNode(LifecycleNode):
         for spec in self.param_specs.values():
             default = list(spec.default) if spec.value_type is list else spec.default
             declared = self.declare_parameter(spec.name, default, descriptor_for(spec))
-            if spec.value_type is list and declared.value == [] and declared.type_ != _ros_type(spec):
-                # an empty list has no element type; give it the declared one
+            if spec.value_type is list and declared.value in (None, []) and declared.type_ != _ros_type(spec):
+                # an empty list has no element type (a params file's [] even arrives unset): type it
                 self.set_parameters([Parameter(spec.name, _ros_type(spec), [])])
         self.params: dict[str, Any] = {}
         self.verbose = False
         self._configured = False
         self._guard_change_state()
         self.add_on_set_parameters_callback(self._check_parameter_update)
+        self._dec_initialised = True
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name in _RCLPY_ENTITY_LISTS and getattr(self, "_dec_initialised", False):
+            raise AttributeError(f"'{name}' is rclpy's own list of this node's entities; "
+                                 f"use another attribute name")
+        super().__setattr__(name, value)
 
     # ------------------------------------------------------------------ parameters
     def _check_parameter_update(self, params: list[Parameter]) -> SetParametersResult:

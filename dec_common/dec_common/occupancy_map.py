@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -55,11 +56,17 @@ class OccupancyMap:
 
     def disc_is_free(self, x: float, y: float, radius: float) -> bool:
         """Whether a disc of ``radius`` at (x, y) touches no occupied or unknown cell."""
-        n = max(2, int(math.ceil(radius / self.resolution)))
-        offsets = np.linspace(-radius, radius, 2 * n + 1)
-        dx, dy = np.meshgrid(offsets, offsets)
-        inside = dx ** 2 + dy ** 2 <= radius ** 2
-        return not bool(self.occupied(x + dx[inside], y + dy[inside]).any())
+        dx, dy = _disc_offsets(radius, self.resolution)
+        return not bool(self.occupied(x + dx, y + dy).any())
+
+
+@lru_cache(maxsize=16)
+def _disc_offsets(radius: float, resolution: float) -> tuple[np.ndarray, np.ndarray]:
+    n = max(2, int(math.ceil(radius / resolution)))
+    offsets = np.linspace(-radius, radius, 2 * n + 1)
+    dx, dy = np.meshgrid(offsets, offsets)
+    inside = dx ** 2 + dy ** 2 <= radius ** 2
+    return dx[inside], dy[inside]
 
 
 def load_map(path: str | Path) -> OccupancyMap:

@@ -161,3 +161,19 @@ def test_bad_params_file_fails_configure_in_process(tmp_path):
         assert wait_for(lambda: "parameter 'rate_hz'" in proc.output(), 5.0)
         assert "parameter 'mode'" in proc.output() and "one of 'normal', 'fail_configure'" in proc.output()
         assert proc.alive()
+
+
+def test_assigning_an_rclpy_entity_list_is_refused(harness):
+    node = make(harness)
+    with pytest.raises(AttributeError, match="'_services' is rclpy's own list"):
+        node._services = []
+    node.my_services = []  # any other name is fine
+
+
+def test_empty_list_in_a_params_file_is_an_empty_list(tmp_path):
+    params = tmp_path / "p.yaml"
+    params.write_text("recorder:\n  ros__parameters:\n    names: []\n")
+    with RosHarness(args=["--ros-args", "--params-file", str(params)]) as harness:
+        node = harness.add_node(RecordingNode(context=harness.context))
+        assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+        assert node.params["names"] == []

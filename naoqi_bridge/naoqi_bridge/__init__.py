@@ -1,0 +1,1 @@
+"""The NAOqi bridge: the only node that touches Pepper (simulated or real)."""

@@ -1,0 +1,12 @@
+description: A visitor who stands in front of the robot, looks at it, and never answers.
+scene: dec_exhibition_scene.yaml
+robot_start: {x: 1.5, y: 4.5, theta: 0.0}
+seed: 11
+visitors:
+  - id: silent
+    photo: grace_hopper
+    height: 1.62
+    arrive_at: 2.0
+    position: {x: 3.0, y: 4.6}
+    view: front
+    leave_at: never

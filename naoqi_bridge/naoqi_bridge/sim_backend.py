@@ -1,0 +1,237 @@
+"""The simulated Pepper: joints, base, cameras, laser, microphones, speakers and LEDs (no rclpy)."""
+from __future__ import annotations
+
+import math
+import threading
+import time
+from pathlib import Path
+from typing import Callable, Optional, Sequence
+
+import numpy as np
+
+from dec_common.audio import espeak, resample
+from dec_common.pepper import JOINTS, REST_POSE
+
+from .backend import BackendError, CameraFrame, Odometry, RobotBackend
+from .leds import LedState
+from .sim_audio import CHANNEL_MAP, MIC_RATE, MicrophoneSim, SpeakerSim
+from .sim_base import BaseSim
+from .sim_camera import (PEPPER_FRONT_FOV, REALSENSE_FOV, Billboard, CameraModel, Renderer, camera_pose,
+                         laser_scan)
+from .sim_joints import JointSim
+from .sim_scenario import Scenario, ScenarioRunner
+from .sim_scene import Scene, visitor_texture
+
+WHEEL_RADIUS = 0.07
+PEPPER_VOICE = "en-us+m3"
+
+
+class SimBackend(RobotBackend):
+    """A kinematic Pepper in the scenario's exhibition room, stepped by its own thread."""
+
+    name = "sim"
+
+    def __init__(self, scene: Scene, scenario: Scenario, run_dir: Optional[Path], camera_type: str = "pepper",
+                 width: int = 640, height: int = 480, physics_rate: float = 100.0, odom_scale_error: float = 0.0,
+                 odom_yaw_drift: float = 0.0, odom_noise: float = 0.0, mic_chunk_frames: int = 4096,
+                 laser_angles: Optional[np.ndarray] = None, laser_range: float = 5.0, visitor_gain: float = 0.6,
+                 speaker_echo_gain: float = 0.0, render_scale: float = 0.5):
+        self.scene = scene
+        self.scenario = scenario
+        self.runner = ScenarioRunner(scenario)
+        self.joints = JointSim()
+        self.base = BaseSim(room=scene.room, odom_scale_error=odom_scale_error, odom_yaw_drift=odom_yaw_drift,
+                            odom_noise=odom_noise, seed=scenario.seed)
+        self.base.place(*scenario.robot_start)
+        fov = PEPPER_FRONT_FOV if camera_type == "pepper" else REALSENSE_FOV
+        self.camera_model = CameraModel(width, height, *fov)
+        self.renderer = Renderer(scene, self.camera_model, background_scale=render_scale)
+        self.mic = MicrophoneSim(noise_rms=scenario.room_noise, seed=scenario.seed, chunk_frames=mic_chunk_frames)
+        self.speakers = SpeakerSim(Path(run_dir) / "robot_audio" if run_dir else None,
+                                   on_sound=self._echo if speaker_echo_gain > 0 else None)
+        self.speaker_echo_gain = speaker_echo_gain
+        self.visitor_gain = visitor_gain
+        self.led_state = LedState()
+        self.physics_dt = 1.0 / physics_rate
+        self.laser_angles = laser_angles if laser_angles is not None else np.linspace(-2.0944, 2.0944, 121)
+        self.laser_range = laser_range
+        self.wheels = {"WheelFL": 0.0, "WheelFR": 0.0, "WheelB": 0.0}
+        self._lock = threading.RLock()
+        self._stop = threading.Event()
+        self._thread: Optional[threading.Thread] = None
+        self._mic_callback = None
+        self._t_start = 0.0
+        self.sim_time = 0.0
+
+    # ------------------------------------------------------------------ lifecycle
+    def start(self) -> None:
+        self._stop.clear()
+        self._t_start = time.monotonic()
+        self.sim_time = 0.0
+        threading.Thread(target=self._presynthesize, daemon=True).start()
+        self._thread = threading.Thread(target=self._physics, name="sim-physics", daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=2.0)
+            self._thread = None
+        self.base.command(0.0, 0.0, 0.0)
+        self.speakers.close()
+
+    def _presynthesize(self) -> None:
+        for v in self.scenario.visitors:
+            for utt in v.says + v.answers:
+                if self._stop.is_set():
+                    return
+                try:
+                    self.mic.synthesize(utt.text, v.voice)
+                except Exception:
+                    pass  # synthesised again (and reported) when due
+
+    def _physics(self) -> None:
+        next_t = time.monotonic()
+        mic_period = self.mic.chunk_frames / MIC_RATE
+        next_mic = next_t + mic_period
+        while not self._stop.is_set():
+            now = time.monotonic()
+            if now < next_t:
+                time.sleep(min(next_t - now, 0.005))
+                continue
+            next_t += self.physics_dt
+            if now - next_t > 0.5:  # far behind (suspended): skip instead of catching up
+                next_t = now + self.physics_dt
+            with self._lock:
+                self.joints.step(self.physics_dt)
+                self.base.step(self.physics_dt)
+                b = self.base.true
+                spin = b.vx / WHEEL_RADIUS * self.physics_dt
+                for wheel in self.wheels:
+                    self.wheels[wheel] += spin + b.wz * 0.17 / WHEEL_RADIUS * self.physics_dt
+                self.sim_time = now - self._t_start
+                speech = self.runner.step(self.sim_time, (b.x, b.y), self.physics_dt)
+            for visitor, text in speech:
+                self._visitor_speaks(visitor, text)
+            while now >= next_mic:
+                next_mic += mic_period
+                block = self.mic.next_chunk()
+                cb = self._mic_callback
+                if cb is not None:
+                    cb(block, MIC_RATE, CHANNEL_MAP)
+
+    def _visitor_speaks(self, visitor, text: str) -> None:
+        try:
+            samples = self.mic.synthesize(text, visitor.voice)
+        except Exception as exc:
+            raise BackendError(f"cannot synthesise visitor speech: {exc}") from exc
+        b = self.base.true
+        distance = max(0.5, math.hypot(visitor.x - b.x, visitor.y - b.y))
+        self.mic.speak(samples, self.visitor_gain / distance)
+
+    def _echo(self, samples: np.ndarray) -> None:
+        mono = samples.mean(axis=1) if samples.ndim == 2 else samples
+        self.mic.speak(mono.astype(np.float32), self.speaker_echo_gain)
+
+    # ------------------------------------------------------------------ state
+    def joint_states(self):
+        with self._lock:
+            names = list(REST_POSE)
+            positions = [self.wheels[n] if n in self.wheels else self.joints.angles[n] for n in names]
+            velocities = [0.0 if n in self.wheels else float(self.joints.velocities.get(n, 0.0)) for n in names]
+        return names, positions, velocities
+
+    def odometry(self) -> Odometry:
+        with self._lock:
+            o = self.base.odom
+            return Odometry(o.x, o.y, o.theta, o.vx, o.vy, o.wz)
+
+    def reset_odometry(self) -> None:
+        with self._lock:
+            self.base.reset_odometry()
+
+    def ground_truth(self) -> dict:
+        with self._lock:
+            t = self.base.true
+            visitors = [{"id": v.id, "x": v.x, "y": v.y, "view": v.view, "looks_at_robot": v.looks_at_robot,
+                         "height": v.height} for v in self.runner.present()]
+            return {"robot": (t.x, t.y, t.theta), "blocked": self.base.blocked, "visitors": visitors,
+                    "sim_time": self.sim_time}
+
+    # ------------------------------------------------------------------ commands
+    def set_angles(self, names, angles, speed, relative) -> None:
+        with self._lock:
+            if relative:
+                angles = [self.joints.angles[n] + a for n, a in zip(names, angles)]
+            self.joints.set_angles(names, angles, speed)
+
+    def trajectory(self, names, keyframes, times, bezier) -> float:
+        with self._lock:
+            return self.joints.set_trajectory(names, keyframes, times, bezier)
+
+    def move(self, vx, vy, wz) -> None:
+        with self._lock:
+            self.base.command(vx, vy, wz)
+
+    def say(self, text, animated=False, body_language="contextual", should_stop=lambda: False) -> float:
+        samples, rate = espeak(text, voice=PEPPER_VOICE)
+        status, played = self.speakers.play(samples, rate, "speech", should_stop)
+        self.robot_said(text)
+        return played
+
+    def robot_said(self, text: str) -> None:
+        """Tell the scripted visitors what the robot just finished saying (they may answer)."""
+        with self._lock:
+            self.runner.robot_said(text, self.sim_time)
+
+    def led(self, target, mode, rgb, intensity, duration) -> None:
+        from naoqi_bridge_msgs.action import RunLed
+        goal = RunLed.Goal
+        if mode == goal.MODE_SET_INTENSITY:
+            wait = self.led_state.intensity(target, intensity, 0.0)
+        elif mode == goal.MODE_FADE_INTENSITY:
+            wait = self.led_state.intensity(target, intensity, duration)
+        elif mode == goal.MODE_RGB:
+            wait = self.led_state.fade(target, rgb, 0.0)
+        elif mode == goal.MODE_RGB_FADE:
+            wait = self.led_state.fade(target, rgb, duration)
+        elif mode == goal.MODE_ON:
+            wait = self.led_state.intensity(target, 1.0, 0.0)
+        elif mode == goal.MODE_OFF:
+            wait = self.led_state.intensity(target, 0.0, 0.0)
+        else:
+            raise BackendError(f"unknown LED mode {mode}")
+        if wait > 0:
+            time.sleep(wait)
+
+    def leds(self):
+        return self.led_state.snapshot()
+
+    def play(self, samples, rate, label, should_stop, on_progress=None):
+        return self.speakers.play(samples, rate, label, should_stop, on_progress)
+
+    def stream(self, pcm_stereo) -> None:
+        self.speakers.stream(pcm_stereo)
+
+    # ------------------------------------------------------------------ sensors
+    def _billboards(self) -> list[Billboard]:
+        out = []
+        for v in self.runner.present():
+            tex = visitor_texture(v.photo, v.view, tuple(v.shirt))
+            out.append(Billboard(v.x, v.y, v.height, tex, tex.shape[1] / tex.shape[0] * v.height))
+        return out
+
+    def camera(self, which: str = "front") -> Optional[CameraFrame]:
+        with self._lock:
+            b = self.base.true
+            yaw, pitch = self.joints.angles["HeadYaw"], self.joints.angles["HeadPitch"]
+            billboards = self._billboards()
+        position, rot = camera_pose(b.x, b.y, b.theta, yaw, pitch)
+        rgb, depth = self.renderer.render(position, rot, billboards)
+        return CameraFrame(rgb=rgb, depth_m=depth, stamp=time.time())
+
+    def laser(self) -> np.ndarray:
+        with self._lock:
+            b = self.base.true
+            obstacles = [(v.x, v.y, 0.22) for v in self.runner.present()]
+        return laser_scan(self.scene.room, b.x, b.y, b.theta, self.laser_angles, obstacles, self.laser_range)

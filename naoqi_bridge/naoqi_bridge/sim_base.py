@@ -1,0 +1,97 @@
+"""The omnidirectional base: /cmd_vel integrated with Pepper's limits, walls stop it, odometry drifts."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+
+from dec_common.occupancy_map import OccupancyMap
+from dec_common.pepper import BASE_MAX_ANGULAR, BASE_MAX_LINEAR
+
+
+@dataclass
+class BaseState:
+    x: float = 0.0
+    y: float = 0.0
+    theta: float = 0.0
+    vx: float = 0.0      # body frame m/s
+    vy: float = 0.0
+    wz: float = 0.0      # rad/s
+
+
+def wrap(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+@dataclass
+class BaseSim:
+    """True pose in the map frame and drifting odometry in the odom frame.
+
+    ``odom_scale_error`` scales measured linear motion (e.g. 0.01 = 1 % too far), ``odom_yaw_drift`` adds
+    rad per metre travelled; ``odom_noise`` is the standard deviation of per-step velocity noise (m/s).
+    """
+    room: Optional[OccupancyMap] = None
+    radius: float = 0.25
+    max_linear: float = BASE_MAX_LINEAR
+    max_angular: float = BASE_MAX_ANGULAR
+    linear_accel: float = 0.6
+    angular_accel: float = 2.0
+    odom_scale_error: float = 0.0
+    odom_yaw_drift: float = 0.0
+    odom_noise: float = 0.0
+    seed: int = 0
+    true: BaseState = field(default_factory=BaseState)
+    odom: BaseState = field(default_factory=BaseState)
+    blocked: bool = False
+
+    def __post_init__(self):
+        self._cmd = (0.0, 0.0, 0.0)
+        self._rng = np.random.default_rng(self.seed)
+
+    def place(self, x: float, y: float, theta: float) -> None:
+        self.true = BaseState(x, y, wrap(theta))
+
+    def reset_odometry(self) -> None:
+        self.odom = BaseState()
+
+    def command(self, vx: float, vy: float, wz: float) -> None:
+        """A velocity command (body frame), clamped to the base limits."""
+        speed = math.hypot(vx, vy)
+        if speed > self.max_linear:
+            vx, vy = vx * self.max_linear / speed, vy * self.max_linear / speed
+        self._cmd = (vx, vy, max(-self.max_angular, min(self.max_angular, wz)))
+
+    def step(self, dt: float) -> None:
+        """Accelerate toward the command, move unless a wall is in the way, integrate odometry."""
+        t = self.true
+        def approach(current, wanted, accel):
+            delta = wanted - current
+            limit = accel * dt
+            return wanted if abs(delta) <= limit else current + math.copysign(limit, delta)
+        t.vx = approach(t.vx, self._cmd[0], self.linear_accel)
+        t.vy = approach(t.vy, self._cmd[1], self.linear_accel)
+        t.wz = approach(t.wz, self._cmd[2], self.angular_accel)
+        c, s = math.cos(t.theta), math.sin(t.theta)
+        nx = t.x + (c * t.vx - s * t.vy) * dt
+        ny = t.y + (s * t.vx + c * t.vy) * dt
+        self.blocked = False
+        if (t.vx or t.vy) and self.room is not None and not self.room.disc_is_free(nx, ny, self.radius):
+            # a wall: the base stops (NAOqi's safety stops the move as well)
+            self.blocked = True
+            t.vx = t.vy = 0.0
+            nx, ny = t.x, t.y
+        moved = math.hypot(nx - t.x, ny - t.y)
+        t.x, t.y, t.theta = nx, ny, wrap(t.theta + t.wz * dt)
+        # odometry: what the wheels measure
+        noise = self._rng.normal(0.0, self.odom_noise, 3) if self.odom_noise > 0 else np.zeros(3)
+        o = self.odom
+        mvx = t.vx * (1 + self.odom_scale_error) + noise[0]
+        mvy = t.vy * (1 + self.odom_scale_error) + noise[1]
+        mwz = t.wz + noise[2] + (self.odom_yaw_drift * moved / dt if dt > 0 else 0.0)
+        oc, os_ = math.cos(o.theta), math.sin(o.theta)
+        o.x += (oc * mvx - os_ * mvy) * dt
+        o.y += (os_ * mvx + oc * mvy) * dt
+        o.theta = wrap(o.theta + mwz * dt)
+        o.vx, o.vy, o.wz = mvx, mvy, mwz

@@ -1,0 +1,221 @@
+"""Scripted visitors: when they arrive and where, how they face the robot, what they say and answer,
+when they follow, turn away or leave (no rclpy). Scenario files live in config/sim/."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Optional
+
+import yaml
+
+from .sim_scene import PHOTOS
+
+VIEWS = ("front", "side", "back")
+
+
+class ScenarioError(ValueError):
+    """A scenario file that cannot be used; names the file, visitor and key."""
+
+
+@dataclass
+class Utterance:
+    text: str
+    at: float = 0.0          # s (for "says")
+    when: str = ""           # keyword in the robot's utterance (for "answers")
+    delay: float = 1.0       # s after the robot stops speaking
+
+
+@dataclass
+class Visitor:
+    id: str
+    photo: str
+    height: float
+    x: float
+    y: float
+    arrive_at: float
+    leave_at: float
+    view: str = "front"
+    voice: str = "en-us"
+    shirt: tuple = (60, 70, 120)
+    follow: bool = False
+    follow_distance: float = 1.2
+    walk_speed: float = 0.8
+    exit: tuple = (0.5, 0.5)
+    says: list[Utterance] = field(default_factory=list)
+    answers: list[Utterance] = field(default_factory=list)
+    moves: list[dict] = field(default_factory=list)
+    # live state
+    present: bool = False
+    gone: bool = False
+    leaving: bool = False
+
+    @property
+    def looks_at_robot(self) -> bool:
+        return self.present and self.view == "front"
+
+
+@dataclass
+class Scenario:
+    name: str
+    scene: str
+    robot_start: tuple[float, float, float]
+    seed: int
+    room_noise: float
+    visitors: list[Visitor]
+
+
+def _num(data: dict, key: str, where: str, default=None) -> float:
+    value = data.get(key, default)
+    if value is None:
+        raise ScenarioError(f"{where}: missing key '{key}'")
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ScenarioError(f"{where}: '{key}' must be a number, got {value!r}")
+    return float(value)
+
+
+def _utterances(items, where: str, kind: str) -> list[Utterance]:
+    out = []
+    for i, item in enumerate(items or []):
+        w = f"{where}: {kind}[{i}]"
+        if not isinstance(item, dict) or not isinstance(item.get("text"), str) or not item["text"].strip():
+            raise ScenarioError(f"{w}: needs a non-empty 'text'")
+        if kind == "answers" and not isinstance(item.get("when"), str):
+            raise ScenarioError(f"{w}: needs 'when' (a keyword of the robot's question)")
+        out.append(Utterance(text=item["text"], at=_num(item, "at", w, 0.0), when=str(item.get("when", "")).lower(),
+                             delay=_num(item, "delay", w, 1.0)))
+    return out
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Load and validate a scenario YAML."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except (OSError, yaml.YAMLError) as exc:
+        raise ScenarioError(f"{path}: cannot read scenario: {exc}") from exc
+    start = data.get("robot_start") or {}
+    robot_start = (_num(start, "x", f"{path}: robot_start", 1.0), _num(start, "y", f"{path}: robot_start", 1.0),
+                   _num(start, "theta", f"{path}: robot_start", 0.0))
+    visitors = []
+    ids = set()
+    for i, v in enumerate(data.get("visitors") or []):
+        where = f"{path}: visitors[{i}] ({v.get('id', '?') if isinstance(v, dict) else '?'})"
+        if not isinstance(v, dict) or not isinstance(v.get("id"), str):
+            raise ScenarioError(f"{where}: needs an 'id'")
+        if v["id"] in ids:
+            raise ScenarioError(f"{where}: id used twice")
+        ids.add(v["id"])
+        photo = v.get("photo", PHOTOS[i % len(PHOTOS)])
+        if photo not in PHOTOS:
+            raise ScenarioError(f"{where}: photo must be one of {', '.join(PHOTOS)}, got {photo!r}")
+        view = v.get("view", "front")
+        if view not in VIEWS:
+            raise ScenarioError(f"{where}: view must be one of {', '.join(VIEWS)}, got {view!r}")
+        pos = v.get("position") or {}
+        leave = v.get("leave_at", "never")
+        visitor = Visitor(
+            id=v["id"], photo=photo, height=_num(v, "height", where, 1.7),
+            x=_num(pos, "x", where + " position"), y=_num(pos, "y", where + " position"),
+            arrive_at=_num(v, "arrive_at", where, 0.0),
+            leave_at=math.inf if leave == "never" else _num(v, "leave_at", where),
+            view=view, voice=str(v.get("voice", "en-us")), shirt=tuple(v.get("shirt", (60, 70, 120))),
+            follow=bool(v.get("follow", False)), follow_distance=_num(v, "follow_distance", where, 1.2),
+            walk_speed=_num(v, "walk_speed", where, 0.8),
+            exit=tuple((v.get("exit") or {}).get(k, d) for k, d in (("x", 0.5), ("y", 0.5))),
+            says=_utterances(v.get("says"), where, "says"),
+            answers=_utterances(v.get("answers"), where, "answers"),
+            moves=list(v.get("moves") or []))
+        for j, move in enumerate(visitor.moves):
+            if "at" not in move or not set(move) <= {"at", "view", "position", "follow"}:
+                raise ScenarioError(f"{where}: moves[{j}] needs 'at' and only view/position/follow")
+            if "view" in move and move["view"] not in VIEWS:
+                raise ScenarioError(f"{where}: moves[{j}]: view must be one of {', '.join(VIEWS)}")
+        if visitor.height < 0.5 or visitor.height > 2.3:
+            raise ScenarioError(f"{where}: height {visitor.height} m is not a plausible visitor height")
+        visitors.append(visitor)
+    return Scenario(name=path.stem, scene=str(data.get("scene", "dec_exhibition_scene.yaml")),
+                    robot_start=robot_start, seed=int(data.get("seed", 0)),
+                    room_noise=_num(data, "room_noise", str(path), 0.003), visitors=visitors)
+
+
+class ScenarioRunner:
+    """Advances visitors with time and answers the robot (no rclpy, no audio: it returns what to say)."""
+
+    def __init__(self, scenario: Scenario):
+        self.scenario = scenario
+        self.t = 0.0
+        self._said: set = set()
+        self._moved: set = set()
+        self._pending: list[tuple[float, Visitor, str]] = []
+        self._answered: set = set()
+
+    def step(self, t: float, robot_xy: tuple[float, float], dt: float) -> list[tuple[Visitor, str]]:
+        """Advance to time t (s since start); returns (visitor, text) utterances that start now."""
+        self.t = t
+        speech = []
+        for v in self.scenario.visitors:
+            if v.gone:
+                continue
+            if not v.present and t >= v.arrive_at:
+                v.present = True
+            if not v.present:
+                continue
+            for j, move in enumerate(v.moves):
+                key = (v.id, j)
+                if key not in self._moved and t >= float(move["at"]):
+                    self._moved.add(key)
+                    if "view" in move:
+                        v.view = move["view"]
+                    if "position" in move:
+                        v.x, v.y = float(move["position"]["x"]), float(move["position"]["y"])
+                    if "follow" in move:
+                        v.follow = bool(move["follow"])
+            if t >= v.leave_at and not v.leaving:
+                v.leaving, v.follow, v.view = True, False, "back"
+            if v.leaving:
+                if self._walk(v, v.exit, 0.05, dt):
+                    v.present, v.gone = False, True
+                continue
+            if v.follow:
+                self._walk(v, robot_xy, v.follow_distance, dt)
+            for i, utt in enumerate(v.says):
+                key = (v.id, "says", i)
+                if key not in self._said and t >= utt.at:
+                    self._said.add(key)
+                    speech.append((v, utt.text))
+        due = [p for p in self._pending if p[0] <= t]
+        self._pending = [p for p in self._pending if p[0] > t]
+        for _, v, text in due:
+            if v.present and not v.leaving:
+                speech.append((v, text))
+        return speech
+
+    @staticmethod
+    def _walk(v: Visitor, goal: tuple[float, float], keep: float, dt: float) -> bool:
+        """Step the visitor toward goal, stopping ``keep`` metres short; True once there."""
+        dx, dy = goal[0] - v.x, goal[1] - v.y
+        dist = math.hypot(dx, dy)
+        if dist <= keep + 1e-3:
+            return True
+        step = min(v.walk_speed * dt, dist - keep)
+        v.x += dx / dist * step
+        v.y += dy / dist * step
+        return False
+
+    def robot_said(self, text: str, ended_at: float) -> None:
+        """The robot finished saying ``text`` at ``ended_at``: queue the visitors' answers to it."""
+        lowered = text.lower()
+        for v in self.scenario.visitors:
+            if not v.present or v.leaving:
+                continue
+            for i, ans in enumerate(v.answers):
+                key = (v.id, i)
+                if key in self._answered or ans.when not in lowered:
+                    continue
+                self._answered.add(key)
+                self._pending.append((ended_at + ans.delay, v, ans.text))
+                break
+
+    def present(self) -> list[Visitor]:
+        return [v for v in self.scenario.visitors if v.present]

@@ -1,0 +1,28 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>naoqi_bridge</name>
+  <version>0.1.0</version>
+  <description>The only node that touches Pepper: naoqi_driver2's ROS interface plus the DEC additions, over libqi or a simulated Pepper.</description>
+  <maintainer email="maintainers@pepper-tour.dev">pepper-tour maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>dec_common</exec_depend>
+  <exec_depend>dec_interfaces</exec_depend>
+  <exec_depend>naoqi_bridge_msgs</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+
+  <test_depend>dec_launch</test_depend>
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>
