@@ -79,12 +79,14 @@ class DecActionServer:
       ``"reject"`` it is rejected outright (the reason is logged).
     * ``preempt=True``: a new goal stops the running one (its result reports the pre-emption).
     * cancel is always accepted; execute sees it through ``ctx.stop_requested``.
+    * ``failure_fields``: result fields set when a goal is refused (e.g. PlayAudio's status "failed"), for
+      result types without a message field (the reason is logged either way).
     """
 
     def __init__(self, node: Node, action_type: Any, name: str,
                  execute: Callable[[GoalContext], tuple], validate: Optional[Validator] = None,
                  preempt: bool = True, invalid_goals: str = "abort", feedback_period: float = 0.1,
-                 callback_group: Any = None):
+                 callback_group: Any = None, failure_fields: Optional[dict] = None):
         if invalid_goals not in ("abort", "reject"):
             raise ValueError("invalid_goals must be 'abort' or 'reject'")
         self.node = node
@@ -95,6 +97,7 @@ class DecActionServer:
         self._preempt = preempt
         self._invalid_goals = invalid_goals
         self._feedback_period = feedback_period
+        self._failure_fields = dict(failure_fields or {})
         self._lock = threading.Lock()
         self._active: Optional[GoalContext] = None
         self._invalid: dict[bytes, str] = {}
@@ -123,7 +126,7 @@ class DecActionServer:
         reason = self._invalid.pop(id(handle.request), None)
         if reason is not None:
             handle.abort()
-            return fill_result(self.action_type, False, reason)
+            return fill_result(self.action_type, False, reason, **self._failure_fields)
         ctx = GoalContext(handle, self.action_type, self._feedback_period)
         with self._lock:
             previous, self._active = self._active, ctx

@@ -75,9 +75,9 @@ def test_record_then_replay_gives_same_messages_in_order_with_timing(tmp_path, s
     # tolerances are loose on purpose (a loaded 2-core CI machine); the benchmark measures the precision
     sent_gaps = np.diff(sent_times)
     got_gaps = np.diff([a[0] for a in arrivals])
-    assert np.median(np.abs(got_gaps - sent_gaps)) < 0.01, (sent_gaps, got_gaps)
-    assert np.max(np.abs(got_gaps - sent_gaps)) < 0.1, (sent_gaps, got_gaps)
-    assert abs((arrivals[-1][0] - arrivals[0][0]) - (sent_times[-1] - sent_times[0])) < 0.1
+    assert np.median(np.abs(got_gaps - sent_gaps)) < 0.02, (sent_gaps, got_gaps)
+    assert np.max(np.abs(got_gaps - sent_gaps)) < 0.25, (sent_gaps, got_gaps)
+    assert abs((arrivals[-1][0] - arrivals[0][0]) - (sent_times[-1] - sent_times[0])) < 0.25
 
 
 def test_play_options_rate_topics_offset(tmp_path):

@@ -7,6 +7,7 @@ naoqi_bridge:
     transport: "tcp"                # tcps for NAOqi 2.9 (port 9503, user + password)
     user: ""
     password: ""
+    call_timeout: 2.0
     reconnect_max_delay: 10.0
     camera_type: "pepper"           # pepper | realsense (topic names through config/pepper_topics.yaml)
     topic_map_file: ""

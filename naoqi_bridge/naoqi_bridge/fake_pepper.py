@@ -15,6 +15,7 @@ import threading
 import time
 
 import numpy as np
+import qi
 
 from dec_common.pepper import JOINTS, REST_POSE
 
@@ -161,6 +162,7 @@ class FakeALAudioDevice:
         self._clients: dict = {}
         self._stop = threading.Event()
 
+    @qi.bind(qi.Bool, [qi.Int32, qi.Buffer])   # NAOqi's (int, buffer) signature
     def sendRemoteBufferToOutput(self, nb_frames, buffer):  # noqa: N802
         self.frames_received += int(nb_frames)
         self.rec.add("ALAudioDevice", "sendRemoteBufferToOutput", int(nb_frames), len(bytes(buffer)))
@@ -223,12 +225,13 @@ class FakeALVideoDevice:
             img[..., 0] = np.linspace(0, 255, w, dtype=np.uint8)[None, :]
             img[..., 2] = 128
             data, layers = img.tobytes(), 3
-        return [w, h, layers, colorspace, int(now), int((now % 1) * 1e6), data, 0]
+        # an untyped Python return value cannot carry a raw buffer (libqi would stringify bytes), so the
+        # pixels travel as a latin-1 string; the bridge's buffer_bytes() takes either
+        return [w, h, layers, colorspace, int(now), int((now % 1) * 1e6), data.decode("latin-1"), 0]
 
 
 def serve(port: int):
     """Start the fake robot; returns (session, endpoint, objects)."""
-    import qi
     session = qi.Session()
     session.listenStandalone(f"tcp://127.0.0.1:{port}")
     rec = Recorder()

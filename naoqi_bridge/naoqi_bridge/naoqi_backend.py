@@ -38,17 +38,32 @@ class _AuthenticatorFactory:
         return _Authenticator(self.user, self.password)
 
 
-class _AudioClient:
-    """The service ALAudioDevice calls with microphone buffers."""
+def buffer_bytes(value) -> bytes:
+    """Bytes of a qi buffer argument, whatever the binding delivered it as."""
+    if isinstance(value, (bytes, bytearray, memoryview)):
+        return bytes(value)
+    if isinstance(value, str):
+        if value.startswith(("b'", 'b"')):   # bytes that went through an untyped (dynamic) signature
+            import ast
+            return ast.literal_eval(value)
+        return value.encode("latin-1")
+    return bytes(value)
 
-    def __init__(self, backend: "NaoqiBackend"):
-        self.backend = backend
 
-    def processRemote(self, nbOfChannels, nbOfSamplesByChannel, timeStamp, inputBuffer):  # noqa: N802,N803
-        cb = self.backend._mic_callback
-        if cb is not None:
-            samples = np.frombuffer(bytes(inputBuffer), dtype="<i2")
-            cb(samples, AUDIO_RATE, [3, 5, 0, 2][:nbOfChannels])
+def _make_audio_client(backend: "NaoqiBackend"):
+    """The service ALAudioDevice calls with microphone buffers. Its signature is declared so libqi passes
+    the samples as a raw buffer (an untyped Python method would receive a stringified copy)."""
+    import qi
+
+    class AudioClient:
+        @qi.bind(qi.Void, [qi.Int32, qi.Int32, qi.Dynamic, qi.Buffer])
+        def processRemote(self, nbOfChannels, nbOfSamplesByChannel, timeStamp, inputBuffer):  # noqa: N802,N803
+            cb = backend._mic_callback
+            if cb is not None:
+                samples = np.frombuffer(buffer_bytes(inputBuffer), dtype="<i2")
+                cb(samples, AUDIO_RATE, [3, 5, 0, 2][:nbOfChannels])
+
+    return AudioClient()
 
 
 class NaoqiBackend(RobotBackend):
@@ -60,7 +75,7 @@ class NaoqiBackend(RobotBackend):
 
     def __init__(self, url: str, user: str = "", password: str = "", log: Callable[[str, str], None] = None,
                  reconnect_max_delay: float = 10.0, camera_size: tuple[int, int] = (640, 480), camera_fps: int = 15,
-                 microphones: bool = True, cameras: bool = True):
+                 microphones: bool = True, cameras: bool = True, call_timeout: float = 2.0):
         self.url = url
         self.user, self.password = user, password
         self.log = log or (lambda level, text: None)
@@ -69,6 +84,7 @@ class NaoqiBackend(RobotBackend):
         self.camera_fps = camera_fps
         self.want_microphones = microphones
         self.want_cameras = cameras
+        self.call_timeout = call_timeout
         self._session = None
         self._services: dict = {}
         self._connected = threading.Event()
@@ -102,6 +118,7 @@ class NaoqiBackend(RobotBackend):
             if self._connected.is_set():
                 self._stop.wait(0.2)
                 continue
+            self._close_session()
             try:
                 self._connect()
                 delay = 0.5
@@ -127,10 +144,10 @@ class NaoqiBackend(RobotBackend):
                 self.log("warn", f"NAOqi service {name} is not available; its features are off")
         with self._lock:
             self._session, self._services = session, services
-        session.disconnected.connect(self._on_disconnected)
+        session.disconnected.connect(lambda reason, s=session: self._on_disconnected(reason, s))
         self._body_names = list(services["ALMotion"].getBodyNames("Body"))
         if self.want_microphones and "ALAudioDevice" in services:
-            session.registerService(self.AUDIO_CLIENT, _AudioClient(self))
+            session.registerService(self.AUDIO_CLIENT, _make_audio_client(self))
             audio = services["ALAudioDevice"]
             audio.setClientPreferences(self.AUDIO_CLIENT, AUDIO_RATE, 0, 0)  # all channels, not deinterleaved
             audio.subscribe(self.AUDIO_CLIENT)
@@ -145,7 +162,9 @@ class NaoqiBackend(RobotBackend):
         self._connected.set()
         self.log("info", f"connected to NAOqi at {self.url} ({len(services)} services)")
 
-    def _on_disconnected(self, reason) -> None:
+    def _on_disconnected(self, reason, session=None) -> None:
+        if session is not None and session is not self._session:
+            return  # a late signal from a session already replaced
         if self._connected.is_set():
             self.log("warn", f"lost the NAOqi connection ({reason}); reconnecting")
         self._connected.clear()
@@ -185,14 +204,18 @@ class NaoqiBackend(RobotBackend):
             raise BackendError(f"NAOqi service {name} is not available on this robot")
         return svc
 
-    def _call(self, service: str, method: str, *args, **kwargs):
+    def _call(self, service: str, method: str, *args, _async: bool = False, timeout: Optional[float] = None):
+        """Call a NAOqi method; waits at most ``timeout`` (default call_timeout) unless _async."""
         svc = self._service(service)
         try:
-            return getattr(svc, method)(*args, **kwargs)
+            future = getattr(svc, method)(*args, _async=True)
+            if _async:
+                return future
+            return future.value(int(1000 * (timeout or self.call_timeout)))
         except RuntimeError as exc:
             text = str(exc)
             if "connect" in text.lower() or "socket" in text.lower():
-                self._on_disconnected(text)
+                self._on_disconnected(text, self._session)
             raise BackendError(f"{service}.{method} failed: {text}") from exc
 
     # ------------------------------------------------------------------ state
@@ -311,14 +334,14 @@ class NaoqiBackend(RobotBackend):
         if not image:
             return None
         width, height, layers = int(image[0]), int(image[1]), int(image[2])
-        data = np.frombuffer(bytes(image[6]), dtype=np.uint8)
+        data = np.frombuffer(buffer_bytes(image[6]), dtype=np.uint8)
         rgb = data.reshape(height, width, layers)[:, :, :3].copy()
         depth = None
         depth_handle = self._camera_handles.get("depth")
         if which == "front" and depth_handle is not None:
             raw = self._call("ALVideoDevice", "getImageRemote", depth_handle)
             if raw:
-                mm = np.frombuffer(bytes(raw[6]), dtype="<u2").reshape(int(raw[1]), int(raw[0]))
+                mm = np.frombuffer(buffer_bytes(raw[6]), dtype="<u2").reshape(int(raw[1]), int(raw[0]))
                 depth = mm.astype(np.float32) / 1000.0
         stamp = float(image[4]) + float(image[5]) * 1e-6
         return CameraFrame(rgb=rgb, depth_m=depth, stamp=stamp)

@@ -61,6 +61,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
                   choices=("tcp", "tcps")),
         ParamSpec("user", "", "NAOqi 2.9 user name (tcps)."),
         ParamSpec("password", "", "NAOqi 2.9 password (tcps); never logged."),
+        ParamSpec("call_timeout", 2.0, "Longest wait for one NAOqi call (s) before it counts as failed.",
+                  minimum=0.1, maximum=30.0),
         ParamSpec("reconnect_max_delay", 10.0, "Longest wait between reconnection attempts (s).",
                   minimum=0.5, maximum=120.0),
         ParamSpec("camera_type", "pepper", "Camera topics of the topic map: pepper or realsense.",
@@ -161,7 +163,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
             DecActionServer(self, RunLed, "/naoqi_driver/run_led", self._run_led, validate=self._check_led,
                             preempt=False, callback_group=group),
             DecActionServer(self, PlayAudio, "/naoqi_driver/play_audio", self._play_audio,
-                            validate=self._check_play, preempt=True, callback_group=group),
+                            validate=self._check_play, preempt=True, callback_group=group,
+                            failure_fields={"status": "failed"}),
             DecActionServer(self, SpeechWithFeedback, "/naoqi_driver/speech_with_feedback", self._speak_feedback,
                             validate=self._check_speech, preempt=False, callback_group=group),
         ]
@@ -175,7 +178,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
             return NaoqiBackend(url, params["user"], params["password"], log=self._log,
                                 reconnect_max_delay=params["reconnect_max_delay"],
                                 camera_size=(params["camera_width"], params["camera_height"]),
-                                camera_fps=int(params["camera_fps"] or 1), cameras=params["camera_fps"] > 0)
+                                camera_fps=int(params["camera_fps"] or 1), cameras=params["camera_fps"] > 0,
+                                call_timeout=params["call_timeout"])
         from .sim_backend import SimBackend
         from .sim_scenario import load_scenario
         from .sim_scene import load_scene
@@ -200,8 +204,13 @@ class NaoqiBridgeNode(DecLifecycleNode):
                           speaker_echo_gain=params["speaker_echo_gain"], render_scale=params["render_scale"])
 
     def _log(self, level: str, text: str) -> None:
-        {"info": self.get_logger().info, "warn": self.get_logger().warning,
-         "error": self.get_logger().error}.get(level, self.get_logger().info)(text)
+        # one call site per severity: rclpy refuses a call site whose severity changes
+        if level == "warn":
+            self.get_logger().warning(text)
+        elif level == "error":
+            self.get_logger().error(text)
+        else:
+            self.get_logger().info(text)
 
     def start(self) -> None:
         p = self.params
@@ -262,12 +271,20 @@ class NaoqiBridgeNode(DecLifecycleNode):
             self.backend = None
         self._audio_files.clear()
 
+    def _poll(self, call, what: str):
+        """A periodic read: skipped quietly while the robot is not connected (the connection logs that)."""
+        if self.backend is None or not self.backend.connected:
+            return None
+        return self._safe(call, what)
+
     def _safe(self, call, what: str):
         """Run a backend call; a failure is logged (throttled), never raised into a callback."""
         try:
             return call()
         except BackendError as exc:
             self.get_logger().warning(f"{what}: {exc}", throttle_duration_sec=5.0)
+        except Exception as exc:  # a robot that answers nonsense must not take the node down
+            self.get_logger().error(f"{what}: {type(exc).__name__}: {exc}", throttle_duration_sec=5.0)
         return None
 
     # ================================================================== commands
@@ -343,7 +360,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         return Header(stamp=_stamp(stamp if stamp is not None else time.time()), frame_id=frame)
 
     def _publish_joint_states(self) -> None:
-        state = self._safe(self.backend.joint_states, "joint_states")
+        state = self._poll(self.backend.joint_states, "joint_states")
         if state is None:
             return
         names, positions, velocities = state
@@ -352,7 +369,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
                                                       velocity=[float(v) for v in velocities]))
 
     def _publish_odometry(self) -> None:
-        odom = self._safe(self.backend.odometry, "odometry")
+        odom = self._poll(self.backend.odometry, "odometry")
         if odom is None:
             return
         msg = Odometry(header=self._header("odom"), child_frame_id="base_footprint")
@@ -365,7 +382,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self._pubs["odom"].publish(msg)
 
     def _publish_laser(self) -> None:
-        ranges = self._safe(self.backend.laser, "laser")
+        ranges = self._poll(self.backend.laser, "laser")
         if ranges is None:
             return
         angles = getattr(self.backend, "laser_angles", None)
@@ -392,7 +409,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         return info
 
     def _publish_camera(self) -> None:
-        frame = self._safe(lambda: self.backend.camera("front"), "camera")
+        frame = self._poll(lambda: self.backend.camera("front"), "camera")
         if frame is None:
             return
         optical = "CameraTop_optical_frame" if self.params["camera_type"] == "pepper" else "camera_color_optical_frame"
@@ -567,7 +584,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
 
 
 def main(args: Optional[list[str]] = None) -> None:
-    spin_node(NaoqiBridgeNode, args)
+    # robot calls block for up to call_timeout: enough threads that commands are never starved by sensors
+    spin_node(NaoqiBridgeNode, args, threads=8)
 
 
 if __name__ == "__main__":

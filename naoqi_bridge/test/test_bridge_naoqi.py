@@ -1,0 +1,151 @@
+"""The naoqi backend against a fake Pepper over the real qi protocol: ROS commands become the right NAOqi
+calls, NAOqi state comes back as ROS messages, and a robot that disappears and returns is survived."""
+import json
+import socket
+import sys
+import time
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import Twist, Vector3
+from nav_msgs.msg import Odometry
+from rclpy.action import ActionClient
+from sensor_msgs.msg import Image, JointState
+from std_msgs.msg import ColorRGBA, String
+
+from dec_common.calls import ActionCall, CallState, ServiceCall
+from dec_common.qos import SENSOR_QOS
+from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
+from naoqi_bridge_msgs.action import RunLed
+from naoqi_bridge_msgs.msg import AudioBuffer, JointAnglesTrajectory, JointAnglesWithSpeed
+from naoqi_bridge_msgs.srv import SendAudioBuffer
+
+pytestmark = pytest.mark.process
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def start_fake(port: int) -> NodeProcess:
+    fake = NodeProcess([sys.executable, "-m", "naoqi_bridge.fake_pepper", "--port", str(port)])
+    assert wait_for(lambda: "fake Pepper listening" in fake.output(), 20.0), fake.output()
+    return fake
+
+
+class FakeCalls:
+    """Reads the fake robot's call log over qi."""
+
+    def __init__(self, port: int):
+        import qi
+        self.session = qi.Session()
+        self.session.connect(f"tcp://127.0.0.1:{port}")
+        self.recorder = self.session.service("FakeRecorder")
+
+    def calls(self, method=None):
+        calls = json.loads(self.recorder.getCalls())
+        return [c for c in calls if method is None or c[2] == method]
+
+    def close(self):
+        self.session.close()
+
+
+@pytest.fixture(scope="module")
+def module_domain():
+    import os
+    return 10 + (int(os.environ.get("ROS_DOMAIN_ID", "42")) + 61) % 90
+
+
+@pytest.fixture(autouse=True)
+def isolated_ros_domain(monkeypatch, module_domain):
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(module_domain))
+
+
+def test_naoqi_backend_against_fake_pepper(module_domain, tmp_path):
+    port = free_port()
+    fake = start_fake(port)
+    args = ["-p", "backend:=naoqi", "-p", "robot_ip:=127.0.0.1", "-p", f"port:={port}", "-p", "camera_fps:=5.0",
+            "-p", "reconnect_max_delay:=1.0", "-p", "cmd_vel_timeout:=0.0"]
+    try:
+        with NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=args) as bridge, \
+                RosHarness() as harness:
+            node = harness.make_node("naoqi_probe")
+            got = {"joints": None, "odom": None, "audio": 0, "image": None}
+            node.create_subscription(JointState, "/joint_states", lambda m: got.__setitem__("joints", m), 10)
+            node.create_subscription(Odometry, "/naoqi_driver/odom", lambda m: got.__setitem__("odom", m), 10)
+            node.create_subscription(AudioBuffer, "/naoqi_driver/audio",
+                                     lambda m: got.__setitem__("audio", got["audio"] + 1), 10)
+            node.create_subscription(Image, "/naoqi_driver/camera/front/image_raw",
+                                     lambda m: got.__setitem__("image", m), SENSOR_QOS)
+            joints = node.create_publisher(JointAnglesWithSpeed, "/joint_angles", 10)
+            traj = node.create_publisher(JointAnglesTrajectory, "/joint_angles_trajectory", 10)
+            cmd = node.create_publisher(Twist, "/cmd_vel", 10)
+            speech = node.create_publisher(String, "/speech", 10)
+            lifecycle = LifecycleClient(node, "/naoqi_bridge")
+            assert lifecycle.wait_for_services(20.0), bridge.output()
+            assert lifecycle.change_state("configure", timeout=30.0) and lifecycle.change_state("activate")
+            assert wait_for(lambda: "connected to NAOqi" in bridge.output(), 15.0), bridge.output()
+            calls = FakeCalls(port)
+
+            # NAOqi state comes back as ROS messages
+            assert wait_for(lambda: got["joints"] is not None and got["odom"] is not None, 10.0), bridge.output()
+            assert "HeadYaw" in got["joints"].name and len(got["joints"].name) == 17
+            assert wait_for(lambda: got["audio"] >= 3, 10.0)
+            assert wait_for(lambda: got["image"] is not None, 10.0) and got["image"].width == 640
+            assert calls.calls("subscribe")[0][3] == ["PepperTourAudioClient"]
+
+            # ROS commands arrive as the right NAOqi calls
+            joints.publish(JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[0.4], speed=0.2))
+            assert wait_for(lambda: calls.calls("setAngles"), 5.0)
+            name_list, angles, speed = calls.calls("setAngles")[-1][3]
+            assert name_list == ["HeadYaw"] and angles[0] == pytest.approx(0.4) and speed == pytest.approx(0.2)
+            joints.publish(JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[0.1], speed=0.2, relative=1))
+            assert wait_for(lambda: calls.calls("changeAngles"), 5.0)
+            assert wait_for(lambda: abs(got["joints"].position[list(got["joints"].name).index("HeadYaw")] - 0.5)
+                            < 1e-3, 5.0)
+            traj.publish(JointAnglesTrajectory(joint_names=["RElbowRoll"], joint_angles=[1.0, 0.5],
+                                               times=[1.0, 2.0], use_bezier=True))
+            assert wait_for(lambda: calls.calls("angleInterpolationBezier"), 5.0)
+            assert calls.calls("angleInterpolationBezier")[-1][3] == [["RElbowRoll"], [[1.0, 2.0]], [[1.0, 0.5]]]
+            cmd.publish(Twist(linear=Vector3(x=0.2), angular=Vector3(z=0.1)))
+            assert wait_for(lambda: calls.calls("move"), 5.0)
+            assert calls.calls("move")[-1][3] == pytest.approx([0.2, 0.0, 0.1])
+            assert wait_for(lambda: got["odom"].pose.pose.position.x > 0.02, 5.0)
+            cmd.publish(Twist())
+            speech.publish(String(data="Hello from ROS"))
+            assert wait_for(lambda: calls.calls("say"), 5.0) and calls.calls("say")[-1][3] == ["Hello from ROS"]
+            led = ActionCall(ActionClient(node, RunLed, "/naoqi_driver/run_led"),
+                             RunLed.Goal(target="FaceLeds", mode=RunLed.Goal.MODE_RGB_FADE,
+                                         color=ColorRGBA(r=0.0, g=0.0, b=1.0), duration=0.2), server_timeout=10.0)
+            assert led.wait() is CallState.SUCCEEDED
+            assert calls.calls("fadeRGB")[-1][3] == ["FaceLeds", 0.0, 0.0, 1.0, pytest.approx(0.2)]
+            pcm = np.zeros(2 * 1000, dtype=np.int16)
+            send = ServiceCall(node.create_client(SendAudioBuffer, "/naoqi_driver/send_audio_buffer"),
+                               SendAudioBuffer.Request(audio_data=pcm.tolist()), server_timeout=10.0)
+            assert send.wait() is CallState.SUCCEEDED and send.response.success
+            assert calls.calls("sendRemoteBufferToOutput")[-1][3] == [1000, 4000]
+            calls.close()
+
+            # the robot goes away: the node stays up, reports, and reconnects when it is back
+            fake.stop()
+            fake.cleanup_log()
+            assert wait_for(lambda: "lost the NAOqi connection" in bridge.output()
+                            or "cannot connect to NAOqi" in bridge.output(), 15.0), bridge.output()
+            joints.publish(JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[0.2], speed=0.2))
+            time.sleep(1.0)
+            assert bridge.alive()
+            fake = start_fake(port)
+            assert wait_for(lambda: bridge.output().count("connected to NAOqi at") >= 2, 20.0), bridge.output()
+            calls = FakeCalls(port)
+            joints.publish(JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[-0.3], speed=0.2))
+            assert wait_for(lambda: calls.calls("setAngles"), 5.0), bridge.output()[-2500:]
+            assert calls.calls("setAngles")[-1][3][1][0] == pytest.approx(-0.3)
+            assert wait_for(lambda: got["audio"] > 0 and calls.calls("subscribe"), 5.0)   # microphones again
+            calls.close()
+            assert lifecycle.change_state("deactivate") and lifecycle.change_state("cleanup")
+            assert bridge.alive()
+    finally:
+        fake.stop()
+        fake.cleanup_log()
