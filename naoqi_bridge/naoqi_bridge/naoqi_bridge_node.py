@@ -27,6 +27,7 @@ from dec_common.action_server import DecActionServer
 from dec_common.audio import AudioError, read_wav
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
+from dec_common.periodic import PeriodicThread
 from dec_common.paths import resolve_config_path
 from dec_common.pepper import check_command
 from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS, SENSOR_QOS
@@ -113,6 +114,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self._bridge_services: list = []
         self._subs: list = []
         self._bridge_timers: list = []
+        self._loops: list = []
         self._audio_files: dict[str, tuple[np.ndarray, int]] = {}
         self._file_ids = itertools.count(1)
         self._last_cmd_vel = 0.0
@@ -232,8 +234,12 @@ class NaoqiBridgeNode(DecLifecycleNode):
                 self._bridge_timers.append(self.create_timer(1.0 / rate, callback,
                                                       callback_group=MutuallyExclusiveCallbackGroup()))
 
-        timer(p["joint_states_rate"], self._publish_joint_states)
-        timer(p["odom_rate"], self._publish_odometry)
+        # joint states and odometry keep their rate in their own threads (executor timers drop ticks
+        # while a camera frame is being rendered)
+        self._loops = [PeriodicThread(p["joint_states_rate"], self._publish_joint_states, "joint_states",
+                                      on_error=self._loop_error).start(),
+                       PeriodicThread(p["odom_rate"], self._publish_odometry, "odometry",
+                                      on_error=self._loop_error).start()]
         timer(p["laser_rate"], self._publish_laser)
         timer(p["camera_fps"], self._publish_camera)
         timer(10.0, self._watchdog)
@@ -243,8 +249,14 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self._speech_thread.start()
         self._active = True
 
+    def _loop_error(self, exc: BaseException) -> None:
+        self.get_logger().error(f"publishing loop: {type(exc).__name__}: {exc}", throttle_duration_sec=5.0)
+
     def stop(self) -> None:
         self._active = False
+        for loop in self._loops:
+            loop.stop()
+        self._loops = []
         for t in self._bridge_timers:
             self.destroy_timer(t)
         for s in self._subs:
