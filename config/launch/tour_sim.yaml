@@ -1,6 +1,6 @@
 description: >
   The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
-  naoqi_bridge (sim backend) now; animate_behavior, gesture_execution, overt_attention, text_to_speech,
+  naoqi_bridge (sim backend) and animate_behavior now; gesture_execution, overt_attention, text_to_speech,
   behavior_controller, then perception, speech, conversation and navigation.
 nodes:
   - name: naoqi_bridge
@@ -10,3 +10,8 @@ nodes:
     parameters: {backend: sim, scenario: tour_default}
     respawn: true
     max_respawns: 3
+  - name: animate_behavior
+    package: animate_behavior
+    executable: animate_behavior
+    params_files: [animate_behavior_configuration.yaml]
+    respawn: true

@@ -1,0 +1,86 @@
+"""animate_behavior against the simulated Pepper: modes move only their limbs, LEDs cascade, stop goes home."""
+import time
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticStatus
+from nav_msgs.msg import Odometry
+from rclpy.action import ActionClient
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from dec_common.calls import ActionCall, CallState, ServiceCall
+from dec_common.pepper import GROUPS, REST_POSE
+from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
+from dec_interfaces.action import AnimateBehavior
+
+pytestmark = pytest.mark.process
+ARMS = set(GROUPS["LArm"][:5] + GROUPS["RArm"][:5])
+HANDS = {"LHand", "RHand"}
+
+
+def bring_up(node, name):
+    client = LifecycleClient(node, name)
+    assert client.wait_for_services(30.0), name
+    assert client.change_state("configure", timeout=30.0), name
+    assert client.change_state("activate"), name
+
+
+def test_animate_behavior_in_the_simulator(tmp_path):
+    bridge_args = ["-p", "camera_fps:=0.0", "-p", "laser_rate:=0.0", "-p", f"output_dir:={tmp_path}"]
+    with NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=bridge_args) as bridge, \
+            NodeProcess.module("animate_behavior.animate_behavior_node",
+                               ros_args=["-p", "gesture_interval_min:=0.5", "-p", "gesture_interval_max:=0.8",
+                                         "-p", "led_white_hold:=0.3"]) as animate, \
+            RosHarness() as harness:
+        node = harness.make_node("animate_probe")
+        state = {"joints": None, "pose": None, "leds": None}
+        node.create_subscription(JointState, "/joint_states", lambda m: state.__setitem__("joints", m), 10)
+        node.create_subscription(Odometry, "/sim/robot_pose", lambda m: state.__setitem__("pose", m), 10)
+        node.create_subscription(DiagnosticStatus, "/sim/leds", lambda m: state.__setitem__("leds", m), 10)
+        bring_up(node, "/naoqi_bridge")
+        bring_up(node, "/animate_behavior")
+        assert wait_for(lambda: state["joints"] is not None and state["pose"] is not None, 20.0)
+        client = ActionClient(node, AnimateBehavior, "/animate_behavior")
+
+        def angles():
+            return dict(zip(state["joints"].name, state["joints"].position))
+
+        def moved_joints(goal, seconds):
+            before = angles()
+            call = ActionCall(client, goal, server_timeout=10.0)
+            assert wait_for(lambda: call.poll() is CallState.PENDING and call.feedback is not None, 10.0)
+            time.sleep(seconds)
+            after = angles()
+            call.cancel()
+            assert call.wait() in (CallState.CANCELED, CallState.FAILED)
+            return {j for j in after if abs(after[j] - before[j]) > 0.005}, call
+
+        moved, _ = moved_joints(AnimateBehavior.Goal(behavior_type="Hands", selected_range=1.0), 3.0)
+        assert moved and moved <= HANDS, moved
+        moved, _ = moved_joints(AnimateBehavior.Goal(behavior_type="arms", selected_range=1.0), 3.0)
+        assert moved and moved <= ARMS, moved
+        assert not moved & set(GROUPS["Head"])
+
+        # all: body and base; the LED cascade lights the eyes; a finite duration ends by itself
+        theta0 = state["pose"].pose.pose.orientation.z
+        call = ActionCall(client, AnimateBehavior.Goal(behavior_type="all", selected_range=0.8, duration_seconds=7),
+                          server_timeout=10.0)
+        assert wait_for(lambda: state["leds"] is not None and any(kv.value != "0.000 0.000 0.000"
+                                                                  for kv in state["leds"].values), 8.0)
+        assert call.wait() is CallState.SUCCEEDED and call.result.total_duration >= 7.0
+        assert call.result.message == "finished" and call.feedback.gestures_completed >= 3
+        assert abs(state["pose"].pose.pose.orientation.z - theta0) > 0.05   # the base turned
+
+        # stop: motion ends at once and the limbs go home
+        call = ActionCall(client, AnimateBehavior.Goal(behavior_type="body", selected_range=1.0), server_timeout=10.0)
+        assert wait_for(lambda: call.poll() is CallState.PENDING and call.feedback is not None, 10.0)
+        time.sleep(2.0)
+        stop = ServiceCall(node.create_client(Trigger, "/animate_behavior/stop"), Trigger.Request(),
+                           server_timeout=10.0)
+        assert stop.wait() is CallState.SUCCEEDED and stop.response.success
+        assert call.wait() is CallState.FAILED and call.result.message == "stopped"
+        assert wait_for(lambda: all(abs(angles()[j] - REST_POSE[j]) < 0.01 for j in ARMS | HANDS), 10.0)
+
+        bad = ActionCall(client, AnimateBehavior.Goal(behavior_type="dance"), server_timeout=10.0)
+        assert bad.wait() is CallState.FAILED and "is not one of all, body, hands" in bad.error
+        assert animate.alive() and bridge.alive()

@@ -1,0 +1,95 @@
+"""The animation core without ROS: limb data, random targets, smoothing, base turns, LED cascade timing."""
+import math
+from pathlib import Path
+
+import pytest
+
+from animate_behavior.animator import Animator, AnimatorSettings, led_cycle
+from animate_behavior.limbs import LimbError, load_limbs
+from dec_common.pepper import GROUPS, JOINTS
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "limbs.yaml"
+
+
+@pytest.fixture(scope="module")
+def data():
+    return load_limbs(DATA)
+
+
+def run(animator, seconds, rate=30.0, start=0.0):
+    out = []
+    t = start
+    while t < start + seconds:
+        out.append((t, animator.tick(t)))
+        t += 1.0 / rate
+    return out
+
+
+def test_targets_stay_within_range_and_limits_and_never_touch_the_head(data):
+    animator = Animator(data, "all", 1.0, AnimatorSettings(), start=0.0, seed=4)
+    ticks = run(animator, 30.0)
+    assert animator.gestures >= 6
+    for _, (names, angles, _) in ticks:
+        assert not set(names) & set(GROUPS["Head"])
+        for name, angle in zip(names, angles):
+            assert JOINTS[name].lower - 1e-9 <= angle <= JOINTS[name].upper + 1e-9
+    for limb in data.limbs.values():
+        for j, home, rng in zip(limb.joints, limb.home, limb.max_range):
+            assert abs(animator.target[j] - home) <= rng + 1e-9
+
+
+def test_selected_range_scales_the_motion(data):
+    small = Animator(data, "arms", 0.1, AnimatorSettings(), start=0.0, seed=1)
+    large = Animator(data, "arms", 1.0, AnimatorSettings(), start=0.0, seed=1)
+    run(small, 10.0)
+    run(large, 10.0)
+    spread = lambda a: max(abs(a.target[j] - a.home[j]) for j in a.joints)
+    assert spread(small) < 0.2 * spread(large) + 1e-9
+
+
+def test_modes_touch_only_their_limbs(data):
+    assert set(Animator(data, "hands", 0.5, AnimatorSettings(), 0.0).joints) == {"RHand", "LHand"}
+    assert set(Animator(data, "arms", 0.5, AnimatorSettings(), 0.0).joints) == set(
+        data.limbs["RArm"].joints + data.limbs["LArm"].joints)
+    rotation = Animator(data, "rotation", 0.5, AnimatorSettings(), 0.0)
+    assert rotation.joints == [] and rotation.rotation
+
+
+def test_smoothing_converges_exponentially(data):
+    animator = Animator(data, "home", 0.5, AnimatorSettings(smoothing=0.15), 0.0,
+                        current={"RShoulderPitch": 1.0})
+    errors = []
+    for i in range(30):
+        animator.tick(i / 30.0)
+        errors.append(abs(animator.command["RShoulderPitch"] - animator.home["RShoulderPitch"]))
+    assert errors[1] == pytest.approx(errors[0] * 0.85, rel=1e-6)
+    assert animator.gestures == 0 and errors[-1] < 0.02
+
+
+def test_base_turns_alternate(data):
+    settings = AnimatorSettings(rotation_interval=2.0, rotation_speed=0.3, rotation_angle=math.radians(45))
+    animator = Animator(data, "rotation", 0.5, settings, start=0.0)
+    ticks = run(animator, 20.0, rate=50.0)
+    turning = [(t, wz) for t, (_, _, wz) in ticks if wz != 0.0]
+    signs = []
+    for t, wz in turning:
+        if not signs or math.copysign(1, wz) != signs[-1]:
+            signs.append(math.copysign(1, wz))
+    assert signs[:3] == [1.0, -1.0, 1.0]
+    first = [t for t, wz in turning if wz > 0 and t < 6.0]
+    assert (first[-1] - first[0]) == pytest.approx(math.radians(45) / 0.3, abs=0.05)
+
+
+def test_led_cycle_timing(data):
+    steps, length = led_cycle(data.led_layers, 0.06, 0.04, 0.10, 2.0, 0.2)
+    assert [s.intensity for s in steps] == [1.0] * 5 + [0.0] * 5
+    assert steps[1].at == pytest.approx(0.06) and steps[5].at == pytest.approx(0.30 + 2.0)
+    assert steps[0].leds == ("FaceLedRight1", "FaceLedLeft1")
+    assert length == pytest.approx(0.30 + 2.0 + 0.20 + 0.2)
+
+
+def test_bad_limb_file(tmp_path):
+    bad = tmp_path / "limbs.yaml"
+    bad.write_text("limbs:\n  Head:\n    joints: [HeadYaw]\n    home: [0.0]\n    max_range: [0.1]\nmodes: {}\n")
+    with pytest.raises(LimbError, match="'HeadYaw' is not an animatable joint"):
+        load_limbs(bad)
