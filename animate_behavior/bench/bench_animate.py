@@ -31,12 +31,23 @@ def main():
     node.destroy_node()
     rclpy.shutdown()
     periods = np.diff(stamps) * 1000.0
+    error = np.abs(periods - 1000.0 / 30.0)
     jitter = float(np.std(periods))
-    worst = float(np.max(np.abs(periods - 1000.0 / 30.0)))
+    # the machine's own floor: how long a plain time.sleep(1/30) overshoots on this host
+    sleeps = []
+    for _ in range(150):
+        t0 = time.monotonic()
+        time.sleep(1.0 / 30.0)
+        sleeps.append((time.monotonic() - t0 - 1.0 / 30.0) * 1000.0)
     print(json.dumps([
         {"name": "animation loop period jitter at 30 Hz (std)", "value": jitter, "unit": "ms", "target": "< 5",
          "ok": bool(jitter < 5)},
-        {"name": "animation loop worst period error", "value": worst, "unit": "ms", "target": "-", "ok": True},
+        {"name": "animation loop period error p50", "value": float(np.percentile(error, 50)), "unit": "ms",
+         "target": "-", "ok": True},
+        {"name": "animation loop period error p95", "value": float(np.percentile(error, 95)), "unit": "ms",
+         "target": "-", "ok": True},
+        {"name": "host floor: time.sleep(1/30) overshoot p95 (no load)", "value": float(np.percentile(sleeps, 95)),
+         "unit": "ms", "target": "-", "ok": True},
     ]))
 
 

@@ -1,0 +1,315 @@
+"""gesture_execution: named gestures from data/gesture.yaml, deictic pointing with inverse kinematics
+(turning the base when the target is behind or out of reach), bows and nods."""
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+from typing import Any, Optional
+
+import numpy as np
+from geometry_msgs.msg import Point, Twist
+from nav_msgs.msg import Odometry
+from rclpy.callback_groups import ReentrantCallbackGroup
+from sensor_msgs.msg import JointState
+from std_msgs.msg import ColorRGBA
+from visualization_msgs.msg import Marker
+
+from dec_common.action_server import DecActionServer
+from dec_common.lifecycle_node import DecLifecycleNode, spin_node
+from dec_common.parameters import ParamSpec
+from dec_common.pepper import JOINTS, REST_POSE
+from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS
+from dec_common.topic_map import TopicMap
+from dec_interfaces.action import Gesture
+from naoqi_bridge_msgs.msg import JointAnglesTrajectory, JointAnglesWithSpeed
+
+from .gestures import load_gestures
+from .kinematics import arms, head_angles, world_to_torso
+from .trajectory import TrajectoryError, plan, sample, validate
+
+TYPES = ("iconic", "symbolic", "deictic", "point", "bow", "nod")
+DEFAULT_HEAD = {"HeadYaw": 0.0, "HeadPitch": -0.2}
+
+
+def _package_file(name: str) -> str:
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        return str(Path(get_package_share_directory("gesture_execution")) / "data" / name)
+    except Exception:
+        return str(Path(__file__).resolve().parents[1] / "data" / name)
+
+
+def _yaw(msg: Odometry) -> float:
+    q = msg.pose.pose.orientation
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+class GestureExecutionNode(DecLifecycleNode):
+    """/gesture_execution action (dec_interfaces/Gesture)."""
+
+    PARAMETERS = (
+        ParamSpec("gestures_file", "", "Gesture definitions (empty: the package's data/gesture.yaml)."),
+        ParamSpec("localization_topic", "/localization", "Robot pose in the map frame (nav_msgs/Odometry)."),
+        ParamSpec("pose_timeout", 2.0, "Longest wait for a pose before a deictic goal fails (s).",
+                  minimum=0.1, maximum=30.0),
+        ParamSpec("return_to_rest_time", 1.0, "Time to bring the arms back to rest after a gesture (s).",
+                  minimum=0.2, maximum=5.0),
+        ParamSpec("default_deictic_duration_ms", 3000, "Duration of a pointing gesture when the goal gives 0.",
+                  minimum=1000, maximum=10000),
+        ParamSpec("default_bow_angle_deg", 20, "Bow depth when the goal gives 0 (deg).", minimum=5, maximum=45),
+        ParamSpec("default_nod_angle_deg", 15, "Nod depth when the goal gives 0 (deg).", minimum=5, maximum=30),
+        ParamSpec("max_arm_azimuth_deg", 75.0, "Targets further to the side or behind make the base turn (deg).",
+                  minimum=10.0, maximum=89.0),
+        ParamSpec("turn_to_azimuth_deg", 30.0, "Where the target ends up after a base turn (deg off the front).",
+                  minimum=0.0, maximum=60.0),
+        ParamSpec("base_turn_speed", 0.4, "Largest base turn speed (rad/s).", minimum=0.05, maximum=1.0),
+        ParamSpec("base_turn_tolerance_deg", 2.0, "Heading error at which a base turn ends (deg).",
+                  minimum=0.2, maximum=10.0),
+        ParamSpec("base_turn_timeout", 15.0, "Longest base turn (s).", minimum=1.0, maximum=60.0),
+        ParamSpec("head_speed", 0.2, "Speed of the head turning to the target.", minimum=0.01, maximum=1.0),
+        ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
+        ParamSpec("topic_overrides", [], "Topic map entries to override (logical=/ros/name).", list_of=str),
+    )
+
+    def __init__(self, **kwargs: Any):
+        super().__init__("gesture_execution", **kwargs)
+        self.traj_pub = self.head_pub = self.cmd_pub = self.marker_pub = self.server = None
+        self.subs: list = []
+        self.current: dict[str, float] = dict(REST_POSE)
+        self.pose: Optional[Odometry] = None
+        self.gestures: dict = {}
+
+    # ------------------------------------------------------------------ lifecycle
+    def acquire(self, params: dict[str, Any]) -> None:
+        self.gestures, problems = load_gestures(params["gestures_file"] or _package_file("gesture.yaml"))
+        for problem in problems:
+            self.get_logger().error(problem)
+        self.get_logger().info(f"{len(self.gestures)} gestures: {', '.join(sorted(self.gestures))}")
+        self.arms = arms()
+        topics = TopicMap.load(params["topic_map_file"] or None).with_overrides(params["topic_overrides"])
+        self.topics = {n: topics.resolve(n) for n in ("joint_angles", "joint_angles_trajectory", "cmd_vel",
+                                                      "joint_states")}
+        self.traj_pub = self.create_lifecycle_publisher(JointAnglesTrajectory, self.topics["joint_angles_trajectory"],
+                                                        COMMAND_QOS)
+        self.head_pub = self.create_lifecycle_publisher(JointAnglesWithSpeed, self.topics["joint_angles"], COMMAND_QOS)
+        self.cmd_pub = self.create_lifecycle_publisher(Twist, self.topics["cmd_vel"], COMMAND_QOS)
+        self.marker_pub = self.create_lifecycle_publisher(Marker, "/gesture_execution/visualization", COMMAND_QOS)
+        self.server = DecActionServer(self, Gesture, "/gesture_execution", self._execute, validate=self._validate,
+                                      preempt=True, feedback_period=0.1, callback_group=ReentrantCallbackGroup())
+
+    def start(self) -> None:
+        self.subs = [
+            self.create_subscription(JointState, self.topics["joint_states"],
+                                     lambda m: self.current.update(zip(m.name, m.position)), RELIABLE_SENSOR_QOS),
+            self.create_subscription(Odometry, self.params["localization_topic"],
+                                     lambda m: setattr(self, "pose", m), RELIABLE_SENSOR_QOS),
+        ]
+
+    def stop(self) -> None:
+        self.server.stop_active()
+        for sub in self.subs:
+            self.destroy_subscription(sub)
+        self.subs = []
+
+    def release(self) -> None:
+        if self.server is not None:
+            self.server.destroy()
+        for pub in (self.traj_pub, self.head_pub, self.cmd_pub, self.marker_pub):
+            if pub is not None:
+                self.destroy_lifecycle_publisher(pub)
+        self.traj_pub = self.head_pub = self.cmd_pub = self.marker_pub = self.server = None
+
+    # ------------------------------------------------------------------ goals
+    def _kind(self, goal) -> tuple[str, str]:
+        """(kind, gesture name): a gesture_type that names a gesture (welcome, goodbye) is iconic."""
+        gtype = goal.gesture_type.strip().lower()
+        name = goal.gesture_name.strip().lower()
+        if gtype in ("iconic", "symbolic"):
+            return "named", name
+        if gtype in ("deictic", "point"):
+            return "deictic", ""
+        if gtype in ("bow", "nod"):
+            return gtype, ""
+        if gtype in self.gestures:
+            return "named", gtype
+        return "unknown", gtype
+
+    def _validate(self, goal) -> Optional[str]:
+        kind, name = self._kind(goal)
+        if kind == "unknown":
+            return (f"unknown gesture_type '{goal.gesture_type}' (types: {', '.join(TYPES)}, or a gesture name: "
+                    f"{', '.join(sorted(self.gestures))})")
+        if kind == "named" and name not in self.gestures:
+            return f"unknown gesture_name '{goal.gesture_name}' (known: {', '.join(sorted(self.gestures))})"
+        if goal.gesture_duration != 0 and not 1000 <= goal.gesture_duration <= 10000:
+            return f"gesture_duration {goal.gesture_duration} ms must be 0 (default) or in 1000..10000"
+        if kind == "deictic":
+            loc = (goal.location_x, goal.location_y, goal.location_z)
+            if not all(math.isfinite(v) for v in loc):
+                return f"location {loc} must be finite numbers (map frame, metres)"
+            if not 0.0 <= goal.location_z <= 3.0:
+                return f"location_z {goal.location_z} m must be a height between 0 and 3 m"
+        if kind == "bow" and goal.bow_nod_angle != 0 and not 5 <= goal.bow_nod_angle <= 45:
+            return f"bow_nod_angle {goal.bow_nod_angle} deg must be 0 (default) or in 5..45 for a bow"
+        if kind == "nod" and goal.bow_nod_angle != 0 and not 5 <= goal.bow_nod_angle <= 30:
+            return f"bow_nod_angle {goal.bow_nod_angle} deg must be 0 (default) or in 5..30 for a nod"
+        return None
+
+    def _execute(self, ctx):
+        kind, name = self._kind(ctx.goal)
+        duration = ctx.goal.gesture_duration / 1000.0 if ctx.goal.gesture_duration else None
+        try:
+            if kind == "named":
+                g = self.gestures[name]
+                trajectory = plan(g.joints, g.keyframes, g.times, self.current, duration,
+                                  self.params["return_to_rest_time"])
+                return self._run(ctx, trajectory, f"{name} done")
+            if kind in ("bow", "nod"):
+                return self._run(ctx, self._bow_nod(kind, ctx.goal, duration or 3.0), f"{kind} done")
+            return self._point(ctx, duration or self.params["default_deictic_duration_ms"] / 1000.0)
+        except TrajectoryError as exc:
+            return False, f"unsafe trajectory refused, nothing moved: {exc}", {}
+
+    def _bow_nod(self, kind: str, goal, duration: float):
+        joint = "HipPitch" if kind == "bow" else "HeadPitch"
+        angle = goal.bow_nod_angle or self.params["default_bow_angle_deg" if kind == "bow" else
+                                                  "default_nod_angle_deg"]
+        start = self.current.get(joint, REST_POSE[joint])
+        down = start + math.radians(angle)
+        if not JOINTS[joint].within(down):
+            raise TrajectoryError(f"a {kind} of {angle} deg from {start:.3f} would take {joint} to {down:.3f}, "
+                                  f"outside its limits")
+        return plan([joint], [[down, down, start]], [[duration * 0.4, duration * 0.6, duration]], self.current,
+                    None, 0.0)
+
+    def _run(self, ctx, trajectory, message: str):
+        """Validate the sampled curve, send it, report elapsed time; cancel returns to rest."""
+        validate(sample(trajectory, self.current))
+        angles, times = trajectory.flattened()
+        self.traj_pub.publish(JointAnglesTrajectory(joint_names=trajectory.joints, joint_angles=angles,
+                                                    times=times, use_bezier=True))
+        self.debug(f"{message[:-5]}: {len(trajectory.joints)} joints, {trajectory.duration:.2f} s")
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < trajectory.duration:
+            ctx.feedback(elapsed_seconds=time.monotonic() - t0)
+            if not ctx.wait(0.02):
+                self._to_rest(trajectory.joints)
+                return False, "cancelled; returning to rest", {"actual_duration_seconds": time.monotonic() - t0}
+        return True, message, {"actual_duration_seconds": time.monotonic() - t0}
+
+    def _to_rest(self, joints) -> None:
+        rest = self.params["return_to_rest_time"]
+        joints = [j for j in joints]
+        self.traj_pub.publish(JointAnglesTrajectory(joint_names=joints, joint_angles=[REST_POSE[j] for j in joints],
+                                                    times=[rest] * len(joints), use_bezier=True))
+        self.cmd_pub.publish(Twist())
+
+    # ------------------------------------------------------------------ pointing
+    def _wait_pose(self, ctx) -> Optional[Odometry]:
+        end = time.monotonic() + self.params["pose_timeout"]
+        while self.pose is None and time.monotonic() < end and not ctx.stop_requested:
+            time.sleep(0.02)
+        return self.pose
+
+    def _turn_to(self, ctx, heading: float) -> bool:
+        """Closed-loop base turn on the localization heading; False on timeout or cancel."""
+        tolerance = math.radians(self.params["base_turn_tolerance_deg"])
+        end = time.monotonic() + self.params["base_turn_timeout"]
+        try:
+            while time.monotonic() < end and not ctx.stop_requested:
+                error = _wrap(heading - _yaw(self.pose))
+                if abs(error) < tolerance:
+                    return True
+                speed = max(-self.params["base_turn_speed"], min(self.params["base_turn_speed"], 1.5 * error))
+                if abs(speed) < 0.08:
+                    speed = math.copysign(0.08, error)
+                twist = Twist()
+                twist.angular.z = float(speed)
+                self.cmd_pub.publish(twist)
+                time.sleep(0.05)
+            return False
+        finally:
+            self.cmd_pub.publish(Twist())
+
+    def _point(self, ctx, duration: float):
+        goal = ctx.goal
+        pose = self._wait_pose(ctx)
+        if pose is None:
+            return False, f"no robot pose on {self.params['localization_topic']} within " \
+                          f"{self.params['pose_timeout']:.1f} s", {}
+        target = (goal.location_x, goal.location_y, goal.location_z)
+        t_start = time.monotonic()
+        start_heading = _yaw(pose)
+        local = world_to_torso(target, pose.pose.pose.position.x, pose.pose.pose.position.y, start_heading)
+        azimuth = math.atan2(local[1], local[0])
+        solution = self.arms.solve_pointing(local)
+        turned = False
+        if abs(azimuth) > math.radians(self.params["max_arm_azimuth_deg"]) or not solution.reachable:
+            # behind, too far to the side, or too straight ahead for a straight arm: turn so the target is
+            # turn_to_azimuth_deg off the front on the side it is on (the left when it is dead ahead)
+            offset = math.copysign(math.radians(self.params["turn_to_azimuth_deg"]), azimuth or 1.0)
+            heading = _wrap(start_heading + azimuth - offset)
+            self.get_logger().info(f"target at {math.degrees(azimuth):.0f} deg: turning the base first")
+            if not self._turn_to(ctx, heading):
+                self._turn_to(ctx, start_heading)
+                return False, "base turn did not finish (timeout or cancel)", {}
+            turned = True
+            pose = self.pose
+            local = world_to_torso(target, pose.pose.pose.position.x, pose.pose.pose.position.y, _yaw(pose))
+            solution = self.arms.solve_pointing(local)
+        if not solution.reachable:
+            if turned:
+                self._turn_to(ctx, start_heading)
+            return False, f"target out of reach (pointing error {solution.error_deg:.1f} deg)", {}
+        self._markers(target, solution, pose)
+        yaw, pitch = head_angles(local)
+        self.head_pub.publish(JointAnglesWithSpeed(joint_names=["HeadYaw", "HeadPitch"], joint_angles=[yaw, pitch],
+                                                   speed=float(self.params["head_speed"])))
+        joints = list(solution.joints)
+        keys = [[solution.joints[j], solution.joints[j]] for j in joints]
+        times = [[duration * 0.35, duration * 0.85]] * len(joints)
+        trajectory = plan(joints, keys, times, self.current, None, self.params["return_to_rest_time"])
+        ok, message, extra = self._run(ctx, trajectory, f"pointed with the {'left' if solution.side == 'L' else 'right'}"
+                                                       f" arm ({solution.error_deg:.2f} deg) done")
+        self.head_pub.publish(JointAnglesWithSpeed(joint_names=list(DEFAULT_HEAD), joint_angles=list(DEFAULT_HEAD.values()),
+                                                   speed=float(self.params["head_speed"])))
+        if turned:
+            self._turn_to(ctx, start_heading)
+        extra["actual_duration_seconds"] = time.monotonic() - t_start
+        return ok, message.replace(" done", ""), extra
+
+    def _markers(self, target, solution, pose) -> None:
+        """RViz markers in the map frame: target, shoulder, pointing ray."""
+        x, y, th = pose.pose.pose.position.x, pose.pose.pose.position.y, _yaw(pose)
+        shoulder = self.arms.shoulder(solution.side) + np.array([0.0, 0.0, 0.82])
+        c, s = math.cos(th), math.sin(th)
+        sw = Point(x=x + c * shoulder[0] - s * shoulder[1], y=y + s * shoulder[0] + c * shoulder[1], z=shoulder[2])
+        tw = Point(x=float(target[0]), y=float(target[1]), z=float(target[2]))
+        stamp = self.get_clock().now().to_msg()
+        for mid, mtype, points, color, scale in (
+                (0, Marker.SPHERE, [tw], ColorRGBA(r=1.0, a=1.0), 0.12),
+                (1, Marker.SPHERE, [sw], ColorRGBA(b=1.0, a=1.0), 0.08),
+                (2, Marker.ARROW, [sw, tw], ColorRGBA(g=1.0, a=1.0), 0.03)):
+            m = Marker(type=mtype, id=mid, ns="gesture_execution", action=Marker.ADD, color=color)
+            m.header.frame_id, m.header.stamp = "map", stamp
+            if mtype == Marker.ARROW:
+                m.points = points
+                m.scale.x, m.scale.y, m.scale.z = scale, scale * 2, scale * 2
+            else:
+                m.pose.position = points[0]
+                m.pose.orientation.w = 1.0
+                m.scale.x = m.scale.y = m.scale.z = scale
+            self.marker_pub.publish(m)
+
+
+def main(args: Optional[list[str]] = None) -> None:
+    spin_node(GestureExecutionNode, args, threads=4)
+
+
+if __name__ == "__main__":
+    main()
