@@ -1,6 +1,6 @@
 description: >
   The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
-  naoqi_bridge (sim backend) and animate_behavior now; gesture_execution, overt_attention, text_to_speech,
+  naoqi_bridge (sim backend), animate_behavior and gesture_execution now; overt_attention, text_to_speech,
   behavior_controller, then perception, speech, conversation and navigation.
 nodes:
   - name: naoqi_bridge
@@ -14,4 +14,11 @@ nodes:
     package: animate_behavior
     executable: animate_behavior
     params_files: [animate_behavior_configuration.yaml]
+    respawn: true
+  - name: gesture_execution
+    package: gesture_execution
+    executable: gesture_execution
+    params_files: [gesture_execution_configuration.yaml]
+    # until the localization module lands, the simulator's ground truth is the pose
+    parameters: {localization_topic: /sim/robot_pose}
     respawn: true

@@ -110,9 +110,13 @@ class PepperArms:
     def solve_pointing(self, target: np.ndarray, side: Optional[str] = None, iterations: int = 40) -> PointingSolution:
         """Shoulder pitch and roll that point the straight arm at ``target`` (torso frame, metres)."""
         target = np.asarray(target, dtype=float)
-        if side is None:   # the better of the two arms
-            return min((self.solve_pointing(target, s, iterations) for s in ("L", "R")),
-                       key=lambda sol: sol.error_deg)
+        if side is None:   # the arm on the target's side; the other one only if that fails
+            first = "L" if target[1] >= 0 else "R"
+            solution = self.solve_pointing(target, first, iterations)
+            if solution.reachable:
+                return solution
+            other = self.solve_pointing(target, "R" if first == "L" else "L", iterations)
+            return min((solution, other), key=lambda sol: sol.error_deg)
         pitch_name, roll_name = f"{side}ShoulderPitch", f"{side}ShoulderRoll"
         fixed = self.pointing_pose(side)
         shoulder = self.shoulder(side)
