@@ -14,6 +14,7 @@ import os
 import signal
 import statistics
 import sys
+import threading
 import time
 from collections import deque
 from typing import Any, Optional
@@ -735,9 +736,17 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main(argv: Optional[list[str]] = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if args.command != "launch" and threading.current_thread() is threading.main_thread():
+        # Ctrl-C and SIGTERM cancel cleanly even when the shell started us with SIGINT ignored
+        signal.signal(signal.SIGINT, _interrupt)
+        signal.signal(signal.SIGTERM, _interrupt)
     try:
         return args.func(args)
     except CliError as exc:

@@ -38,11 +38,12 @@ class CliNode:
             pass
 
     def close(self) -> None:
-        self.executor.shutdown(timeout_sec=1.0)
-        self.node.destroy_node()
+        # stop the spinning thread before destroying what it waits on
         rclpy.try_shutdown(context=self.context)
+        self.executor.shutdown(timeout_sec=3.0)
         if self._thread.is_alive():
-            self._thread.join(timeout=2.0)
+            self._thread.join(timeout=3.0)
+        self.node.destroy_node()
 
     def __enter__(self) -> "CliNode":
         return self

@@ -148,7 +148,7 @@ def test_08_send_goal_ctrl_c_cancels(fixture_node):
                       "-f"]) as proc:
         assert wait_for(lambda: "Goal accepted" in proc.output(), 20.0), proc.output()
         proc.signal(signal.SIGINT)
-        proc.proc.wait(timeout=40)
+        assert wait_for(lambda: not proc.alive(), 40.0), proc.output()[-3000:]
         assert proc.proc.returncode == 130
         assert "Goal canceled." in proc.output()
 
