@@ -1,0 +1,143 @@
+"""Boolean Map Saliency (Zhang and Sclaroff, ICCV 2013), vectorised with OpenCV (no rclpy).
+
+Per colour channel (Lab by default), the image is thresholded at fixed steps; for each Boolean map and its
+complement the regions not connected to the image border are "surrounded"; each surrounded map is
+dilated and L2-normalised, and all of them are summed. The sum is normalised, dilated and blurred.
+The border flood fill of every threshold is computed at once by grayscale reconstruction (the same
+pixels are reached), and all Boolean maps of a channel are dilated together as one multi-channel image.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import cv2
+import numpy as np
+
+
+@dataclass
+class BmsSettings:
+    step: int = 8                  # threshold step (delta) on 0..255 channels
+    dilation: int = 3              # omega_d1: dilation of each attention map (px at 160x120)
+    post_dilation: int = 5         # omega_d2 scaled to 160x120
+    blur_sigma: float = 4.0        # post-processing Gaussian (scaled to 160x120 from 20 at 400 px)
+    colour_space: str = "lab"      # lab | rgb | luv
+    whitening: bool = False
+
+
+def _channels(rgb: np.ndarray, space: str) -> list[np.ndarray]:
+    if space == "lab":
+        img = cv2.cvtColor(rgb, cv2.COLOR_RGB2LAB)
+    elif space == "luv":
+        img = cv2.cvtColor(rgb, cv2.COLOR_RGB2LUV)
+    else:
+        img = rgb
+    out = []
+    for c in range(3):
+        ch = img[:, :, c].astype(np.float32)
+        lo, hi = float(ch.min()), float(ch.max())
+        if hi - lo < 1e-6:
+            continue    # a flat channel holds no Boolean maps
+        ch = ((ch - lo) * (255.0 / (hi - lo))).astype(np.uint8)
+        out.append(cv2.medianBlur(ch, 3))
+    return out
+
+
+def _border_levels(ch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For every pixel, the best threshold at which it is still connected to the border (8-connected):
+    ``above[p]``: the largest t such that a path of pixels > t joins p to the border is ... the bottleneck
+    (max over border paths of the path minimum); ``below[p]``: the min over paths of the path maximum.
+    Pixel p is surrounded in {ch > t} iff ch[p] > t >= above[p], and in {ch <= t} iff ch[p] <= t < below[p].
+    This is the reference's flood fill from the border, done once for all thresholds by grayscale
+    reconstruction."""
+    seed = np.zeros_like(ch)
+    seed[0], seed[-1], seed[:, 0], seed[:, -1] = ch[0], ch[-1], ch[:, 0], ch[:, -1]
+    above = _reconstruct(seed, ch, dilate=True)
+    seed = np.full_like(ch, 255)
+    seed[0], seed[-1], seed[:, 0], seed[:, -1] = ch[0], ch[-1], ch[:, 0], ch[:, -1]
+    below = _reconstruct(seed, ch, dilate=False)
+    return above.astype(np.float32), below.astype(np.float32)
+
+
+_CROSS8 = np.ones((3, 3), np.uint8)
+
+
+def _reconstruct(seed: np.ndarray, mask: np.ndarray, dilate: bool, check_every: int = 8) -> np.ndarray:
+    """Grayscale geodesic reconstruction (8-connected) by repeated dilation (erosion) clipped by the mask:
+    OpenCV's 3x3 morphology is a few microseconds at 160x120, so iterating to convergence is cheap."""
+    current = seed.copy()
+    for i in range(10_000):
+        for _ in range(check_every):
+            if dilate:
+                current = np.minimum(cv2.dilate(current, _CROSS8), mask)
+            else:
+                current = np.maximum(cv2.erode(current, _CROSS8), mask)
+        step = np.minimum(cv2.dilate(current, _CROSS8), mask) if dilate else \
+            np.maximum(cv2.erode(current, _CROSS8), mask)
+        if np.array_equal(step, current):
+            return current
+        current = step
+    return current
+
+
+def saliency_map(rgb: np.ndarray, settings: Optional[BmsSettings] = None) -> np.ndarray:
+    """Saliency of an RGB uint8 image, float32 in 0..1, same size as the input."""
+    s = settings or BmsSettings()
+    h, w = rgb.shape[:2]
+    total = np.zeros((h, w), np.float32)
+    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * s.dilation + 1, 2 * s.dilation + 1)) \
+        if s.dilation > 0 else None
+    for ch in _channels(rgb, s.colour_space):
+        above, below = _border_levels(ch)
+        f = ch.astype(np.float32)
+        thresholds = np.arange(int(ch.min()), int(ch.max()), s.step, dtype=np.float32)
+        if not len(thresholds):
+            continue
+        t = thresholds[None, None, :]
+        maps = np.concatenate([((f[..., None] > t) & (above[..., None] <= t)),        # surrounded in B
+                               ((f[..., None] <= t) & (below[..., None] > t))], axis=2)  # and in not-B
+        for start in range(0, maps.shape[2], 256):     # OpenCV handles up to 512 channels at once
+            chunk = maps[:, :, start:start + 256].astype(np.uint8)
+            if kernel is not None:
+                chunk = cv2.dilate(chunk, kernel)
+                if chunk.ndim == 2:
+                    chunk = chunk[..., None]
+            chunk = chunk.astype(np.float32)
+            norms = np.sqrt((chunk * chunk).sum(axis=(0, 1)))
+            weights = np.where(norms > 0, 1.0 / np.maximum(norms, 1e-12), 0.0).astype(np.float32)
+            total += chunk @ weights
+    if total.max() <= 0:
+        return total
+    total /= total.max()
+    if s.post_dilation > 0:
+        total = cv2.dilate(total, cv2.getStructuringElement(cv2.MORPH_ELLIPSE,
+                                                            (2 * s.post_dilation + 1, 2 * s.post_dilation + 1)))
+    if s.blur_sigma > 0:
+        total = cv2.GaussianBlur(total, (0, 0), s.blur_sigma)
+    peak = total.max()
+    return total / peak if peak > 0 else total
+
+
+def depth_weights(depth_m: np.ndarray, near: float, far: float, minimum: float) -> np.ndarray:
+    """1 inside [near, far] metres, ``minimum`` outside or where depth is unknown (0 or NaN)."""
+    valid = np.isfinite(depth_m) & (depth_m > 0)
+    inside = valid & (depth_m >= near) & (depth_m <= far)
+    return np.where(inside, 1.0, minimum).astype(np.float32)
+
+
+def find_peaks(sal: np.ndarray, num_peaks: int, min_score: float, min_distance_px: float,
+               scale: float = 1.0) -> list[tuple[float, float, float]]:
+    """Up to ``num_peaks`` (x, y, score) maxima above ``min_score``, at least ``min_distance_px`` apart in
+    the full image (``scale`` = full-image pixels per map pixel)."""
+    work = sal.copy()
+    radius = max(1, int(round(min_distance_px / scale)))
+    peaks = []
+    for _ in range(num_peaks):
+        idx = int(np.argmax(work))
+        y, x = divmod(idx, work.shape[1])
+        score = float(work[y, x])
+        if score < min_score:
+            break
+        peaks.append(((x + 0.5) * scale - 0.5, (y + 0.5) * scale - 0.5, score))
+        cv2.circle(work, (x, y), radius, 0.0, -1)
+    return peaks

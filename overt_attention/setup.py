@@ -1,0 +1,20 @@
+from setuptools import find_packages, setup
+
+package_name = "overt_attention"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="pepper-tour maintainers",
+    maintainer_email="maintainers@pepper-tour.dev",
+    description="Overt attention for Pepper: Boolean Map Saliency and attention arbitration (in progress).",
+    license="Apache-2.0",
+    entry_points={"console_scripts": []},
+)

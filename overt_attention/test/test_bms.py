@@ -1,0 +1,67 @@
+"""Boolean Map Saliency without ROS: no saliency in a uniform image, the salient object wins, and the
+one-pass border reconstruction equals the reference's per-threshold flood fill."""
+import cv2
+import numpy as np
+import pytest
+from skimage import data
+
+from overt_attention.bms import BmsSettings, _border_levels, _channels, depth_weights, find_peaks, saliency_map
+
+
+def reference_surrounded(mask: np.ndarray) -> np.ndarray:
+    """The reference algorithm: flood-fill from every border pixel (8-connected); unreached = surrounded."""
+    filled = mask.copy()
+    h, w = mask.shape
+    flood = np.zeros((h + 2, w + 2), np.uint8)
+    for y in range(h):
+        for x in range(w):
+            if (y in (0, h - 1) or x in (0, w - 1)) and filled[y, x] == 1:
+                cv2.floodFill(filled, flood, (x, y), 2, flags=8)
+    return filled == 1
+
+
+def test_uniform_image_has_no_saliency_and_no_peaks():
+    flat = np.full((120, 160, 3), 128, np.uint8)
+    sal = saliency_map(flat)
+    assert sal.max() == 0.0 and find_peaks(sal, 5, 0.5, 50, 4.0) == []
+
+
+def test_a_coloured_square_on_grey_is_the_most_salient_place():
+    img = np.full((120, 160, 3), 120, np.uint8)
+    cv2.rectangle(img, (100, 30), (125, 55), (220, 40, 40), -1)
+    sal = saliency_map(img)
+    (x, y, score), *_ = find_peaks(sal, 5, 0.5, 50, 1.0)
+    assert 95 <= x <= 130 and 25 <= y <= 60 and score == pytest.approx(1.0)
+    inside = sal[30:56, 100:126].mean()
+    assert inside > 4 * sal[:, :60].mean()
+
+
+@pytest.mark.parametrize("photo", ["coffee", "chelsea", "astronaut"])
+def test_saliency_concentrates_on_the_object_of_real_photos(photo):
+    img = cv2.resize(getattr(data, photo)(), (160, 120), interpolation=cv2.INTER_AREA)
+    sal = saliency_map(img)
+    border = np.concatenate([sal[:8].ravel(), sal[-8:].ravel(), sal[:, :8].ravel(), sal[:, -8:].ravel()])
+    centre = sal[30:90, 40:120]
+    assert centre.mean() > 1.5 * border.mean(), (centre.mean(), border.mean())
+
+
+def test_one_pass_reconstruction_matches_the_reference_flood_fill():
+    rng = np.random.default_rng(0)
+    img = cv2.GaussianBlur(rng.integers(0, 255, (40, 50, 3), dtype=np.uint8), (0, 0), 2)
+    ch = _channels(img, "lab")[0]
+    above, below = _border_levels(ch)
+    f = ch.astype(np.float32)
+    for t in range(int(ch.min()), int(ch.max()), 8):
+        boolean = (ch > t).astype(np.uint8)
+        assert np.array_equal(reference_surrounded(boolean), (f > t) & (above <= t)), t
+        assert np.array_equal(reference_surrounded(1 - boolean), (f <= t) & (below > t)), t
+
+
+def test_peaks_keep_their_distance_and_depth_weights():
+    sal = np.zeros((120, 160), np.float32)
+    sal[60, 80], sal[62, 85], sal[20, 20] = 1.0, 0.9, 0.7
+    peaks = find_peaks(sal, 5, 0.5, 50, 4.0)
+    assert [round(p[2], 1) for p in peaks] == [1.0, 0.7]       # the 0.9 one is within 50 px of the first
+    depth = np.array([[0.1, 1.0, 20.0, np.nan]], np.float32)
+    assert depth_weights(depth, 0.3, 10.0, 0.2).tolist() == [[pytest.approx(0.2), 1.0, pytest.approx(0.2),
+                                                              pytest.approx(0.2)]]
