@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import threading
 import time
-from pathlib import Path
 from typing import Any, Optional
 
 from geometry_msgs.msg import Twist
@@ -17,6 +16,7 @@ from dec_common.action_server import DecActionServer
 from dec_common.calls import ActionCall
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
+from dec_common.paths import package_data_file
 from dec_common.periodic import PeriodicThread
 from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS
 from dec_common.topic_map import TopicMap
@@ -26,14 +26,6 @@ from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 
 from .animator import Animator, AnimatorSettings, led_cycle
 from .limbs import MODES, load_limbs
-
-
-def _default_limbs_file() -> str:
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        return str(Path(get_package_share_directory("animate_behavior")) / "data" / "limbs.yaml")
-    except Exception:
-        return str(Path(__file__).resolve().parents[1] / "data" / "limbs.yaml")
 
 
 class AnimateBehaviorNode(DecLifecycleNode):
@@ -84,7 +76,8 @@ class AnimateBehaviorNode(DecLifecycleNode):
     def acquire(self, params: dict[str, Any]) -> None:
         if params["gesture_interval_min"] > params["gesture_interval_max"]:
             raise ValueError("gesture_interval_min must not exceed gesture_interval_max")
-        self.data = load_limbs(params["limbs_file"] or _default_limbs_file())
+        self.data = load_limbs(params["limbs_file"] or package_data_file("animate_behavior", "data/limbs.yaml",
+                                                                          __file__))
         topics = TopicMap.load(params["topic_map_file"] or None).with_overrides(params["topic_overrides"])
         self.topics = {n: topics.resolve(n) for n in ("joint_angles", "cmd_vel", "joint_states")}
         self.joint_pub = self.create_lifecycle_publisher(JointAnglesWithSpeed, self.topics["joint_angles"], COMMAND_QOS)

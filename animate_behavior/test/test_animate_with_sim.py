@@ -10,19 +10,12 @@ from std_srvs.srv import Trigger
 
 from dec_common.calls import ActionCall, CallState, ServiceCall
 from dec_common.pepper import GROUPS, REST_POSE
-from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
+from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
 from dec_interfaces.action import AnimateBehavior
 
 pytestmark = pytest.mark.process
 ARMS = set(GROUPS["LArm"][:5] + GROUPS["RArm"][:5])
 HANDS = {"LHand", "RHand"}
-
-
-def bring_up(node, name):
-    client = LifecycleClient(node, name)
-    assert client.wait_for_services(30.0), name
-    assert client.change_state("configure", timeout=30.0), name
-    assert client.change_state("activate"), name
 
 
 def test_animate_behavior_in_the_simulator(tmp_path):

@@ -59,3 +59,16 @@ def resolve_config_path(value: str, subdir: str = "", suffixes: tuple[str, ...] 
                 return candidate
             tried.append(str(candidate))
     raise FileNotFoundError(f"file '{value}' not found (tried: {', '.join(tried)})")
+
+
+def package_data_file(package: str, relative: str, source_file: str) -> Path:
+    """A file shipped in a package's share folder (e.g. data/gesture.yaml), or next to its source when
+    the package runs from the source tree. ``source_file`` is the caller's __file__ (inside <pkg>/<pkg>/)."""
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        installed = Path(get_package_share_directory(package)) / relative
+        if installed.exists():
+            return installed
+    except Exception:
+        pass
+    return Path(source_file).resolve().parents[1] / relative

@@ -65,6 +65,15 @@ class RosHarness:
         self.close()
 
 
+def bring_up(node: Node, target: str, timeout: float = 30.0) -> LifecycleClient:
+    """Wait for a lifecycle node's services, configure and activate it; asserts each step."""
+    client = LifecycleClient(node, target)
+    assert client.wait_for_services(timeout), f"{target}: no lifecycle services within {timeout} s"
+    assert client.change_state("configure", timeout=timeout), f"{target}: configure failed"
+    assert client.change_state("activate", timeout=timeout), f"{target}: activate failed"
+    return client
+
+
 def ros_env(extra: Optional[dict] = None) -> dict:
     """The environment for a child ROS process: the caller's (already isolated by the test setup)."""
     env = dict(os.environ)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import time
-from pathlib import Path
 from typing import Any, Optional
 
 import numpy as np
@@ -18,6 +17,7 @@ from visualization_msgs.msg import Marker
 from dec_common.action_server import DecActionServer
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
+from dec_common.paths import package_data_file
 from dec_common.pepper import JOINTS, REST_POSE
 from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS
 from dec_common.topic_map import TopicMap
@@ -33,11 +33,7 @@ DEFAULT_HEAD = {"HeadYaw": 0.0, "HeadPitch": -0.2}
 
 
 def _package_file(name: str) -> str:
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        return str(Path(get_package_share_directory("gesture_execution")) / "data" / name)
-    except Exception:
-        return str(Path(__file__).resolve().parents[1] / "data" / name)
+    return str(package_data_file("gesture_execution", f"data/{name}", __file__))
 
 
 def _yaw(msg: Odometry) -> float:

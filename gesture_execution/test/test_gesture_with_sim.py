@@ -11,20 +11,13 @@ from visualization_msgs.msg import Marker
 
 from dec_common.calls import ActionCall, CallState
 from dec_common.pepper import REST_POSE
-from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
+from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
 from dec_interfaces.action import Gesture
 from gesture_execution.gestures import load_gestures
 from gesture_execution.gesture_execution_node import _package_file
 
 pytestmark = pytest.mark.process
 ARM_JOINTS = [f"{s}{j}" for s in "LR" for j in ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll")]
-
-
-def bring_up(node, name):
-    client = LifecycleClient(node, name)
-    assert client.wait_for_services(30.0), name
-    assert client.change_state("configure", timeout=30.0), name
-    assert client.change_state("activate"), name
 
 
 def test_gestures_in_the_simulator(tmp_path):
