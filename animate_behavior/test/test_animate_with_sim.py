@@ -38,7 +38,18 @@ def test_animate_behavior_in_the_simulator(tmp_path):
         def angles():
             return dict(zip(state["joints"].name, state["joints"].position))
 
+        def settle():
+            """Wait until the last command of a previous goal has been reached."""
+            last = angles()
+            for _ in range(50):
+                time.sleep(0.2)
+                now = angles()
+                if all(abs(now[j] - last[j]) < 1e-4 for j in now):
+                    return
+                last = now
+
         def moved_joints(goal, seconds):
+            settle()
             before = angles()
             call = ActionCall(client, goal, server_timeout=10.0)
             assert wait_for(lambda: call.poll() is CallState.PENDING and call.feedback is not None, 10.0)

@@ -219,7 +219,7 @@ def _topic_echo(cli, args) -> int:
 
     def on_msg(msg):
         received.append(msg)
-        if args.once and len(received) > 1:
+        if (args.once and len(received) > 1) or (args.times and len(received) > args.times):
             return
         if args.field:
             value = msg
