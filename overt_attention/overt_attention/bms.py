@@ -89,23 +89,22 @@ def saliency_map(rgb: np.ndarray, settings: Optional[BmsSettings] = None) -> np.
         if s.dilation > 0 else None
     for ch in _channels(rgb, s.colour_space):
         above, below = _border_levels(ch)
-        f = ch.astype(np.float32)
-        thresholds = np.arange(int(ch.min()), int(ch.max()), s.step, dtype=np.float32)
+        thresholds = np.arange(int(ch.min()), int(ch.max()), s.step)
         if not len(thresholds):
             continue
-        t = thresholds[None, None, :]
-        maps = np.concatenate([((f[..., None] > t) & (above[..., None] <= t)),        # surrounded in B
-                               ((f[..., None] <= t) & (below[..., None] > t))], axis=2)  # and in not-B
+        # uint8 comparisons against every threshold at once: surrounded in B = {ch > t} and in not-B
+        t = thresholds.astype(np.uint8)[None, None, :]
+        f, a, b = ch[..., None], above.astype(np.uint8)[..., None], below.astype(np.uint8)[..., None]
+        maps = np.concatenate([(f > t) & (a <= t), (f <= t) & (b > t)], axis=2).view(np.uint8)
         for start in range(0, maps.shape[2], 256):     # OpenCV handles up to 512 channels at once
-            chunk = maps[:, :, start:start + 256].astype(np.uint8)
+            chunk = np.ascontiguousarray(maps[:, :, start:start + 256])
             if kernel is not None:
                 chunk = cv2.dilate(chunk, kernel)
                 if chunk.ndim == 2:
                     chunk = chunk[..., None]
-            chunk = chunk.astype(np.float32)
-            norms = np.sqrt((chunk * chunk).sum(axis=(0, 1)))
-            weights = np.where(norms > 0, 1.0 / np.maximum(norms, 1e-12), 0.0).astype(np.float32)
-            total += chunk @ weights
+            counts = chunk.reshape(-1, chunk.shape[2]).sum(axis=0, dtype=np.int64)   # binary maps: L2 = sqrt(count)
+            weights = np.where(counts > 0, 1.0 / np.sqrt(np.maximum(counts, 1)), 0.0).astype(np.float32)
+            total += (chunk.reshape(-1, chunk.shape[2]).astype(np.float32) @ weights).reshape(h, w)
     if total.max() <= 0:
         return total
     total /= total.max()
