@@ -1,0 +1,199 @@
+"""The attention controller's decisions without ROS: candidates from faces and saliency peaks, priority
+arbitration with cooldowns and dwell, inhibition of return, pixel -> head angles, smoothing and limits."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Optional
+
+from dec_common.pepper import JOINTS
+
+IOR_CLEANUP = 0.05
+IOR_MAX_ENTRIES = 20
+FACE_YAW_LIMIT = (JOINTS["HeadYaw"].lower, JOINTS["HeadYaw"].upper)
+FACE_PITCH_LIMIT = (JOINTS["HeadPitch"].lower, JOINTS["HeadPitch"].upper)
+
+
+@dataclass
+class Settings:
+    engaged_priority_bonus: float = 2.0
+    prefer_closer_faces: bool = True
+    max_face_distance: float = 5.0
+    face_switch_cooldown: float = 1.0
+    face_timeout: float = 2.0
+    saliency_min_score: float = 0.30
+    saliency_min_cooldown: float = 1.5
+    saliency_max_dwell: float = 3.0
+    switch_score_ratio: float = 1.4
+    same_target_threshold_deg: float = 5.0
+    enable_ior: bool = True
+    ior_max_suppression: float = 0.9
+    ior_half_life: float = 3.0
+    ior_radius_deg: float = 15.0
+    min_angular_change_deg: float = 2.0
+    target_smoothing_alpha: float = 0.4
+    saliency_yaw_lim: float = 1.2
+    saliency_pitch_up: float = 0.3
+    saliency_pitch_dn: float = -0.3
+
+
+@dataclass
+class Candidate:
+    kind: str           # face | saliency
+    id: str
+    yaw: float          # absolute head yaw that would centre it (rad)
+    pitch: float        # absolute head pitch (rad, NAOqi sign: positive looks down)
+    score: float
+    mutual_gaze: bool = False
+    depth: float = math.nan
+
+
+def pixel_to_head(u: float, v: float, fx: float, fy: float, cx: float, cy: float, head_yaw: float,
+                  head_pitch: float) -> tuple[float, float]:
+    """Absolute head yaw/pitch that bring pixel (u, v) to the image centre, from the intrinsics and the
+    current head angles (small-angle composition; exact for a camera on the head's rotation axes)."""
+    return head_yaw - math.atan2(u - cx, fx), head_pitch + math.atan2(v - cy, fy)
+
+
+def angular_distance(a: tuple[float, float], b: tuple[float, float]) -> float:
+    return math.hypot(a[0] - b[0], a[1] - b[1])
+
+
+@dataclass
+class IorEntry:
+    yaw: float
+    pitch: float
+    t: float
+
+
+@dataclass
+class InhibitionOfReturn:
+    """Attended locations, each suppressing nearby candidates by a weight that halves every half-life."""
+    max_suppression: float
+    half_life: float
+    radius: float            # rad
+    entries: list[IorEntry] = field(default_factory=list)
+
+    def weight(self, entry: IorEntry, now: float) -> float:
+        return self.max_suppression * 0.5 ** ((now - entry.t) / self.half_life)
+
+    def add(self, yaw: float, pitch: float, now: float) -> None:
+        self.cleanup(now)
+        self.entries.append(IorEntry(yaw, pitch, now))
+        del self.entries[:-IOR_MAX_ENTRIES]
+
+    def cleanup(self, now: float) -> None:
+        self.entries = [e for e in self.entries if self.weight(e, now) >= IOR_CLEANUP]
+
+    def suppression(self, yaw: float, pitch: float, now: float) -> float:
+        """The strongest suppression over entries within the radius (0..max_suppression)."""
+        return max((self.weight(e, now) for e in self.entries
+                    if angular_distance((yaw, pitch), (e.yaw, e.pitch)) <= self.radius), default=0.0)
+
+
+class AttentionController:
+    """Picks the target each cycle and produces smoothed, limited head commands."""
+
+    def __init__(self, settings: Settings, default_yaw: float = 0.0, default_pitch: float = -0.2):
+        self.s = settings
+        self.ior = InhibitionOfReturn(settings.ior_max_suppression, settings.ior_half_life,
+                                      math.radians(settings.ior_radius_deg))
+        self.target: Optional[Candidate] = None
+        self.target_since = 0.0
+        self.last_switch = -math.inf
+        self.last_face_seen = -math.inf
+        self.command = (default_yaw, default_pitch)
+
+    # ------------------------------------------------------------------ priorities
+    def face_priority(self, c: Candidate) -> float:
+        p = c.score * (self.s.engaged_priority_bonus if c.mutual_gaze else 1.0)
+        if self.s.prefer_closer_faces and math.isfinite(c.depth) and c.depth > 0:
+            p *= 1.0 + max(0.0, self.s.max_face_distance - c.depth) / self.s.max_face_distance
+        return p + 10.0    # any face ranks above any saliency peak
+
+    def priority(self, c: Candidate, now: float) -> float:
+        base = self.face_priority(c) if c.kind == "face" else c.score
+        if self.s.enable_ior and c.kind == "saliency":
+            base *= 1.0 - self.ior.suppression(c.yaw, c.pitch, now)
+        return base
+
+    def eligible(self, c: Candidate) -> bool:
+        if c.kind == "face":
+            return not (math.isfinite(c.depth) and c.depth > self.s.max_face_distance)
+        return c.score >= self.s.saliency_min_score
+
+    # ------------------------------------------------------------------ selection
+    def select(self, candidates: list[Candidate], now: float, faces_only: bool = False) -> Optional[Candidate]:
+        """The candidate to attend now (or the current one), applying cooldowns, dwell and IOR."""
+        faces = [c for c in candidates if c.kind == "face" and self.eligible(c)]
+        if faces:
+            self.last_face_seen = now
+        pool = faces if faces or faces_only or now - self.last_face_seen < self.s.face_timeout else \
+            [c for c in candidates if c.kind == "saliency" and self.eligible(c)]
+        if faces_only:
+            pool = faces
+        if not pool:
+            if self.target is not None and self.target.kind == "face" and \
+                    now - self.last_face_seen < self.s.face_timeout:
+                return self.target        # keep looking where the face was for a while
+            self.target = None
+            return None
+        best = max(pool, key=lambda c: self.priority(c, now))
+        current = self._same_as_current(pool)
+        if current is not None:
+            if current.kind == "saliency" and now - self.target_since > self.s.saliency_max_dwell:
+                # dwelled long enough: inhibit it and move on to something else if there is anything
+                self.ior.add(current.yaw, current.pitch, now)
+                others = [c for c in pool if c is not current]
+                if others:
+                    return self._switch(max(others, key=lambda c: self.priority(c, now)), now)
+                return current
+            cooldown = self.s.face_switch_cooldown if current.kind == "face" else self.s.saliency_min_cooldown
+            if best is current or now - self.last_switch < cooldown:
+                self.target = current
+                return current
+            if current.kind == "saliency" and best.kind == "saliency" and \
+                    self.priority(best, now) < self.s.switch_score_ratio * self.priority(current, now):
+                self.target = current
+                return current
+            if current.kind == "face" and best.kind == "face" and \
+                    self.face_priority(best) <= self.face_priority(current):
+                self.target = current
+                return current
+        return self._switch(best, now)
+
+    def _same_as_current(self, pool: list[Candidate]) -> Optional[Candidate]:
+        if self.target is None:
+            return None
+        for c in pool:
+            if c.kind != self.target.kind:
+                continue
+            if c.kind == "face" and c.id == self.target.id:
+                return c
+            if c.kind == "saliency" and angular_distance((c.yaw, c.pitch), (self.target.yaw, self.target.pitch)) \
+                    <= math.radians(self.s.same_target_threshold_deg):
+                return c
+        return None
+
+    def _switch(self, candidate: Candidate, now: float) -> Candidate:
+        if self.target is not None and self.target.kind == "saliency" and self.s.enable_ior:
+            self.ior.add(self.target.yaw, self.target.pitch, now)
+        self.target, self.target_since, self.last_switch = candidate, now, now
+        return candidate
+
+    # ------------------------------------------------------------------ head command
+    def head_command(self, target: tuple[float, float], kind: str) -> Optional[tuple[float, float]]:
+        """Smoothed, limited (yaw, pitch) toward target; None when the change is below the threshold."""
+        a = self.s.target_smoothing_alpha
+        yaw = self.command[0] + a * (target[0] - self.command[0])
+        pitch = self.command[1] + a * (target[1] - self.command[1])
+        if kind == "saliency":
+            yaw = max(-self.s.saliency_yaw_lim, min(self.s.saliency_yaw_lim, yaw))
+            # NAOqi pitch is positive down: "up" 0.3 is pitch -0.3, "down" -0.3 is pitch +0.3
+            pitch = max(-self.s.saliency_pitch_up, min(-self.s.saliency_pitch_dn, pitch))
+        yaw = max(FACE_YAW_LIMIT[0], min(FACE_YAW_LIMIT[1], yaw))
+        pitch = max(FACE_PITCH_LIMIT[0], min(FACE_PITCH_LIMIT[1], pitch))
+        if angular_distance((yaw, pitch), self.command) < math.radians(self.s.min_angular_change_deg):
+            return None
+        self.command = (yaw, pitch)
+        return self.command

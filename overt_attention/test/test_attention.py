@@ -1,0 +1,87 @@
+"""The attention controller's decisions under scripted inputs (no ROS)."""
+import math
+
+import pytest
+
+from overt_attention.attention import (AttentionController, Candidate, InhibitionOfReturn, Settings,
+                                       pixel_to_head)
+
+
+def face(id_, yaw, gaze=False, depth=2.0, score=0.9):
+    return Candidate("face", id_, yaw, -0.1, score, gaze, depth)
+
+
+def peak(yaw, score, pitch=-0.1):
+    return Candidate("saliency", f"p{yaw}", yaw, pitch, score)
+
+
+def test_a_face_beats_saliency_and_an_engaged_face_beats_an_unengaged_one():
+    c = AttentionController(Settings())
+    assert c.select([peak(0.5, 1.0), face("a", -0.3)], now=0.0).kind == "face"
+    c = AttentionController(Settings())
+    assert c.select([face("a", -0.3, gaze=False, depth=1.0), face("b", 0.3, gaze=True, depth=3.0)], 0.0).id == "b"
+
+
+def test_face_switch_cooldown_holds():
+    c = AttentionController(Settings(face_switch_cooldown=1.0))
+    assert c.select([face("a", 0.0)], 0.0).id == "a"
+    both = [face("a", 0.0), face("b", 0.4, gaze=True)]
+    assert c.select(both, 0.5).id == "a"          # within the cooldown
+    assert c.select(both, 1.2).id == "b"          # after it
+
+
+def test_face_timeout_falls_back_to_saliency():
+    c = AttentionController(Settings(face_timeout=2.0))
+    c.select([face("a", 0.0)], 0.0)
+    assert c.select([peak(0.6, 0.8)], 1.0).kind == "face"    # still looking where the face was
+    assert c.select([peak(0.6, 0.8)], 2.5).kind == "saliency"
+
+
+def test_saliency_cooldown_ratio_and_dwell():
+    s = Settings(saliency_min_cooldown=1.5, switch_score_ratio=1.4, saliency_max_dwell=3.0)
+    c = AttentionController(s)
+    assert c.select([peak(0.5, 0.6)], 0.0).yaw == 0.5
+    assert c.select([peak(0.5, 0.6), peak(-0.5, 0.95)], 1.0).yaw == 0.5    # cooldown holds
+    assert c.select([peak(0.5, 0.6), peak(-0.5, 0.7)], 2.0).yaw == 0.5     # 0.7 < 1.4 x 0.6
+    assert c.select([peak(0.5, 0.6), peak(-0.5, 0.9)], 2.1).yaw == -0.5    # 0.9 > 1.4 x 0.6
+    assert c.select([peak(0.5, 0.6), peak(-0.5, 0.9)], 5.5).yaw == 0.5     # dwelled 3.4 s: moves on
+
+
+def test_a_suppressed_location_is_not_revisited_until_it_decays():
+    c = AttentionController(Settings(saliency_max_dwell=1.0, saliency_min_cooldown=0.1, ior_half_life=3.0))
+    strong, weak = peak(0.5, 0.9), peak(-0.5, 0.5)
+    assert c.select([strong, weak], 0.0) is strong
+    assert c.select([strong, weak], 1.5) is weak        # dwell over: the strong place is now inhibited
+    assert c.select([strong, weak], 2.0) is weak        # 0.9 x (1 - 0.9 x 0.5^(0.5/3)) < 0.5
+    picks = [c.select([strong, weak], t).yaw for t in (8.0, 9.0)]
+    assert 0.5 in picks                                  # after the suppression decays it comes back
+
+
+def test_ior_bookkeeping():
+    ior = InhibitionOfReturn(0.9, 3.0, math.radians(15))
+    ior.add(0.0, 0.0, 0.0)
+    assert ior.suppression(0.1, 0.0, 0.0) == pytest.approx(0.9)
+    assert ior.suppression(0.1, 0.0, 3.0) == pytest.approx(0.45)
+    assert ior.suppression(0.5, 0.0, 0.0) == 0.0                  # outside 15 degrees
+    for i in range(30):
+        ior.add(0.1 * i, 0.0, 1.0)
+    assert len(ior.entries) == 20
+    ior.cleanup(100.0)
+    assert ior.entries == []                                      # decayed below 0.05
+
+
+def test_pixel_to_angle_against_the_field_of_view():
+    fx = 320 / math.tan(math.radians(55.2) / 2)
+    yaw, pitch = pixel_to_head(640, 240, fx, fx, 320, 240, 0.0, 0.0)   # the right edge of the image
+    assert yaw == pytest.approx(-math.radians(55.2) / 2)
+    yaw, pitch = pixel_to_head(320, 0, fx, 589.0, 320, 240, 0.2, -0.1)
+    assert yaw == pytest.approx(0.2) and pitch < -0.1                  # the top of the image: look up
+
+
+def test_head_commands_are_smoothed_thresholded_and_limited():
+    c = AttentionController(Settings(target_smoothing_alpha=0.4, min_angular_change_deg=2.0))
+    yaw, pitch = c.head_command((1.0, -0.2), "face")
+    assert yaw == pytest.approx(0.4)
+    assert c.head_command((0.41, -0.2), "face") is None                # below 2 degrees
+    c = AttentionController(Settings(target_smoothing_alpha=1.0))
+    assert c.head_command((3.0, 1.0), "saliency") == (pytest.approx(1.2), pytest.approx(0.3))
