@@ -1,0 +1,173 @@
+"""saliency_node (a plain node): Boolean Map Saliency of the camera stream, top-N peaks at process_hz."""
+from __future__ import annotations
+
+import math
+import threading
+import time
+from typing import Any, Optional
+
+import cv2
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import CompressedImage, Image
+
+from dec_common.lifecycle_node import descriptor_for
+from dec_common.parameters import ParameterError, ParamSpec, validate_all, with_common
+from dec_common.qos import SENSOR_QOS
+from dec_common.topic_map import TopicMap
+from dec_interfaces.msg import SaliencyPeaks, SalientPoint
+
+from .bms import depth_weights, find_peaks, saliency_map
+
+MAP_SIZE = (160, 120)        # fixed, as in the DEC implementation
+PEAK_SPACING_PX = 50.0       # fixed minimum distance between peaks in the full image
+OVERLAY_ALPHA = 0.4
+
+
+def image_to_rgb(msg: Image) -> np.ndarray:
+    """RGB uint8 array of a sensor_msgs/Image (rgb8, bgr8, mono8); ValueError naming the encoding."""
+    data = np.frombuffer(bytes(msg.data), np.uint8)
+    if msg.encoding in ("rgb8", "bgr8"):
+        img = data.reshape(msg.height, msg.step)[:, : msg.width * 3].reshape(msg.height, msg.width, 3)
+        return img if msg.encoding == "rgb8" else img[:, :, ::-1]
+    if msg.encoding == "mono8":
+        return np.repeat(data.reshape(msg.height, msg.step)[:, : msg.width, None], 3, axis=2)
+    raise ValueError(f"unsupported image encoding '{msg.encoding}' (rgb8, bgr8, mono8)")
+
+
+def depth_to_m(msg: Image) -> np.ndarray:
+    if msg.encoding == "16UC1":
+        return np.frombuffer(bytes(msg.data), "<u2").reshape(msg.height, msg.width).astype(np.float32) / 1000.0
+    if msg.encoding == "32FC1":
+        return np.frombuffer(bytes(msg.data), "<f4").reshape(msg.height, msg.width)
+    raise ValueError(f"unsupported depth encoding '{msg.encoding}' (16UC1 mm, 32FC1 m)")
+
+
+class SaliencyNode(Node):
+    PARAMETERS = (
+        ParamSpec("use_compressed", False, "Subscribe to the compressed colour stream."),
+        ParamSpec("camera_type", "pepper", "Camera topics of the topic map.", choices=("pepper", "realsense")),
+        ParamSpec("publish_map", True, "Publish the annotated saliency map (JPEG)."),
+        ParamSpec("use_depth_weighting", True, "Weight saliency by the aligned depth image."),
+        ParamSpec("depth_min_m", 0.3, "Nearer than this gets depth_weight_min (m).", minimum=0.0, maximum=20.0),
+        ParamSpec("depth_max_m", 10.0, "Farther than this gets depth_weight_min (m).", minimum=0.1, maximum=50.0),
+        ParamSpec("depth_weight_min", 0.2, "Weight outside the depth range.", minimum=0.0, maximum=1.0),
+        ParamSpec("min_peak", 0.5, "Smallest reported peak score.", minimum=0.0, maximum=1.0),
+        ParamSpec("num_peaks", 5, "Most peaks per frame.", minimum=1, maximum=50),
+        ParamSpec("process_hz", 1.0, "Saliency computations per second.", minimum=0.1, maximum=30.0),
+        ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
+    )
+
+    def __init__(self, **kwargs: Any):
+        super().__init__("saliency_node", **kwargs)
+        specs = with_common(self.PARAMETERS)
+        for spec in specs:
+            self.declare_parameter(spec.name, spec.default, descriptor_for(spec))
+        try:
+            self.params = validate_all(specs, {s.name: self.get_parameter(s.name).value for s in specs})
+        except ParameterError as exc:
+            self.get_logger().fatal(str(exc))
+            raise
+        p = self.params
+        topics = TopicMap.load(p["topic_map_file"] or None)
+        color = topics.resolve("color_image", p["camera_type"], compressed=p["use_compressed"])
+        self._latest: dict[str, Any] = {}
+        self._lock = threading.Lock()
+        if p["use_compressed"]:
+            self.create_subscription(CompressedImage, color, lambda m: self._store("color", m), SENSOR_QOS)
+        else:
+            self.create_subscription(Image, color, lambda m: self._store("color", m), SENSOR_QOS)
+        if p["use_depth_weighting"]:
+            self.create_subscription(Image, topics.resolve("depth_image", p["camera_type"]),
+                                     lambda m: self._store("depth", m), SENSOR_QOS)
+        self.peaks_pub = self.create_publisher(SaliencyPeaks, "/overt_attention/saliency_peak", 10)
+        self.map_pub = self.create_publisher(CompressedImage, "/overt_attention/saliency_map/compressed", 10) \
+            if p["publish_map"] else None
+        self.create_timer(1.0 / p["process_hz"], self._process)
+        self.get_logger().info(f"saliency of {color} at {p['process_hz']} Hz")
+
+    def _store(self, key: str, msg) -> None:
+        with self._lock:
+            self._latest[key] = msg
+
+    def _process(self) -> None:
+        with self._lock:
+            color, depth = self._latest.pop("color", None), self._latest.get("depth")
+        if color is None:
+            return
+        try:
+            if isinstance(color, CompressedImage):
+                bgr = cv2.imdecode(np.frombuffer(bytes(color.data), np.uint8), cv2.IMREAD_COLOR)
+                if bgr is None:
+                    raise ValueError("compressed image could not be decoded")
+                rgb = bgr[:, :, ::-1]
+            else:
+                rgb = image_to_rgb(color)
+        except ValueError as exc:
+            self.get_logger().error(f"saliency: {exc}", throttle_duration_sec=5.0)
+            return
+        peaks, sal = self.compute(rgb, depth)
+        msg = SaliencyPeaks(header=color.header)
+        msg.peaks = [SalientPoint(x=float(x), y=float(y), score=float(s), depth=float(d)) for x, y, s, d in peaks]
+        self.peaks_pub.publish(msg)
+        if self.map_pub is not None:
+            self.map_pub.publish(self._overlay(rgb, sal, peaks, color.header))
+
+    def compute(self, rgb: np.ndarray, depth_msg: Optional[Image]) -> tuple[list, np.ndarray]:
+        """(peaks as (x, y, score, depth) in full-image pixels, saliency map at 160x120)."""
+        h, w = rgb.shape[:2]
+        small = cv2.resize(np.ascontiguousarray(rgb), MAP_SIZE, interpolation=cv2.INTER_AREA)
+        sal = saliency_map(small)
+        depth_full = None
+        if depth_msg is not None and self.params["use_depth_weighting"]:
+            try:
+                depth_full = depth_to_m(depth_msg)
+                depth_small = cv2.resize(depth_full, MAP_SIZE, interpolation=cv2.INTER_NEAREST)
+                sal = sal * depth_weights(depth_small, self.params["depth_min_m"], self.params["depth_max_m"],
+                                          self.params["depth_weight_min"])
+            except ValueError as exc:
+                self.get_logger().warning(f"depth ignored: {exc}", throttle_duration_sec=5.0)
+                depth_full = None
+        found = find_peaks(sal, self.params["num_peaks"], self.params["min_peak"], PEAK_SPACING_PX,
+                           scale=w / MAP_SIZE[0])
+        out = []
+        for x, y, score in found:
+            d = math.nan
+            if depth_full is not None:
+                dy = min(depth_full.shape[0] - 1, int(y * depth_full.shape[0] / h))
+                dx = min(depth_full.shape[1] - 1, int(x * depth_full.shape[1] / w))
+                d = float(depth_full[dy, dx]) or math.nan
+            out.append((x, y, score, d))
+        return out, sal
+
+    @staticmethod
+    def _overlay(rgb: np.ndarray, sal: np.ndarray, peaks: list, header) -> CompressedImage:
+        heat = cv2.applyColorMap((cv2.resize(sal, (rgb.shape[1], rgb.shape[0])) * 255).astype(np.uint8),
+                                 cv2.COLORMAP_JET)
+        img = cv2.addWeighted(rgb[:, :, ::-1].copy(), 1.0 - OVERLAY_ALPHA, heat, OVERLAY_ALPHA, 0)
+        for i, (x, y, score, _) in enumerate(peaks):
+            cv2.circle(img, (int(x), int(y)), 10, (255, 255, 255), 2)
+            cv2.putText(img, f"{i}:{score:.2f}", (int(x) + 12, int(y)), cv2.FONT_HERSHEY_SIMPLEX, 0.5,
+                        (255, 255, 255), 1)
+        ok, jpeg = cv2.imencode(".jpg", img)
+        return CompressedImage(header=header, format="jpeg", data=jpeg.tobytes())
+
+
+def main(args: Optional[list[str]] = None) -> None:
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = SaliencyNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
