@@ -1,0 +1,46 @@
+# Overt attention: one file for its three nodes (the deliverable's tables with their DEC defaults).
+/**:
+  ros__parameters:
+    use_compressed: false
+    camera_type: "pepper"          # pepper | realsense
+saliency_node:
+  ros__parameters:
+    publish_map: true
+    use_depth_weighting: true
+    depth_min_m: 0.3
+    depth_max_m: 10.0
+    depth_weight_min: 0.2
+    min_peak: 0.5
+    num_peaks: 5
+    process_hz: 1.0
+overt_attention:
+  ros__parameters:
+    start_enabled: true
+    start_mode: "scanning"
+    move_to_default_on_disable: true
+    default_yaw: 0.0
+    default_pitch: -0.2
+    default_move_speed: 0.1
+    saliency_yaw_lim: 1.2
+    saliency_pitch_up: 0.3
+    saliency_pitch_dn: -0.3
+    face_timeout: 2.0
+    engaged_priority_bonus: 2.0
+    face_switch_cooldown: 1.0
+    prefer_closer_faces: true
+    max_face_distance: 5.0
+    min_angular_change_deg: 2.0
+    target_smoothing_alpha: 0.4
+    saliency_min_score: 0.30
+    saliency_min_cooldown: 1.5
+    saliency_max_dwell: 3.0
+    switch_score_ratio: 1.4
+    same_target_threshold_deg: 5.0
+    enable_ior: true
+    ior_max_suppression: 0.9
+    ior_half_life: 3.0
+    ior_radius_deg: 15.0
+    control_rate: 20.0
+    seeking_timeout: 10.0
+    seeking_gaze_duration: 0.5
+    localization_topic: "/localization"

@@ -1,0 +1,271 @@
+"""overt_attention: the attention controller (lifecycle). Faces and saliency peaks in, head commands out."""
+from __future__ import annotations
+
+import math
+import threading
+import time
+from typing import Any, Optional
+
+from geometry_msgs.msg import Vector3
+from nav_msgs.msg import Odometry
+from rclpy.callback_groups import ReentrantCallbackGroup
+from sensor_msgs.msg import CameraInfo, JointState
+from std_srvs.srv import SetBool
+
+from dec_common.lifecycle_node import DecLifecycleNode, spin_node
+from dec_common.parameters import ParamSpec
+from dec_common.periodic import PeriodicThread
+from dec_common.qos import COMMAND_QOS, LATCHED_QOS, RELIABLE_SENSOR_QOS, SENSOR_QOS
+from dec_common.topic_map import TopicMap
+from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks, SalientPoint
+from dec_interfaces.srv import SetAttentionMode
+from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
+
+from .attention import AttentionController, Candidate, Settings, pixel_to_head
+
+MODES = ("social", "scanning", "seeking", "location", "disabled")
+
+
+class OvertAttentionNode(DecLifecycleNode):
+    PARAMETERS = (
+        ParamSpec("use_compressed", False, "Shared key (the controller reads no images)."),
+        ParamSpec("camera_type", "pepper", "Camera topics of the topic map.", choices=("pepper", "realsense")),
+        ParamSpec("start_enabled", True, "Attend as soon as active."),
+        ParamSpec("start_mode", "scanning", "Mode when active.", choices=MODES),
+        ParamSpec("move_to_default_on_disable", True, "Head to default_yaw/default_pitch when disabled."),
+        ParamSpec("default_yaw", 0.0, "Default head yaw (rad).", minimum=-2.0857, maximum=2.0857),
+        ParamSpec("default_pitch", -0.2, "Default head pitch (rad).", minimum=-0.7068, maximum=0.637),
+        ParamSpec("default_move_speed", 0.1, "Speed of the move to the default pose.", minimum=0.01, maximum=1.0),
+        ParamSpec("head_speed", 0.2, "Speed of attention head commands.", minimum=0.01, maximum=1.0),
+        ParamSpec("saliency_yaw_lim", 1.2, "Largest yaw toward a saliency peak (rad).", minimum=0.0, maximum=2.0857),
+        ParamSpec("saliency_pitch_up", 0.3, "Largest upward pitch toward a peak (rad).", minimum=0.0, maximum=0.7068),
+        ParamSpec("saliency_pitch_dn", -0.3, "Largest downward pitch toward a peak (rad, negative = down).",
+                  minimum=-0.637, maximum=0.0),
+        ParamSpec("face_timeout", 2.0, "No face for this long: back to saliency (s).", minimum=0.1, maximum=30.0),
+        ParamSpec("engaged_priority_bonus", 2.0, "Priority factor of mutual-gaze faces.", minimum=1.0, maximum=10.0),
+        ParamSpec("face_switch_cooldown", 1.0, "Least time before another face (s).", minimum=0.0, maximum=30.0),
+        ParamSpec("prefer_closer_faces", True, "Nearer faces rank higher."),
+        ParamSpec("max_face_distance", 5.0, "Faces farther than this are ignored (m).", minimum=0.1, maximum=20.0),
+        ParamSpec("min_angular_change_deg", 2.0, "Smaller head moves are not sent (deg).", minimum=0.0, maximum=20.0),
+        ParamSpec("target_smoothing_alpha", 0.4, "Exponential smoothing of head commands.", minimum=0.01, maximum=1.0),
+        ParamSpec("saliency_min_score", 0.30, "Least score of a saliency candidate.", minimum=0.0, maximum=1.0),
+        ParamSpec("saliency_min_cooldown", 1.5, "Least time before another peak (s).", minimum=0.0, maximum=30.0),
+        ParamSpec("saliency_max_dwell", 3.0, "Longest dwell on one peak (s).", minimum=0.1, maximum=60.0),
+        ParamSpec("switch_score_ratio", 1.4, "Score ratio needed to switch peaks.", minimum=1.0, maximum=10.0),
+        ParamSpec("same_target_threshold_deg", 5.0, "Peaks this close are the same target (deg).",
+                  minimum=0.0, maximum=45.0),
+        ParamSpec("enable_ior", True, "Inhibition of return."),
+        ParamSpec("ior_max_suppression", 0.9, "Suppression right after attending a place.", minimum=0.0, maximum=1.0),
+        ParamSpec("ior_half_life", 3.0, "Half-life of the suppression (s).", minimum=0.1, maximum=60.0),
+        ParamSpec("ior_radius_deg", 15.0, "Radius of the suppression (deg).", minimum=1.0, maximum=90.0),
+        ParamSpec("control_rate", 20.0, "Controller loop rate (Hz).", minimum=1.0, maximum=100.0),
+        ParamSpec("seeking_timeout", 10.0, "Seeking mode gives up after this long (s).", minimum=0.5, maximum=120.0),
+        ParamSpec("seeking_gaze_duration", 0.5, "Mutual gaze needed for seeking success (s).", minimum=0.0,
+                  maximum=10.0),
+        ParamSpec("localization_topic", "/localization", "Robot pose for location mode (nav_msgs/Odometry)."),
+        ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
+    )
+
+    def __init__(self, **kwargs: Any):
+        super().__init__("overt_attention", **kwargs)
+        self.head_pub = self.target_pub = self.state_pub = None
+        self.srvs: list = []
+        self.subs: list = []
+        self.loop: Optional[PeriodicThread] = None
+        self._lock = threading.Lock()
+        self.faces: Optional[FaceDetection] = None
+        self.faces_t = -math.inf
+        self.peaks: Optional[SaliencyPeaks] = None
+        self.info: Optional[CameraInfo] = None
+        self.head = (0.0, -0.2)
+        self.pose: Optional[Odometry] = None
+
+    # ------------------------------------------------------------------ lifecycle
+    def acquire(self, params: dict[str, Any]) -> None:
+        topics = TopicMap.load(params["topic_map_file"] or None)
+        self.topics = {"joint_angles": topics.resolve("joint_angles"), "joint_states": topics.resolve("joint_states"),
+                       "color_info": topics.resolve("color_info", params["camera_type"])}
+        self.head_pub = self.create_lifecycle_publisher(JointAnglesWithSpeed, self.topics["joint_angles"], COMMAND_QOS)
+        self.target_pub = self.create_lifecycle_publisher(Vector3, "/overt_attention/target_angles", COMMAND_QOS)
+        self.state_pub = self.create_lifecycle_publisher(AttentionState, "/overt_attention/state", LATCHED_QOS)
+        group = ReentrantCallbackGroup()
+        self.srvs = [self.create_service(SetBool, "/overt_attention/set_enabled", self._set_enabled,
+                                         callback_group=group),
+                     self.create_service(SetAttentionMode, "/overt_attention/set_mode", self._set_mode,
+                                         callback_group=group)]
+        s = Settings(**{k: params[k] for k in Settings.__dataclass_fields__})
+        self.controller = AttentionController(s, params["default_yaw"], params["default_pitch"])
+        self.mode = params["start_mode"] if params["start_enabled"] else "disabled"
+        self.location = (0.0, 0.0, 0.0)
+        self.seek_started = 0.0
+        self.gaze_since: Optional[float] = None
+        self.gaze_established = False
+
+    def start(self) -> None:
+        self.subs = [
+            self.create_subscription(FaceDetection, "/face_detection/data", self._on_faces, RELIABLE_SENSOR_QOS),
+            self.create_subscription(SaliencyPeaks, "/overt_attention/saliency_peak",
+                                     lambda m: setattr(self, "peaks", m), 10),
+            self.create_subscription(CameraInfo, self.topics["color_info"], lambda m: setattr(self, "info", m),
+                                     SENSOR_QOS),
+            self.create_subscription(JointState, self.topics["joint_states"], self._on_joints, RELIABLE_SENSOR_QOS),
+            self.create_subscription(Odometry, self.params["localization_topic"], lambda m: setattr(self, "pose", m),
+                                     RELIABLE_SENSOR_QOS),
+        ]
+        self.seek_started = time.monotonic()
+        self.loop = PeriodicThread(self.params["control_rate"], self._tick, "overt_attention",
+                                   on_error=lambda e: self.get_logger().error(f"attention tick: {e}")).start()
+
+    def stop(self) -> None:
+        if self.loop is not None:
+            self.loop.stop()
+            self.loop = None
+        for sub in self.subs:
+            self.destroy_subscription(sub)
+        self.subs = []
+
+    def release(self) -> None:
+        for srv in self.srvs:
+            self.destroy_service(srv)
+        for pub in (self.head_pub, self.target_pub, self.state_pub):
+            if pub is not None:
+                self.destroy_lifecycle_publisher(pub)
+        self.srvs, self.head_pub, self.target_pub, self.state_pub = [], None, None, None
+
+    # ------------------------------------------------------------------ inputs
+    def _on_faces(self, msg: FaceDetection) -> None:
+        self.faces, self.faces_t = msg, time.monotonic()
+
+    def _on_joints(self, msg: JointState) -> None:
+        pos = dict(zip(msg.name, msg.position))
+        if "HeadYaw" in pos and "HeadPitch" in pos:
+            self.head = (pos["HeadYaw"], pos["HeadPitch"])
+
+    def _intrinsics(self):
+        if self.info is None or self.info.k[0] <= 0:
+            return None
+        k = self.info.k
+        return k[0], k[4], k[2], k[5]
+
+    def candidates(self, now: float) -> list[Candidate]:
+        intr = self._intrinsics()
+        if intr is None:
+            return []
+        fx, fy, cx, cy = intr
+        out = []
+        if self.faces is not None and now - self.faces_t < self.params["face_timeout"]:
+            for f in self.faces.faces:
+                yaw, pitch = pixel_to_head(f.centroid.x, f.centroid.y, fx, fy, cx, cy, *self.head)
+                out.append(Candidate("face", f.label_id, yaw, pitch, float(f.confidence) or 1.0, f.mutual_gaze,
+                                     float(f.centroid.z)))
+        if self.peaks is not None and self.mode == "scanning":
+            for i, p in enumerate(self.peaks.peaks):
+                yaw, pitch = pixel_to_head(p.x, p.y, fx, fy, cx, cy, *self.head)
+                out.append(Candidate("saliency", str(i), yaw, pitch, float(p.score), depth=float(p.depth)))
+        return out
+
+    # ------------------------------------------------------------------ loop
+    def _tick(self) -> None:
+        now = time.monotonic()
+        with self._lock:
+            mode = self.mode
+        state = AttentionState(mode=mode, target_kind="none")
+        state.header.stamp = self.get_clock().now().to_msg()
+        if mode == "location":
+            target = self._location_angles()
+            if target is not None:
+                self._send(self.controller.head_command(target, "face"), 1.0)
+                state.target_kind, state.target_id = "location", "location"
+        elif mode != "disabled":
+            chosen = self.controller.select(self.candidates(now), now, faces_only=mode in ("social", "seeking"))
+            if chosen is not None:
+                self._send(self.controller.head_command((chosen.yaw, chosen.pitch), chosen.kind), chosen.score)
+                state.target_kind, state.target_id = chosen.kind, chosen.id
+                if mode == "seeking":
+                    self._seek(chosen, now)
+            elif mode == "seeking":
+                self._seek(None, now)
+        state.yaw, state.pitch = float(self.controller.command[0]), float(self.controller.command[1])
+        state.gaze_established = self.gaze_established
+        for entry in self.controller.ior.entries:
+            state.inhibited.append(SalientPoint(x=float(entry.yaw), y=float(entry.pitch),
+                                                score=float(self.controller.ior.weight(entry, now)), depth=math.nan))
+        if self.state_pub is not None:
+            self.state_pub.publish(state)
+
+    def _seek(self, chosen: Optional[Candidate], now: float) -> None:
+        if chosen is not None and chosen.kind == "face" and chosen.mutual_gaze:
+            self.gaze_since = self.gaze_since or now
+            if now - self.gaze_since >= self.params["seeking_gaze_duration"]:
+                self.gaze_established = True
+        else:
+            self.gaze_since = None
+        if not self.gaze_established and now - self.seek_started > self.params["seeking_timeout"]:
+            self.get_logger().info("seeking: no mutual gaze before the timeout")
+
+    def _location_angles(self):
+        if self.pose is None:
+            return None
+        from math import atan2, hypot
+        p = self.pose.pose.pose
+        q = p.orientation
+        theta = atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+        dx, dy = self.location[0] - p.position.x, self.location[1] - p.position.y
+        yaw = math.remainder(atan2(dy, dx) - theta, 2 * math.pi)
+        pitch = -atan2(self.location[2] - 1.15, hypot(dx, dy))   # camera about 1.15 m above the floor
+        return yaw, pitch
+
+    def _send(self, command, confidence: float) -> None:
+        if command is None or self.head_pub is None:
+            return
+        self.head_pub.publish(JointAnglesWithSpeed(joint_names=["HeadYaw", "HeadPitch"],
+                                                   joint_angles=[float(command[0]), float(command[1])],
+                                                   speed=float(self.params["head_speed"])))
+        self.target_pub.publish(Vector3(x=float(command[0]), y=float(command[1]), z=float(confidence)))
+
+    # ------------------------------------------------------------------ services
+    def _go_default(self) -> None:
+        p = self.params
+        if p["move_to_default_on_disable"] and self.head_pub is not None and self.head_pub.is_activated:
+            self.head_pub.publish(JointAnglesWithSpeed(joint_names=["HeadYaw", "HeadPitch"],
+                                                       joint_angles=[p["default_yaw"], p["default_pitch"]],
+                                                       speed=float(p["default_move_speed"])))
+            self.controller.command = (p["default_yaw"], p["default_pitch"])
+
+    def _set_enabled(self, request: SetBool.Request, response: SetBool.Response):
+        with self._lock:
+            if request.data:
+                if self.mode == "disabled":
+                    self.mode = self.params["start_mode"] if self.params["start_mode"] != "disabled" else "scanning"
+            else:
+                self.mode = "disabled"
+        if not request.data:
+            self._go_default()
+        response.success, response.message = True, f"attention {'enabled' if request.data else 'disabled'}"
+        return response
+
+    def _set_mode(self, request: SetAttentionMode.Request, response: SetAttentionMode.Response):
+        mode = request.mode.strip().lower()
+        if mode not in MODES:
+            response.success, response.message = False, f"unknown mode '{request.mode}' (modes: {', '.join(MODES)})"
+            return response
+        location = (request.location_x, request.location_y, request.location_z)
+        if mode == "location" and not all(math.isfinite(v) for v in location):
+            response.success, response.message = False, f"location {location} must be finite numbers"
+            return response
+        with self._lock:
+            self.mode = mode
+            self.location = location
+            self.seek_started, self.gaze_since, self.gaze_established = time.monotonic(), None, False
+        if mode == "disabled":
+            self._go_default()
+        response.success, response.message = True, f"mode {mode}"
+        return response
+
+
+def main(args: Optional[list[str]] = None) -> None:
+    spin_node(OvertAttentionNode, args, threads=4)
+
+
+if __name__ == "__main__":
+    main()
