@@ -44,3 +44,7 @@ overt_attention:
     seeking_timeout: 10.0
     seeking_gaze_duration: 0.5
     localization_topic: "/localization"
+attention_visualization:
+  ros__parameters:
+    show_face_ids: true
+    show_depth: true

@@ -1,0 +1,127 @@
+"""attention_visualization (a plain node): the camera image with faces, saliency peaks, inhibited places
+and the current target drawn, on /overt_attention/visualization."""
+from __future__ import annotations
+
+import math
+from typing import Any, Optional
+
+import cv2
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import CameraInfo, Image
+
+from dec_common.lifecycle_node import descriptor_for
+from dec_common.parameters import ParamSpec, validate_all, with_common
+from dec_common.qos import LATCHED_QOS, RELIABLE_SENSOR_QOS, SENSOR_QOS
+from dec_common.topic_map import TopicMap
+from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks
+
+from .saliency_node import image_to_rgb
+
+
+def draw_overlay(rgb: np.ndarray, faces: Optional[FaceDetection], peaks: Optional[SaliencyPeaks],
+                 state: Optional[AttentionState], intrinsics, head: tuple[float, float], show_ids: bool = True,
+                 show_depth: bool = True) -> np.ndarray:
+    """BGR overlay image (no ROS needed to test it)."""
+    img = np.ascontiguousarray(rgb[:, :, ::-1])
+    for f in (faces.faces if faces else []):
+        x0, y0 = int(f.centroid.x - f.width / 2), int(f.centroid.y - f.height / 2)
+        color = (0, 255, 0) if f.mutual_gaze else (0, 200, 255)
+        cv2.rectangle(img, (x0, y0), (int(x0 + f.width), int(y0 + f.height)), color, 2)
+        label = []
+        if show_ids:
+            label.append(f"id {f.label_id}")
+        if show_depth and math.isfinite(f.centroid.z):
+            label.append(f"{f.centroid.z:.1f} m")
+        label.append("gaze" if f.mutual_gaze else "no gaze")
+        cv2.putText(img, " ".join(label), (x0, max(12, y0 - 4)), cv2.FONT_HERSHEY_SIMPLEX, 0.45, color, 1)
+    for i, p in enumerate(peaks.peaks if peaks else []):
+        cv2.drawMarker(img, (int(p.x), int(p.y)), (255, 0, 255), cv2.MARKER_CROSS, 16, 2)
+        cv2.putText(img, f"{p.score:.2f}", (int(p.x) + 8, int(p.y) - 8), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
+                    (255, 0, 255), 1)
+    if state is not None and intrinsics is not None:
+        fx, fy, cx, cy = intrinsics
+
+        def to_pixel(yaw, pitch):   # inverse of pixel_to_head for the current head angles
+            return int(cx - fx * math.tan(yaw - head[0])), int(cy + fy * math.tan(pitch - head[1]))
+
+        for spot in state.inhibited:
+            u, v = to_pixel(spot.x, spot.y)
+            cv2.circle(img, (u, v), int(20 + 30 * spot.score), (128, 128, 128), 1)
+        if state.target_kind != "none":
+            u, v = to_pixel(state.yaw, state.pitch)
+            cv2.circle(img, (u, v), 14, (0, 0, 255), 2)
+            cv2.line(img, (u - 20, v), (u + 20, v), (0, 0, 255), 1)
+            cv2.line(img, (u, v - 20), (u, v + 20), (0, 0, 255), 1)
+        cv2.putText(img, f"mode {state.mode}  target {state.target_kind} {state.target_id}", (8, 18),
+                    cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1)
+    return img
+
+
+class AttentionVisualization(Node):
+    PARAMETERS = (
+        ParamSpec("use_compressed", False, "Shared key (the overlay uses the raw image)."),
+        ParamSpec("camera_type", "pepper", "Camera topics of the topic map.", choices=("pepper", "realsense")),
+        ParamSpec("show_face_ids", True, "Draw each face's track id."),
+        ParamSpec("show_depth", True, "Draw each face's depth."),
+        ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
+    )
+
+    def __init__(self, **kwargs: Any):
+        super().__init__("attention_visualization", **kwargs)
+        specs = with_common(self.PARAMETERS)
+        for spec in specs:
+            self.declare_parameter(spec.name, spec.default, descriptor_for(spec))
+        self.params = validate_all(specs, {s.name: self.get_parameter(s.name).value for s in specs})
+        topics = TopicMap.load(self.params["topic_map_file"] or None)
+        cam = self.params["camera_type"]
+        self.faces = self.peaks = self.state = self.info = None
+        self.head = (0.0, -0.2)
+        self.create_subscription(FaceDetection, "/face_detection/data", lambda m: setattr(self, "faces", m),
+                                 RELIABLE_SENSOR_QOS)
+        self.create_subscription(SaliencyPeaks, "/overt_attention/saliency_peak", lambda m: setattr(self, "peaks", m),
+                                 10)
+        self.create_subscription(AttentionState, "/overt_attention/state", self._on_state, LATCHED_QOS)
+        self.create_subscription(CameraInfo, topics.resolve("color_info", cam), lambda m: setattr(self, "info", m),
+                                 SENSOR_QOS)
+        self.create_subscription(Image, topics.resolve("color_image", cam), self._on_image, SENSOR_QOS)
+        self.pub = self.create_publisher(Image, "/overt_attention/visualization", SENSOR_QOS)
+
+    def _on_state(self, msg: AttentionState) -> None:
+        self.state = msg
+
+    def _on_image(self, msg: Image) -> None:
+        try:
+            rgb = image_to_rgb(msg)
+        except ValueError as exc:
+            self.get_logger().error(str(exc), throttle_duration_sec=5.0)
+            return
+        intr = None
+        if self.info is not None and self.info.k[0] > 0:
+            k = self.info.k
+            intr = (k[0], k[4], k[2], k[5])
+        head = (self.state.yaw, self.state.pitch) if self.state is not None else self.head
+        bgr = draw_overlay(rgb, self.faces, self.peaks, self.state, intr, head, self.params["show_face_ids"],
+                           self.params["show_depth"])
+        self.pub.publish(Image(header=msg.header, height=bgr.shape[0], width=bgr.shape[1], encoding="bgr8",
+                               step=bgr.shape[1] * 3, data=bgr.tobytes()))
+
+
+def main(args: Optional[list[str]] = None) -> None:
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = AttentionVisualization()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
