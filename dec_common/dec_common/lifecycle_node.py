@@ -223,6 +223,16 @@ class DecLifecycleNode(LifecycleNode):
         return self._state_machine.current_state[1]
 
 
+def declare_parameter_table(node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
+    """For plain (non-lifecycle) nodes: declare the table (plus verbose_mode) and return the validated
+    values; a bad value raises ParameterError naming the key, which stops the node at start-up."""
+    table = with_common(specs)
+    for spec in table:
+        node.declare_parameter(spec.name, list(spec.default) if spec.value_type is list else spec.default,
+                               descriptor_for(spec))
+    return validate_all(table, {spec.name: node.get_parameter(spec.name).value for spec in table})
+
+
 def spin_node(node_factory: Callable[[], LifecycleNode], args: Optional[list[str]] = None,
               threads: int = 0) -> None:
     """main() body of every node: init, spin on a multi-threaded executor, shut down cleanly on Ctrl-C."""

@@ -10,8 +10,8 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo, Image
 
-from dec_common.lifecycle_node import descriptor_for
-from dec_common.parameters import ParamSpec, validate_all, with_common
+from dec_common.lifecycle_node import declare_parameter_table, spin_node
+from dec_common.parameters import ParamSpec
 from dec_common.qos import LATCHED_QOS, RELIABLE_SENSOR_QOS, SENSOR_QOS
 from dec_common.topic_map import TopicMap
 from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks
@@ -69,10 +69,7 @@ class AttentionVisualization(Node):
 
     def __init__(self, **kwargs: Any):
         super().__init__("attention_visualization", **kwargs)
-        specs = with_common(self.PARAMETERS)
-        for spec in specs:
-            self.declare_parameter(spec.name, spec.default, descriptor_for(spec))
-        self.params = validate_all(specs, {s.name: self.get_parameter(s.name).value for s in specs})
+        self.params = declare_parameter_table(self, self.PARAMETERS)
         topics = TopicMap.load(self.params["topic_map_file"] or None)
         cam = self.params["camera_type"]
         self.faces = self.peaks = self.state = self.info = None
@@ -108,19 +105,7 @@ class AttentionVisualization(Node):
 
 
 def main(args: Optional[list[str]] = None) -> None:
-    import rclpy
-    from rclpy.executors import ExternalShutdownException
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = AttentionVisualization()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin_node(AttentionVisualization, args)
 
 
 if __name__ == "__main__":

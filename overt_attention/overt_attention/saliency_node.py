@@ -11,8 +11,8 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image
 
-from dec_common.lifecycle_node import descriptor_for
-from dec_common.parameters import ParameterError, ParamSpec, validate_all, with_common
+from dec_common.lifecycle_node import declare_parameter_table, spin_node
+from dec_common.parameters import ParameterError, ParamSpec
 from dec_common.qos import SENSOR_QOS
 from dec_common.topic_map import TopicMap
 from dec_interfaces.msg import SaliencyPeaks, SalientPoint
@@ -60,11 +60,8 @@ class SaliencyNode(Node):
 
     def __init__(self, **kwargs: Any):
         super().__init__("saliency_node", **kwargs)
-        specs = with_common(self.PARAMETERS)
-        for spec in specs:
-            self.declare_parameter(spec.name, spec.default, descriptor_for(spec))
         try:
-            self.params = validate_all(specs, {s.name: self.get_parameter(s.name).value for s in specs})
+            self.params = declare_parameter_table(self, self.PARAMETERS)
         except ParameterError as exc:
             self.get_logger().fatal(str(exc))
             raise
@@ -154,19 +151,7 @@ class SaliencyNode(Node):
 
 
 def main(args: Optional[list[str]] = None) -> None:
-    import rclpy
-    from rclpy.executors import ExternalShutdownException
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = SaliencyNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin_node(SaliencyNode, args)
 
 
 if __name__ == "__main__":
