@@ -333,14 +333,9 @@ def cmd_service(args: argparse.Namespace) -> int:
         if not client.wait_for_service(timeout_sec=args.timeout):
             raise CliError(f"service {args.service} is not available (waited {args.timeout:.0f} s)")
         print(f"requester: making request: {format_message(request, 16).replace(chr(10), ' ')}\n")
-        future = client.call_async(request)
-        end = time.monotonic() + args.timeout
-        while not future.done() and time.monotonic() < end:
-            time.sleep(0.01)
-        if not future.done():
-            raise CliError(f"service {args.service} did not answer within {args.timeout:.0f} s")
+        response = _call(client, request, args.timeout)
         print("response:")
-        print(format_message(future.result(), None))
+        print(format_message(response, None))
     return EXIT_OK
 
 
@@ -474,6 +469,7 @@ def _param_client(cli, node_name: str, srv_name: str, srv_type, timeout: float):
 
 
 def _call(client, request, timeout: float):
+    """Call a service and wait for the answer (the CLI's main thread; the node spins elsewhere)."""
     future = client.call_async(request)
     end = time.monotonic() + timeout
     while not future.done() and time.monotonic() < end:
@@ -598,9 +594,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = node.add_parser("info")
     p.add_argument("node")
     spin(p)
-    for sub in (node,):
-        for choice in sub.choices.values():
-            choice.set_defaults(func=cmd_node)
+    for choice in node.choices.values():
+        choice.set_defaults(func=cmd_node)
 
     topic = verbs.add_parser("topic", help="topics").add_subparsers(dest="verb", required=True)
     p = topic.add_parser("list")
