@@ -15,6 +15,7 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker
 
 from dec_common.action_server import DecActionServer
+from dec_common.geometry import wrap_angle, yaw_of
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
@@ -37,12 +38,7 @@ def _package_file(name: str) -> str:
 
 
 def _yaw(msg: Odometry) -> float:
-    q = msg.pose.pose.orientation
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
+    return yaw_of(msg.pose.pose.orientation)
 
 
 class GestureExecutionNode(DecLifecycleNode):
@@ -218,7 +214,7 @@ class GestureExecutionNode(DecLifecycleNode):
         end = time.monotonic() + self.params["base_turn_timeout"]
         try:
             while time.monotonic() < end and not ctx.stop_requested:
-                error = _wrap(heading - _yaw(self.pose))
+                error = wrap_angle(heading - _yaw(self.pose))
                 if abs(error) < tolerance:
                     return True
                 speed = max(-self.params["base_turn_speed"], min(self.params["base_turn_speed"], 1.5 * error))
@@ -249,7 +245,7 @@ class GestureExecutionNode(DecLifecycleNode):
             # behind, too far to the side, or too straight ahead for a straight arm: turn so the target is
             # turn_to_azimuth_deg off the front on the side it is on (the left when it is dead ahead)
             offset = math.copysign(math.radians(self.params["turn_to_azimuth_deg"]), azimuth or 1.0)
-            heading = _wrap(start_heading + azimuth - offset)
+            heading = wrap_angle(start_heading + azimuth - offset)
             self.get_logger().info(f"target at {math.degrees(azimuth):.0f} deg: turning the base first")
             if not self._turn_to(ctx, heading):
                 self._turn_to(ctx, start_heading)

@@ -25,6 +25,7 @@ from std_srvs.srv import Trigger
 
 from dec_common.action_server import DecActionServer
 from dec_common.audio import AudioError, read_wav
+from dec_common.geometry import yaw_quaternion
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.periodic import PeriodicThread
@@ -44,10 +45,6 @@ from .leds import LedError, resolve_leds
 
 def _stamp(t: float) -> Time:
     return Time(sec=int(t), nanosec=int((t % 1.0) * 1e9))
-
-
-def _yaw_quaternion(theta: float):
-    return 0.0, 0.0, math.sin(theta / 2.0), math.cos(theta / 2.0)
 
 
 class NaoqiBridgeNode(DecLifecycleNode):
@@ -386,7 +383,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
             return
         msg = Odometry(header=self._header("odom"), child_frame_id="base_footprint")
         msg.pose.pose.position.x, msg.pose.pose.position.y = float(odom.x), float(odom.y)
-        q = _yaw_quaternion(odom.theta)
+        q = yaw_quaternion(odom.theta)
         o = msg.pose.pose.orientation
         o.x, o.y, o.z, o.w = q
         msg.twist.twist.linear.x, msg.twist.twist.linear.y = float(odom.vx), float(odom.vy)
@@ -459,7 +456,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         pose = Odometry(header=self._header("map"), child_frame_id="base_footprint")
         pose.pose.pose.position.x, pose.pose.pose.position.y = float(x), float(y)
         o = pose.pose.pose.orientation
-        o.x, o.y, o.z, o.w = _yaw_quaternion(theta)
+        o.x, o.y, o.z, o.w = yaw_quaternion(theta)
         self._pubs["sim_pose"].publish(pose)
         people = PersonDetection(header=self._header("map"))
         for v in truth["visitors"]:

@@ -7,6 +7,7 @@ from typing import Optional
 
 import numpy as np
 
+from dec_common.geometry import wrap_angle
 from dec_common.occupancy_map import OccupancyMap
 from dec_common.pepper import BASE_MAX_ANGULAR, BASE_MAX_LINEAR
 
@@ -19,10 +20,6 @@ class BaseState:
     vx: float = 0.0      # body frame m/s
     vy: float = 0.0
     wz: float = 0.0      # rad/s
-
-
-def wrap(angle: float) -> float:
-    return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
 @dataclass
@@ -51,7 +48,7 @@ class BaseSim:
         self._rng = np.random.default_rng(self.seed)
 
     def place(self, x: float, y: float, theta: float) -> None:
-        self.true = BaseState(x, y, wrap(theta))
+        self.true = BaseState(x, y, wrap_angle(theta))
 
     def reset_odometry(self) -> None:
         self.odom = BaseState()
@@ -83,7 +80,7 @@ class BaseSim:
             t.vx = t.vy = 0.0
             nx, ny = t.x, t.y
         moved = math.hypot(nx - t.x, ny - t.y)
-        t.x, t.y, t.theta = nx, ny, wrap(t.theta + t.wz * dt)
+        t.x, t.y, t.theta = nx, ny, wrap_angle(t.theta + t.wz * dt)
         # odometry: what the wheels measure
         noise = self._rng.normal(0.0, self.odom_noise, 3) if self.odom_noise > 0 else np.zeros(3)
         o = self.odom
@@ -93,5 +90,5 @@ class BaseSim:
         oc, os_ = math.cos(o.theta), math.sin(o.theta)
         o.x += (oc * mvx - os_ * mvy) * dt
         o.y += (os_ * mvx + oc * mvy) * dt
-        o.theta = wrap(o.theta + mwz * dt)
+        o.theta = wrap_angle(o.theta + mwz * dt)
         o.vx, o.vy, o.wz = mvx, mvy, mwz

@@ -12,6 +12,7 @@ from rclpy.callback_groups import ReentrantCallbackGroup
 from sensor_msgs.msg import CameraInfo, JointState
 from std_srvs.srv import SetBool
 
+from dec_common.geometry import yaw_of
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.periodic import PeriodicThread
@@ -208,8 +209,7 @@ class OvertAttentionNode(DecLifecycleNode):
             return None
         from math import atan2, hypot
         p = self.pose.pose.pose
-        q = p.orientation
-        theta = atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+        theta = yaw_of(p.orientation)
         dx, dy = self.location[0] - p.position.x, self.location[1] - p.position.y
         yaw = math.remainder(atan2(dy, dx) - theta, 2 * math.pi)
         pitch = -atan2(self.location[2] - 1.15, hypot(dx, dy))   # camera about 1.15 m above the floor
