@@ -118,8 +118,9 @@ def test_naoqi_backend_against_fake_pepper(module_domain, tmp_path):
             assert wait_for(lambda: calls.calls("say"), 5.0) and calls.calls("say")[-1][3] == ["Hello from ROS"]
             led = ActionCall(ActionClient(node, RunLed, "/naoqi_driver/run_led"),
                              RunLed.Goal(target="FaceLeds", mode=RunLed.Goal.MODE_RGB_FADE,
-                                         color=ColorRGBA(r=0.0, g=0.0, b=1.0), duration=0.2), server_timeout=10.0)
-            assert led.wait() is CallState.SUCCEEDED
+                                         color=ColorRGBA(r=0.0, g=0.0, b=1.0), duration=0.2), server_timeout=10.0,
+                             result_timeout=15.0)
+            assert led.wait() is CallState.SUCCEEDED, (led.error, bridge.output()[-2000:])
             assert calls.calls("fadeRGB")[-1][3] == ["FaceLeds", 0.0, 0.0, 1.0, pytest.approx(0.2)]
             pcm = np.zeros(2 * 1000, dtype=np.int16)
             send = ServiceCall(node.create_client(SendAudioBuffer, "/naoqi_driver/send_audio_buffer"),
