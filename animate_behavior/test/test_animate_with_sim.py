@@ -39,12 +39,14 @@ def test_animate_behavior_in_the_simulator(tmp_path):
             return dict(zip(state["joints"].name, state["joints"].position))
 
         def settle():
-            """Wait until the last command of a previous goal has been reached."""
-            last = angles()
-            for _ in range(50):
+            """Wait until the last command of a previous goal has been reached: still for 0.8 s (a
+            command still on its way under load must not count as stillness)."""
+            last, still = angles(), 0
+            for _ in range(100):
                 time.sleep(0.2)
                 now = angles()
-                if all(abs(now[j] - last[j]) < 1e-4 for j in now):
+                still = still + 1 if all(abs(now[j] - last[j]) < 1e-4 for j in now) else 0
+                if still >= 4:
                     return
                 last = now
 

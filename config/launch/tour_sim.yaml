@@ -1,6 +1,6 @@
 description: >
   The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
-  naoqi_bridge (sim backend), animate_behavior and gesture_execution now; overt_attention, text_to_speech,
+  naoqi_bridge (sim backend), animate_behavior, gesture_execution and overt_attention now; text_to_speech,
   behavior_controller, then perception, speech, conversation and navigation.
 nodes:
   - name: naoqi_bridge
@@ -21,4 +21,18 @@ nodes:
     params_files: [gesture_execution_configuration.yaml]
     # until the localization module lands, the simulator's ground truth is the pose
     parameters: {localization_topic: /sim/robot_pose}
+    respawn: true
+  - name: saliency_node
+    package: overt_attention
+    executable: saliency_node
+    params_files: [overt_attention_configuration.yaml]
+    parameters: {process_hz: 4.0, publish_map: false}
+    managed: false
+    respawn: true
+  - name: overt_attention
+    package: overt_attention
+    executable: overt_attention
+    params_files: [overt_attention_configuration.yaml]
+    # until face_detection and localization land, the simulator's ground truth stands in
+    parameters: {localization_topic: /sim/robot_pose, faces_topic: /sim/face_detection/data}
     respawn: true

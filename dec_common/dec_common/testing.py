@@ -51,12 +51,12 @@ class RosHarness:
         return self.add_node(Node(name, context=self.context, **kwargs))
 
     def close(self) -> None:
-        for node in reversed(self.nodes):
-            self.executor.remove_node(node)
-            node.destroy_node()
+        # stop spinning before destroying nodes, so no callback runs on a node being destroyed
         self.executor.shutdown(timeout_sec=2.0)
-        rclpy.try_shutdown(context=self.context)
         self._thread.join(timeout=5.0)
+        for node in reversed(self.nodes):
+            node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
 
     def __enter__(self) -> "RosHarness":
         return self

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable, Optional, Sequence
 
 import numpy as np
@@ -23,6 +23,7 @@ class CameraFrame:
     rgb: np.ndarray              # H x W x 3 uint8
     depth_m: Optional[np.ndarray]  # H x W float32 metres (0 = no return), aligned with rgb
     stamp: float                 # time.time() of the capture
+    faces: list = field(default_factory=list)  # sim only: ground-truth ImageFace list for this image
 
 
 class BackendError(RuntimeError):

@@ -33,7 +33,7 @@ from dec_common.paths import resolve_config_path
 from dec_common.pepper import check_command
 from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS, SENSOR_QOS
 from dec_common.topic_map import TopicMap
-from dec_interfaces.msg import Person, PersonDetection, TourEvent
+from dec_interfaces.msg import Face, FaceDetection, Person, PersonDetection, TourEvent
 from naoqi_bridge_msgs.action import PlayAudio, RunLed, SpeechWithFeedback
 from naoqi_bridge_msgs.msg import AudioBuffer, JointAnglesTrajectory, JointAnglesWithSpeed
 from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer, UnloadAudioFile
@@ -149,6 +149,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
             self._pubs["sim_pose"] = pub(Odometry, "/sim/robot_pose", RELIABLE_SENSOR_QOS)
             self._pubs["sim_visitors"] = pub(PersonDetection, "/sim/visitors", RELIABLE_SENSOR_QOS)
             self._pubs["sim_leds"] = pub(DiagnosticStatus, "/sim/leds", RELIABLE_SENSOR_QOS)
+            self._pubs["sim_faces"] = pub(FaceDetection, "/sim/face_detection/data", RELIABLE_SENSOR_QOS)
         group = ReentrantCallbackGroup()
         self._bridge_services = [
             self.create_service(LoadAudioFile, "/naoqi_driver/load_audio_file", self._load_audio, callback_group=group),
@@ -427,6 +428,11 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self._pubs["color"].publish(Image(header=header, height=h, width=w, encoding="rgb8", step=w * 3,
                                           data=frame.rgb.tobytes()))
         self._pubs["color_info"].publish(self._camera_info(header, w, h))
+        if "sim_faces" in self._pubs:   # ground truth in face_detection's format, for the image just sent
+            self._pubs["sim_faces"].publish(FaceDetection(header=header, faces=[
+                Face(label_id=f.id, centroid=Point(x=f.u, y=f.v, z=f.depth), width=float(f.width),
+                     height=float(f.height), confidence=1.0, mutual_gaze=f.mutual_gaze, head_yaw=float(f.head_yaw))
+                for f in frame.faces]))
         if "compressed" in self._pubs:
             import cv2
             ok, jpeg = cv2.imencode(".jpg", cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2BGR),

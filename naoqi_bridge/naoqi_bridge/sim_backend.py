@@ -16,11 +16,11 @@ from .backend import BackendError, CameraFrame, Odometry, RobotBackend
 from .leds import LedState
 from .sim_audio import CHANNEL_MAP, MIC_RATE, MicrophoneSim, SpeakerSim
 from .sim_base import BaseSim
-from .sim_camera import (PEPPER_FRONT_FOV, REALSENSE_FOV, Billboard, CameraModel, Renderer, camera_pose,
-                         laser_scan)
+from .sim_camera import (PEPPER_FRONT_FOV, REALSENSE_FOV, Billboard, CameraModel, FaceTruth, Renderer,
+                         camera_pose, laser_scan, project_faces)
 from .sim_joints import JointSim
 from .sim_scenario import Scenario, ScenarioRunner
-from .sim_scene import Scene, visitor_texture
+from .sim_scene import Scene, face_in_texture, visitor_texture
 
 WHEEL_RADIUS = 0.07
 PEPPER_VOICE = "en-us+m3"
@@ -221,14 +221,33 @@ class SimBackend(RobotBackend):
             out.append(Billboard(v.x, v.y, v.height, tex, tex.shape[1] / tex.shape[0] * v.height))
         return out
 
+    def _face_truths(self, position: np.ndarray) -> list[FaceTruth]:
+        """Each present visitor's face (not for those seen from behind), on the billboard as rendered."""
+        out = []
+        for v in self.runner.present():
+            if v.view == "back":
+                continue
+            tex = visitor_texture(v.photo, v.view, tuple(v.shirt))
+            width = tex.shape[1] / tex.shape[0] * v.height
+            cu, cv, fw, fh = face_in_texture(v.photo)
+            yaw = math.atan2(position[1] - v.y, position[0] - v.x)    # the billboard faces the camera
+            along = np.array([-math.sin(yaw), math.cos(yaw), 0.0])    # texture u grows along this
+            centre = np.array([v.x, v.y, v.height * (1.0 - cv)]) + along * (cu - 0.5) * width
+            out.append(FaceTruth(v.id, centre, fw * width, fh * v.height, v.looks_at_robot,
+                                 0.0 if v.view == "front" else 0.8))
+        return out
+
     def camera(self, which: str = "front") -> Optional[CameraFrame]:
         with self._lock:
+            stamp = time.time()           # the capture instant: the pose the image is rendered from
             b = self.base.true
             yaw, pitch = self.joints.angles["HeadYaw"], self.joints.angles["HeadPitch"]
             billboards = self._billboards()
-        position, rot = camera_pose(b.x, b.y, b.theta, yaw, pitch)
+            position, rot = camera_pose(b.x, b.y, b.theta, yaw, pitch)
+            faces = self._face_truths(position)
         rgb, depth = self.renderer.render(position, rot, billboards)
-        return CameraFrame(rgb=rgb, depth_m=depth, stamp=time.time())
+        return CameraFrame(rgb=rgb, depth_m=depth, stamp=stamp,
+                           faces=project_faces(self.camera_model, position, rot, depth, faces))
 
     def laser(self) -> np.ndarray:
         with self._lock:

@@ -259,6 +259,51 @@ class Renderer:
         region_depth[draw] = z[draw]
 
 
+@dataclass
+class FaceTruth:
+    """A visitor's face in the world (its centre and size in metres) and where it looks."""
+    id: str
+    centre: np.ndarray
+    width: float
+    height: float
+    mutual_gaze: bool
+    head_yaw: float
+
+
+@dataclass
+class ImageFace:
+    """A face as it appears in one rendered image (pixels; depth along the optical axis in metres)."""
+    id: str
+    u: float
+    v: float
+    width: float
+    height: float
+    depth: float
+    mutual_gaze: bool
+    head_yaw: float
+
+
+def project_faces(camera: CameraModel, position: np.ndarray, rot: np.ndarray, depth: np.ndarray,
+                  faces: Iterable[FaceTruth], occlusion_margin: float = 0.3) -> list[ImageFace]:
+    """The faces whose centre is inside the image and not hidden behind something nearer in ``depth``."""
+    out = []
+    h, w = depth.shape
+    for f in faces:
+        b = rot.T @ (np.asarray(f.centre, dtype=float) - position)      # x forward, y left, z up
+        if b[0] <= 0.1:
+            continue
+        u = camera.cx - camera.fx * b[1] / b[0]
+        v = camera.cy - camera.fy * b[2] / b[0]
+        if not (0 <= u < w and 0 <= v < h):
+            continue
+        seen = float(depth[int(v), int(u)])
+        if seen > 0 and seen < b[0] - occlusion_margin:
+            continue   # something stands between the camera and the face
+        out.append(ImageFace(f.id, float(u), float(v), camera.fx * f.width / b[0], camera.fy * f.height / b[0],
+                             float(b[0]), f.mutual_gaze, f.head_yaw))
+    return out
+
+
 def laser_scan(room: OccupancyMap, x: float, y: float, theta: float, angles: np.ndarray,
                obstacles: Iterable[tuple[float, float, float]] = (), max_range: float = 5.0,
                min_range: float = 0.1) -> np.ndarray:

@@ -113,6 +113,19 @@ def _photo(name: str) -> tuple[np.ndarray, tuple, tuple, tuple]:
 
 
 @lru_cache(maxsize=None)
+def _cutout_mask(photo: str) -> np.ndarray:
+    """The head-and-shoulders cut-out of a shipped photo (255 inside)."""
+    import cv2
+    img, (hx, hy), (ax, ay), (tx0, ty0, tx1) = _photo(photo)
+    h_img, w_img = img.shape[:2]
+    mask = np.zeros((h_img, w_img), np.uint8)
+    cv2.ellipse(mask, (hx, hy), (ax, ay), 0, 0, 360, 255, -1)
+    cv2.rectangle(mask, (tx0, ty0), (tx1, h_img - 1), 255, -1)
+    cv2.ellipse(mask, ((tx0 + tx1) // 2, ty0 + 10), ((tx1 - tx0) // 2, 60), 0, 180, 360, 255, -1)
+    return mask
+
+
+@lru_cache(maxsize=None)
 def visitor_texture(photo: str, view: str = "front", shirt: tuple = (60, 70, 120),
                     trousers: tuple = (40, 40, 50)) -> np.ndarray:
     """RGBA cut-out of a whole standing visitor, 2.5 px per cm (about 180 x 430 px for 1.7 m).
@@ -121,12 +134,9 @@ def visitor_texture(photo: str, view: str = "front", shirt: tuple = (60, 70, 120
     "back" (seen from behind: no face).
     """
     import cv2
-    img, (hx, hy), (ax, ay), (tx0, ty0, tx1) = _photo(photo)
+    img, (hx, hy), (ax, ay), _ = _photo(photo)
     h_img, w_img = img.shape[:2]
-    mask = np.zeros((h_img, w_img), np.uint8)
-    cv2.ellipse(mask, (hx, hy), (ax, ay), 0, 0, 360, 255, -1)
-    cv2.rectangle(mask, (tx0, ty0), (tx1, h_img - 1), 255, -1)
-    cv2.ellipse(mask, ((tx0 + tx1) // 2, ty0 + 10), ((tx1 - tx0) // 2, 60), 0, 180, 360, 255, -1)
+    mask = _cutout_mask(photo).copy()
     upper = img.copy()
     if view == "back":
         hair = np.array([70, 55, 40], np.uint8)
@@ -166,6 +176,19 @@ def visitor_texture(photo: str, view: str = "front", shirt: tuple = (60, 70, 120
         total[-12:, x0 - 3:x0 + leg_w + 3, :3] = 20
         total[-12:, x0 - 3:x0 + leg_w + 3, 3] = 255
     return total
+
+
+@lru_cache(maxsize=None)
+def face_in_texture(photo: str) -> tuple[float, float, float, float]:
+    """Where the face lies in ``visitor_texture(photo)``: centre u, centre v, width and height, each as a
+    fraction of the texture's width or height (the texture's crop and scale; the face is the inner 80 %
+    of the head ellipse)."""
+    _, (hx, hy), (ax, ay), _ = _photo(photo)
+    ys, xs = np.nonzero(_cutout_mask(photo))
+    crop_w, crop_h = xs.max() - xs.min() + 1, ys.max() - ys.min() + 1
+    upper_fraction = 0.75 / 1.70       # the photo is the top 0.75 m of a 1.70 m texture
+    return ((hx - xs.min()) / crop_w, (hy - ys.min()) / crop_h * upper_fraction,
+            2 * ax * 0.8 / crop_w, 2 * ay * 0.8 / crop_h * upper_fraction)
 
 
 def scale_texture_height(texture: np.ndarray, height_m: float) -> tuple[np.ndarray, float]:

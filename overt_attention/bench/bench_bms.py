@@ -15,17 +15,20 @@ cv2.setNumThreads(1)
 
 
 def timed(img, repeats):
+    """Median milliseconds per frame (the median resists the host's scheduling stalls)."""
     saliency_map(img)
-    t0 = time.perf_counter()
+    times = []
     for _ in range(repeats):
+        t0 = time.perf_counter()
         saliency_map(img)
-    return (time.perf_counter() - t0) / repeats * 1000.0
+        times.append((time.perf_counter() - t0) * 1000.0)
+    return float(np.median(times))
 
 
 def main():
     photo = data.coffee()
-    small = timed(cv2.resize(photo, (160, 120), interpolation=cv2.INTER_AREA), 20)
-    large = timed(cv2.resize(photo, (640, 480), interpolation=cv2.INTER_AREA), 3)
+    small = timed(cv2.resize(photo, (160, 120), interpolation=cv2.INTER_AREA), 60)
+    large = timed(cv2.resize(photo, (640, 480), interpolation=cv2.INTER_AREA), 5)
     print(json.dumps([
         {"name": "BMS 160x120 per frame, one core", "value": small, "unit": "ms", "target": "< 10",
          "ok": bool(small < 10)},

@@ -40,11 +40,13 @@ overt_attention:
     ior_max_suppression: 0.9
     ior_half_life: 3.0
     ior_radius_deg: 15.0
-    control_rate: 20.0
+    control_rate: 25.0
     seeking_timeout: 10.0
     seeking_gaze_duration: 0.5
     localization_topic: "/localization"
+    faces_topic: "/face_detection/data"   # the sim profiles use /sim/face_detection/data until face_detection lands
 attention_visualization:
   ros__parameters:
     show_face_ids: true
     show_depth: true
+    faces_topic: "/face_detection/data"

@@ -2,13 +2,18 @@
 arbitration with cooldowns and dwell, inhibition of return, pixel -> head angles, smoothing and limits."""
 from __future__ import annotations
 
+import bisect
 import math
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Optional
 
 from dec_common.pepper import JOINTS
 
 IOR_CLEANUP = 0.05
+EXPLORE_ID = "explore"           # the id of a target chosen by exploration (scanning with nothing in view)
+EXPLORE_YAW_STEP = 0.35          # rad between exploration directions
+EXPLORE_PITCHES = (-0.15, 0.0, 0.15)
 IOR_MAX_ENTRIES = 20
 FACE_YAW_LIMIT = (JOINTS["HeadYaw"].lower, JOINTS["HeadYaw"].upper)
 FACE_PITCH_LIMIT = (JOINTS["HeadPitch"].lower, JOINTS["HeadPitch"].upper)
@@ -53,6 +58,44 @@ def pixel_to_head(u: float, v: float, fx: float, fy: float, cx: float, cy: float
     """Absolute head yaw/pitch that bring pixel (u, v) to the image centre, from the intrinsics and the
     current head angles (small-angle composition; exact for a camera on the head's rotation axes)."""
     return head_yaw - math.atan2(u - cx, fx), head_pitch + math.atan2(v - cy, fy)
+
+
+class HeadHistory:
+    """Recent head angles by time, so image detections are turned into head angles with the pose the
+    head had when the image was taken (not the pose it has reached since)."""
+
+    def __init__(self, horizon: float = 2.0):
+        self.horizon = horizon
+        self._t: deque[float] = deque()
+        self._angles: deque[tuple[float, float]] = deque()
+
+    def add(self, t: float, yaw: float, pitch: float) -> None:
+        if self._t and t < self._t[-1]:
+            self._t.clear()
+            self._angles.clear()          # the clock went back (a replayed bag restarted): start over
+        self._t.append(t)
+        self._angles.append((yaw, pitch))
+        while self._t and self._t[0] < t - self.horizon:
+            self._t.popleft()
+            self._angles.popleft()
+
+    def latest(self) -> Optional[tuple[float, float]]:
+        return self._angles[-1] if self._angles else None
+
+    def at(self, t: float) -> Optional[tuple[float, float]]:
+        """Head angles at time t, interpolated; the nearest end outside the history; None when empty."""
+        if not self._t:
+            return None
+        times = list(self._t)
+        i = bisect.bisect_left(times, t)
+        if i == 0:
+            return self._angles[0]
+        if i == len(times):
+            return self._angles[-1]
+        t0, t1 = times[i - 1], times[i]
+        (y0, p0), (y1, p1) = self._angles[i - 1], self._angles[i]
+        w = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
+        return y0 + w * (y1 - y0), p0 + w * (p1 - p0)
 
 
 def angular_distance(a: tuple[float, float], b: tuple[float, float]) -> float:
@@ -102,7 +145,8 @@ class AttentionController:
         self.target_since = 0.0
         self.last_switch = -math.inf
         self.last_face_seen = -math.inf
-        self.command = (default_yaw, default_pitch)
+        self.command = (default_yaw, default_pitch)     # the last head command sent
+        self.smoothed = self.command                     # the smoothed target (may lead the command)
 
     # ------------------------------------------------------------------ priorities
     def face_priority(self, c: Candidate) -> float:
@@ -117,36 +161,76 @@ class AttentionController:
             base *= 1.0 - self.ior.suppression(c.yaw, c.pitch, now)
         return base
 
-    def eligible(self, c: Candidate) -> bool:
+    def eligible(self, c: Candidate, now: float) -> bool:
+        """Faces within max_face_distance; peaks whose score, after inhibition of return, still reaches
+        saliency_min_score (so a place just attended is not chosen again at once)."""
         if c.kind == "face":
             return not (math.isfinite(c.depth) and c.depth > self.s.max_face_distance)
-        return c.score >= self.s.saliency_min_score
+        return c.score >= self.s.saliency_min_score and self.priority(c, now) >= self.s.saliency_min_score
+
+    def explore_target(self, now: float) -> Candidate:
+        """Where to look when nothing in view is worth attending: the least inhibited direction of a grid
+        over the saliency limits, nearest the current gaze among equals, but outside the IOR radius of it."""
+        yaw_lim = self.s.saliency_yaw_lim
+        steps = max(1, int(round(2 * yaw_lim / EXPLORE_YAW_STEP)))
+        yaws = [-yaw_lim + 2 * yaw_lim * i / steps for i in range(steps + 1)]
+        pitches = sorted({max(-self.s.saliency_pitch_up, min(-self.s.saliency_pitch_dn, p))
+                          for p in EXPLORE_PITCHES})
+        here = self.smoothed
+        options = [(y, p) for y in yaws for p in pitches
+                   if angular_distance((y, p), here) > self.ior.radius] or [(y, p) for y in yaws for p in pitches]
+        yaw, pitch = min(options, key=lambda o: (round(self.ior.suppression(o[0], o[1], now), 2),
+                                                 angular_distance(o, here)))
+        return Candidate("saliency", EXPLORE_ID, yaw, pitch, 0.0)
 
     # ------------------------------------------------------------------ selection
-    def select(self, candidates: list[Candidate], now: float, faces_only: bool = False) -> Optional[Candidate]:
-        """The candidate to attend now (or the current one), applying cooldowns, dwell and IOR."""
-        faces = [c for c in candidates if c.kind == "face" and self.eligible(c)]
+    def select(self, candidates: list[Candidate], now: float, faces_only: bool = False,
+               explore: bool = False) -> Optional[Candidate]:
+        """The candidate to attend now (or the current one), applying cooldowns, dwell and IOR. With
+        ``explore`` (scanning), the head moves on to the least inhibited direction when nothing in view is
+        eligible after saliency_min_cooldown, or when the current place has been attended for
+        saliency_max_dwell and nothing else is in view."""
+        faces = [c for c in candidates if c.kind == "face" and self.eligible(c, now)]
         if faces:
             self.last_face_seen = now
-        pool = faces if faces or faces_only or now - self.last_face_seen < self.s.face_timeout else \
-            [c for c in candidates if c.kind == "saliency" and self.eligible(c)]
-        if faces_only:
+        if faces or faces_only or now - self.last_face_seen < self.s.face_timeout:
             pool = faces
+        else:
+            pool = [c for c in candidates if c.kind == "saliency" and self.eligible(c, now)]
+        exploring = self.target is not None and self.target.id == EXPLORE_ID
+        if exploring and now - self.last_switch < self.s.saliency_min_cooldown and not faces:
+            return self.target            # give the camera time to see the new direction
         if not pool:
             if self.target is not None and self.target.kind == "face" and \
                     now - self.last_face_seen < self.s.face_timeout:
                 return self.target        # keep looking where the face was for a while
+            if explore and not faces_only and now - self.last_switch >= self.s.saliency_min_cooldown:
+                return self._switch(self.explore_target(now), now)
+            if explore and self.target is not None and self.target.kind == "saliency":
+                return self.target
             self.target = None
             return None
         best = max(pool, key=lambda c: self.priority(c, now))
         current = self._same_as_current(pool)
+        if current is None and self.target is not None and self.target.kind == best.kind == "saliency" and \
+                now - self.last_switch < self.s.saliency_min_cooldown:
+            return self.target            # not re-detected in this frame: hold it for the cooldown anyway
         if current is not None:
             if current.kind == "saliency" and now - self.target_since > self.s.saliency_max_dwell:
-                # dwelled long enough: inhibit it and move on to something else if there is anything
-                self.ior.add(current.yaw, current.pitch, now)
-                others = [c for c in pool if c is not current]
+                # dwelled long enough: move on to another place, or explore when there is none in view
+                same = math.radians(self.s.same_target_threshold_deg)
+                if self.s.enable_ior:
+                    self.ior.add(current.yaw, current.pitch, now)
+                self.target = None
+                others = [c for c in pool
+                          if angular_distance((c.yaw, c.pitch), (current.yaw, current.pitch)) > same
+                          and self.eligible(c, now)]
                 if others:
                     return self._switch(max(others, key=lambda c: self.priority(c, now)), now)
+                if explore:
+                    return self._switch(self.explore_target(now), now)
+                self.target_since = now
+                self.target = current
                 return current
             cooldown = self.s.face_switch_cooldown if current.kind == "face" else self.s.saliency_min_cooldown
             if best is current or now - self.last_switch < cooldown:
@@ -163,17 +247,16 @@ class AttentionController:
         return self._switch(best, now)
 
     def _same_as_current(self, pool: list[Candidate]) -> Optional[Candidate]:
+        """The candidate that is the current target: the same face id, or the saliency peak nearest the
+        current target within same_target_threshold_deg."""
         if self.target is None:
             return None
-        for c in pool:
-            if c.kind != self.target.kind:
-                continue
-            if c.kind == "face" and c.id == self.target.id:
-                return c
-            if c.kind == "saliency" and angular_distance((c.yaw, c.pitch), (self.target.yaw, self.target.pitch)) \
-                    <= math.radians(self.s.same_target_threshold_deg):
-                return c
-        return None
+        if self.target.kind == "face":
+            return next((c for c in pool if c.kind == "face" and c.id == self.target.id), None)
+        near = [(angular_distance((c.yaw, c.pitch), (self.target.yaw, self.target.pitch)), i)
+                for i, c in enumerate(pool) if c.kind == "saliency"]
+        near = [(d, i) for d, i in near if d <= math.radians(self.s.same_target_threshold_deg)]
+        return pool[min(near)[1]] if near else None
 
     def _switch(self, candidate: Candidate, now: float) -> Candidate:
         if self.target is not None and self.target.kind == "saliency" and self.s.enable_ior:
@@ -183,17 +266,24 @@ class AttentionController:
 
     # ------------------------------------------------------------------ head command
     def head_command(self, target: tuple[float, float], kind: str) -> Optional[tuple[float, float]]:
-        """Smoothed, limited (yaw, pitch) toward target; None when the change is below the threshold."""
+        """Smoothed, limited (yaw, pitch) toward target; None when it differs from the last command sent by
+        less than the threshold (the smoothed value keeps converging, so the head ends within the threshold
+        of the target rather than stopping short by the smoothing's last step)."""
         a = self.s.target_smoothing_alpha
-        yaw = self.command[0] + a * (target[0] - self.command[0])
-        pitch = self.command[1] + a * (target[1] - self.command[1])
+        yaw = self.smoothed[0] + a * (target[0] - self.smoothed[0])
+        pitch = self.smoothed[1] + a * (target[1] - self.smoothed[1])
         if kind == "saliency":
             yaw = max(-self.s.saliency_yaw_lim, min(self.s.saliency_yaw_lim, yaw))
             # NAOqi pitch is positive down: "up" 0.3 is pitch -0.3, "down" -0.3 is pitch +0.3
             pitch = max(-self.s.saliency_pitch_up, min(-self.s.saliency_pitch_dn, pitch))
         yaw = max(FACE_YAW_LIMIT[0], min(FACE_YAW_LIMIT[1], yaw))
         pitch = max(FACE_PITCH_LIMIT[0], min(FACE_PITCH_LIMIT[1], pitch))
+        self.smoothed = (yaw, pitch)
         if angular_distance((yaw, pitch), self.command) < math.radians(self.s.min_angular_change_deg):
             return None
         self.command = (yaw, pitch)
         return self.command
+
+    def reset_command(self, yaw: float, pitch: float) -> None:
+        """The head was sent to (yaw, pitch) by someone else (the default pose): continue from there."""
+        self.command = self.smoothed = (yaw, pitch)

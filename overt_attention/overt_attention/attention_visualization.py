@@ -65,6 +65,7 @@ class AttentionVisualization(Node):
         ParamSpec("show_face_ids", True, "Draw each face's track id."),
         ParamSpec("show_depth", True, "Draw each face's depth."),
         ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
+        ParamSpec("faces_topic", "/face_detection/data", "Face detections (dec_interfaces/FaceDetection)."),
     )
 
     def __init__(self, **kwargs: Any):
@@ -74,7 +75,7 @@ class AttentionVisualization(Node):
         cam = self.params["camera_type"]
         self.faces = self.peaks = self.state = self.info = None
         self.head = (0.0, -0.2)
-        self.create_subscription(FaceDetection, "/face_detection/data", lambda m: setattr(self, "faces", m),
+        self.create_subscription(FaceDetection, self.params["faces_topic"], lambda m: setattr(self, "faces", m),
                                  RELIABLE_SENSOR_QOS)
         self.create_subscription(SaliencyPeaks, "/overt_attention/saliency_peak", lambda m: setattr(self, "peaks", m),
                                  10)

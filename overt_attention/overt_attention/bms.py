@@ -9,6 +9,7 @@ pixels are reached), and all Boolean maps of a channel are dilated together as o
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Optional
 
 import cv2
@@ -80,6 +81,28 @@ def _reconstruct(seed: np.ndarray, mask: np.ndarray, dilate: bool, check_every: 
     return current
 
 
+@lru_cache(maxsize=64)
+def _range_table(n: int) -> np.ndarray:
+    """Row i * (n + 1) + j holds the n Boolean-map bits of a pixel surrounded for thresholds k in [i, j),
+    as one n-byte item (so a pixel's maps are gathered in one copy)."""
+    k, i = np.arange(n), np.arange(n + 1)
+    bits = (k[None, None, :] >= i[:, None, None]) & (k[None, None, :] < i[None, :, None])
+    return np.ascontiguousarray(bits.astype(np.uint8).reshape(-1, n)).view(np.dtype((np.void, n))).ravel()
+
+
+def _boolean_maps(ch: np.ndarray, above: np.ndarray, below: np.ndarray, t0: int, step: int, n: int) -> np.ndarray:
+    """The 2n surrounded maps (H x W x 2n uint8 0/1) of thresholds t_k = t0 + step * k: pixel p is
+    surrounded in B_k = {ch > t_k} iff above[p] <= t_k < ch[p], i.e. k in [k(above), k(ch)) with
+    k(x) = ceil((x - t0) / step), and in not-B_k iff ch[p] <= t_k < below[p], k in [k(ch), k(below))."""
+    k_ch, k_above, k_below = (np.clip(np.ceil((x.astype(np.float32) - t0) / step), 0, n).astype(np.intp).ravel()
+                              for x in (ch, above, below))
+    table = _range_table(n)
+    out = np.empty((ch.size, 2), table.dtype)
+    out[:, 0] = table[k_above * (n + 1) + k_ch]
+    out[:, 1] = table[k_ch * (n + 1) + k_below]
+    return out.view(np.uint8).reshape(ch.shape + (2 * n,))
+
+
 def saliency_map(rgb: np.ndarray, settings: Optional[BmsSettings] = None) -> np.ndarray:
     """Saliency of an RGB uint8 image, float32 in 0..1, same size as the input."""
     s = settings or BmsSettings()
@@ -89,22 +112,21 @@ def saliency_map(rgb: np.ndarray, settings: Optional[BmsSettings] = None) -> np.
         if s.dilation > 0 else None
     for ch in _channels(rgb, s.colour_space):
         above, below = _border_levels(ch)
-        thresholds = np.arange(int(ch.min()), int(ch.max()), s.step)
-        if not len(thresholds):
+        t0, t1 = int(ch.min()), int(ch.max())
+        n = len(range(t0, t1, s.step))
+        if not n:
             continue
-        # uint8 comparisons against every threshold at once: surrounded in B = {ch > t} and in not-B
-        t = thresholds.astype(np.uint8)[None, None, :]
-        f, a, b = ch[..., None], above.astype(np.uint8)[..., None], below.astype(np.uint8)[..., None]
-        maps = np.concatenate([(f > t) & (a <= t), (f <= t) & (b > t)], axis=2).view(np.uint8)
+        maps = _boolean_maps(ch, above, below, t0, s.step, n)
         for start in range(0, maps.shape[2], 256):     # OpenCV handles up to 512 channels at once
             chunk = np.ascontiguousarray(maps[:, :, start:start + 256])
             if kernel is not None:
                 chunk = cv2.dilate(chunk, kernel)
                 if chunk.ndim == 2:
                     chunk = chunk[..., None]
-            counts = chunk.reshape(-1, chunk.shape[2]).sum(axis=0, dtype=np.int64)   # binary maps: L2 = sqrt(count)
-            weights = np.where(counts > 0, 1.0 / np.sqrt(np.maximum(counts, 1)), 0.0).astype(np.float32)
-            total += (chunk.reshape(-1, chunk.shape[2]).astype(np.float32) @ weights).reshape(h, w)
+            flat = chunk.reshape(-1, chunk.shape[2]).astype(np.float32)
+            counts = np.ones(flat.shape[0], np.float32) @ flat           # binary maps: L2 norm = sqrt(count)
+            weights = np.where(counts > 0, 1.0 / np.sqrt(np.maximum(counts, 1.0)), 0.0).astype(np.float32)
+            total += (flat @ weights).reshape(h, w)
     if total.max() <= 0:
         return total
     total /= total.max()

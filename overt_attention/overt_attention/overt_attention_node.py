@@ -22,7 +22,7 @@ from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks, Sal
 from dec_interfaces.srv import SetAttentionMode
 from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 
-from .attention import AttentionController, Candidate, Settings, pixel_to_head
+from .attention import AttentionController, Candidate, HeadHistory, Settings, pixel_to_head
 
 MODES = ("social", "scanning", "seeking", "location", "disabled")
 
@@ -59,11 +59,12 @@ class OvertAttentionNode(DecLifecycleNode):
         ParamSpec("ior_max_suppression", 0.9, "Suppression right after attending a place.", minimum=0.0, maximum=1.0),
         ParamSpec("ior_half_life", 3.0, "Half-life of the suppression (s).", minimum=0.1, maximum=60.0),
         ParamSpec("ior_radius_deg", 15.0, "Radius of the suppression (deg).", minimum=1.0, maximum=90.0),
-        ParamSpec("control_rate", 20.0, "Controller loop rate (Hz).", minimum=1.0, maximum=100.0),
+        ParamSpec("control_rate", 25.0, "Controller loop rate (Hz).", minimum=1.0, maximum=100.0),
         ParamSpec("seeking_timeout", 10.0, "Seeking mode gives up after this long (s).", minimum=0.5, maximum=120.0),
         ParamSpec("seeking_gaze_duration", 0.5, "Mutual gaze needed for seeking success (s).", minimum=0.0,
                   maximum=10.0),
         ParamSpec("localization_topic", "/localization", "Robot pose for location mode (nav_msgs/Odometry)."),
+        ParamSpec("faces_topic", "/face_detection/data", "Face detections (dec_interfaces/FaceDetection)."),
         ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
     )
 
@@ -78,7 +79,7 @@ class OvertAttentionNode(DecLifecycleNode):
         self.faces_t = -math.inf
         self.peaks: Optional[SaliencyPeaks] = None
         self.info: Optional[CameraInfo] = None
-        self.head = (0.0, -0.2)
+        self.head_history = HeadHistory()
         self.pose: Optional[Odometry] = None
 
     # ------------------------------------------------------------------ lifecycle
@@ -101,10 +102,11 @@ class OvertAttentionNode(DecLifecycleNode):
         self.seek_started = 0.0
         self.gaze_since: Optional[float] = None
         self.gaze_established = False
+        self.seeking_status = "searching"
 
     def start(self) -> None:
         self.subs = [
-            self.create_subscription(FaceDetection, "/face_detection/data", self._on_faces, RELIABLE_SENSOR_QOS),
+            self.create_subscription(FaceDetection, self.params["faces_topic"], self._on_faces, RELIABLE_SENSOR_QOS),
             self.create_subscription(SaliencyPeaks, "/overt_attention/saliency_peak",
                                      lambda m: setattr(self, "peaks", m), 10),
             self.create_subscription(CameraInfo, self.topics["color_info"], lambda m: setattr(self, "info", m),
@@ -113,7 +115,7 @@ class OvertAttentionNode(DecLifecycleNode):
             self.create_subscription(Odometry, self.params["localization_topic"], lambda m: setattr(self, "pose", m),
                                      RELIABLE_SENSOR_QOS),
         ]
-        self.seek_started = time.monotonic()
+        self.seek_started, self.seeking_status = time.monotonic(), "searching"
         self.loop = PeriodicThread(self.params["control_rate"], self._tick, "overt_attention",
                                    on_error=lambda e: self.get_logger().error(f"attention tick: {e}")).start()
 
@@ -140,7 +142,13 @@ class OvertAttentionNode(DecLifecycleNode):
     def _on_joints(self, msg: JointState) -> None:
         pos = dict(zip(msg.name, msg.position))
         if "HeadYaw" in pos and "HeadPitch" in pos:
-            self.head = (pos["HeadYaw"], pos["HeadPitch"])
+            self.head_history.add(_seconds(msg.header.stamp), pos["HeadYaw"], pos["HeadPitch"])
+
+    def _head_at(self, stamp) -> tuple[float, float]:
+        """The head angles when the image with this stamp was taken (the default pose before any joints)."""
+        t = _seconds(stamp)
+        head = self.head_history.at(t) if t > 0 else self.head_history.latest()
+        return head if head is not None else (self.params["default_yaw"], self.params["default_pitch"])
 
     def _intrinsics(self):
         if self.info is None or self.info.k[0] <= 0:
@@ -155,13 +163,15 @@ class OvertAttentionNode(DecLifecycleNode):
         fx, fy, cx, cy = intr
         out = []
         if self.faces is not None and now - self.faces_t < self.params["face_timeout"]:
+            head = self._head_at(self.faces.header.stamp)
             for f in self.faces.faces:
-                yaw, pitch = pixel_to_head(f.centroid.x, f.centroid.y, fx, fy, cx, cy, *self.head)
+                yaw, pitch = pixel_to_head(f.centroid.x, f.centroid.y, fx, fy, cx, cy, *head)
                 out.append(Candidate("face", f.label_id, yaw, pitch, float(f.confidence) or 1.0, f.mutual_gaze,
                                      float(f.centroid.z)))
         if self.peaks is not None and self.mode == "scanning":
+            head = self._head_at(self.peaks.header.stamp)
             for i, p in enumerate(self.peaks.peaks):
-                yaw, pitch = pixel_to_head(p.x, p.y, fx, fy, cx, cy, *self.head)
+                yaw, pitch = pixel_to_head(p.x, p.y, fx, fy, cx, cy, *head)
                 out.append(Candidate("saliency", str(i), yaw, pitch, float(p.score), depth=float(p.depth)))
         return out
 
@@ -178,7 +188,8 @@ class OvertAttentionNode(DecLifecycleNode):
                 self._send(self.controller.head_command(target, "face"), 1.0)
                 state.target_kind, state.target_id = "location", "location"
         elif mode != "disabled":
-            chosen = self.controller.select(self.candidates(now), now, faces_only=mode in ("social", "seeking"))
+            chosen = self.controller.select(self.candidates(now), now, faces_only=mode in ("social", "seeking"),
+                                            explore=mode == "scanning")
             if chosen is not None:
                 self._send(self.controller.head_command((chosen.yaw, chosen.pitch), chosen.kind), chosen.score)
                 state.target_kind, state.target_id = chosen.kind, chosen.id
@@ -188,6 +199,7 @@ class OvertAttentionNode(DecLifecycleNode):
                 self._seek(None, now)
         state.yaw, state.pitch = float(self.controller.command[0]), float(self.controller.command[1])
         state.gaze_established = self.gaze_established
+        state.seeking_status = self.seeking_status if mode == "seeking" else ""
         for entry in self.controller.ior.entries:
             state.inhibited.append(SalientPoint(x=float(entry.yaw), y=float(entry.pitch),
                                                 score=float(self.controller.ior.weight(entry, now)), depth=math.nan))
@@ -195,14 +207,23 @@ class OvertAttentionNode(DecLifecycleNode):
             self.state_pub.publish(state)
 
     def _seek(self, chosen: Optional[Candidate], now: float) -> None:
+        """Seeking: mutual gaze held for seeking_gaze_duration succeeds; none by seeking_timeout fails.
+        The result stays in the state until the mode is set again."""
+        if self.seeking_status != "searching":
+            return
         if chosen is not None and chosen.kind == "face" and chosen.mutual_gaze:
             self.gaze_since = self.gaze_since or now
             if now - self.gaze_since >= self.params["seeking_gaze_duration"]:
                 self.gaze_established = True
+                self.seeking_status = "succeeded"
+                self.get_logger().info(f"seeking: mutual gaze with face {chosen.id} "
+                                       f"after {now - self.seek_started:.1f} s")
+                return
         else:
             self.gaze_since = None
-        if not self.gaze_established and now - self.seek_started > self.params["seeking_timeout"]:
-            self.get_logger().info("seeking: no mutual gaze before the timeout")
+        if now - self.seek_started > self.params["seeking_timeout"]:
+            self.seeking_status = "failed"
+            self.get_logger().info(f"seeking: no mutual gaze within {self.params['seeking_timeout']:.1f} s")
 
     def _location_angles(self):
         if self.pose is None:
@@ -230,7 +251,7 @@ class OvertAttentionNode(DecLifecycleNode):
             self.head_pub.publish(JointAnglesWithSpeed(joint_names=["HeadYaw", "HeadPitch"],
                                                        joint_angles=[p["default_yaw"], p["default_pitch"]],
                                                        speed=float(p["default_move_speed"])))
-            self.controller.command = (p["default_yaw"], p["default_pitch"])
+            self.controller.reset_command(p["default_yaw"], p["default_pitch"])
 
     def _set_enabled(self, request: SetBool.Request, response: SetBool.Response):
         with self._lock:
@@ -257,10 +278,15 @@ class OvertAttentionNode(DecLifecycleNode):
             self.mode = mode
             self.location = location
             self.seek_started, self.gaze_since, self.gaze_established = time.monotonic(), None, False
+            self.seeking_status = "searching"
         if mode == "disabled":
             self._go_default()
         response.success, response.message = True, f"mode {mode}"
         return response
+
+
+def _seconds(stamp) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
 
 
 def main(args: Optional[list[str]] = None) -> None:

@@ -3,8 +3,8 @@ import math
 
 import pytest
 
-from overt_attention.attention import (AttentionController, Candidate, InhibitionOfReturn, Settings,
-                                       pixel_to_head)
+from overt_attention.attention import (EXPLORE_ID, AttentionController, Candidate, HeadHistory,
+                                       InhibitionOfReturn, Settings, angular_distance, pixel_to_head)
 
 
 def face(id_, yaw, gaze=False, depth=2.0, score=0.9):
@@ -85,3 +85,55 @@ def test_head_commands_are_smoothed_thresholded_and_limited():
     assert c.head_command((0.41, -0.2), "face") is None                # below 2 degrees
     c = AttentionController(Settings(target_smoothing_alpha=1.0))
     assert c.head_command((3.0, 1.0), "saliency") == (pytest.approx(1.2), pytest.approx(0.3))
+
+
+def test_head_converges_within_the_threshold_of_a_still_target():
+    c = AttentionController(Settings(target_smoothing_alpha=0.4, min_angular_change_deg=2.0), 0.0, 0.0)
+    sent = [cmd for cmd in (c.head_command((0.5, 0.0), "face") for _ in range(40)) if cmd is not None]
+    assert abs(sent[-1][0] - 0.5) < math.radians(2.0)       # not stuck a smoothing step short
+    assert len(sent) < 10                                    # and small corrections are not sent
+
+
+def test_a_place_just_left_is_not_eligible_and_scanning_explores_when_nothing_else_is_in_view():
+    s = Settings(saliency_max_dwell=1.0, saliency_min_cooldown=0.5, ior_radius_deg=15.0)
+    c = AttentionController(s, 0.0, 0.0)
+    only = peak(0.2, 0.9, pitch=0.0)
+    assert c.select([only], 0.0, explore=True) is only
+    nxt = c.select([only], 1.5, explore=True)               # dwell over and nothing else in view
+    assert nxt.id == EXPLORE_ID and angular_distance((nxt.yaw, nxt.pitch), (0.2, 0.0)) > math.radians(15)
+    assert c.select([only], 1.7, explore=True) is nxt        # the camera gets time to see the new direction
+    assert c.select([only], 2.5, explore=True).id == EXPLORE_ID    # the old place is still inhibited
+    without = AttentionController(s, 0.0, 0.0)               # social / no explore: stays on the only place
+    without.select([only], 0.0)
+    assert without.select([only], 1.5) is only
+
+
+def test_exploration_visits_the_least_inhibited_directions_in_turn():
+    s = Settings(saliency_max_dwell=1.0, saliency_min_cooldown=0.5, saliency_yaw_lim=1.0)
+    c = AttentionController(s, 0.0, 0.0)
+    visited = []
+    t = 0.0
+    for _ in range(6):
+        target = c.select([], t, explore=True)
+        assert target is not None and target.id == EXPLORE_ID
+        if not visited or (target.yaw, target.pitch) != visited[-1]:
+            visited.append((target.yaw, target.pitch))
+        c.smoothed = (target.yaw, target.pitch)              # the head got there
+        t += 0.6
+    assert len(visited) >= 5
+    for i, a in enumerate(visited):                          # none revisited while still inhibited
+        assert all(angular_distance(a, b) > 1e-6 for b in visited[i + 1:]), visited
+    assert all(abs(y) <= 1.0 + 1e-9 for y, _ in visited)
+
+
+def test_head_history_gives_the_pose_at_the_image_time():
+    h = HeadHistory(horizon=1.0)
+    assert h.at(5.0) is None
+    h.add(10.0, 0.0, 0.0)
+    h.add(10.1, 0.2, -0.1)
+    assert h.at(10.05) == (pytest.approx(0.1), pytest.approx(-0.05))
+    assert h.at(9.0) == (0.0, 0.0) and h.at(11.0) == (0.2, -0.1)
+    h.add(12.0, 0.3, 0.0)                                    # older than the horizon is forgotten
+    assert h.at(10.05) == (0.3, 0.0)
+    h.add(1.0, -0.4, 0.0)                                    # the clock went back (a bag restarted)
+    assert h.latest() == (-0.4, 0.0) and h.at(12.0) == (-0.4, 0.0)
