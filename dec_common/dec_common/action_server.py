@@ -78,6 +78,8 @@ class DecActionServer:
       accepted and immediately aborted with the reason in the result, so callers see why; with
       ``"reject"`` it is rejected outright (the reason is logged).
     * ``preempt=True``: a new goal stops the running one (its result reports the pre-emption).
+    * ``concurrent=True``: goals execute side by side (the execute function orders them itself, e.g. a
+      speech queue); ``stop_active`` stops them all.
     * cancel is always accepted; execute sees it through ``ctx.stop_requested``.
     * ``failure_fields``: result fields set when a goal is refused (e.g. PlayAudio's status "failed"), for
       result types without a message field (the reason is logged either way).
@@ -86,7 +88,7 @@ class DecActionServer:
     def __init__(self, node: Node, action_type: Any, name: str,
                  execute: Callable[[GoalContext], tuple], validate: Optional[Validator] = None,
                  preempt: bool = True, invalid_goals: str = "abort", feedback_period: float = 0.1,
-                 callback_group: Any = None, failure_fields: Optional[dict] = None):
+                 callback_group: Any = None, failure_fields: Optional[dict] = None, concurrent: bool = False):
         if invalid_goals not in ("abort", "reject"):
             raise ValueError("invalid_goals must be 'abort' or 'reject'")
         self.node = node
@@ -100,6 +102,8 @@ class DecActionServer:
         self._failure_fields = dict(failure_fields or {})
         self._lock = threading.Lock()
         self._active: Optional[GoalContext] = None
+        self._concurrent = concurrent
+        self._running: set[GoalContext] = set()
         self._invalid: dict[bytes, str] = {}
         self.server = ActionServer(
             node, action_type, name, execute_callback=self._execute,
@@ -129,7 +133,8 @@ class DecActionServer:
             return fill_result(self.action_type, False, reason, **self._failure_fields)
         ctx = GoalContext(handle, self.action_type, self._feedback_period)
         with self._lock:
-            previous, self._active = self._active, ctx
+            self._running.add(ctx)
+            previous, self._active = (None if self._concurrent else self._active), ctx
         if previous is not None:
             if self._preempt:
                 previous.preempted.set()
@@ -137,6 +142,7 @@ class DecActionServer:
                 handle.abort()
                 with self._lock:
                     self._active = previous
+                    self._running.discard(ctx)
                 return fill_result(self.action_type, False, "another goal is running")
         try:
             outcome = self._execute_fn(ctx)
@@ -147,8 +153,9 @@ class DecActionServer:
             success, message, extra = False, f"execution failed: {exc}", {}
         finally:
             with self._lock:
+                self._running.discard(ctx)
                 if self._active is ctx:
-                    self._active = None
+                    self._active = next(iter(self._running), None) if self._concurrent else None
         result = fill_result(self.action_type, success, message, **extra)
         if not handle.is_active:
             return result
@@ -167,8 +174,9 @@ class DecActionServer:
 
     def stop_active(self) -> None:
         """Ask the running goal to stop (used by stop services and deactivate)."""
-        ctx = self._active
-        if ctx is not None:
+        with self._lock:
+            running = list(self._running)
+        for ctx in running:
             ctx.preempted.set()
 
     def destroy(self) -> None:
