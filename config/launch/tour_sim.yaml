@@ -1,6 +1,6 @@
 description: >
   The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
-  naoqi_bridge (sim backend), animate_behavior, gesture_execution and overt_attention now; text_to_speech,
+  naoqi_bridge (sim backend), animate_behavior, gesture_execution, overt_attention and text_to_speech now;
   behavior_controller, then perception, speech, conversation and navigation.
 nodes:
   - name: naoqi_bridge
@@ -35,4 +35,9 @@ nodes:
     params_files: [overt_attention_configuration.yaml]
     # until face_detection and localization land, the simulator's ground truth stands in
     parameters: {localization_topic: /sim/robot_pose, faces_topic: /sim/face_detection/data}
+    respawn: true
+  - name: text_to_speech
+    package: text_to_speech
+    executable: text_to_speech
+    params_files: [text_to_speech_configuration.yaml]
     respawn: true

@@ -257,10 +257,25 @@ def spin_node(node_factory: Callable[[], LifecycleNode], args: Optional[list[str
 
 
 def _shutdown_lifecycle(node: LifecycleNode) -> None:
-    """Run the shutdown transition so resources are released even when the process is interrupted."""
+    """Run the shutdown transition so resources are released even when the process is interrupted. After
+    Ctrl-C the context is already shut down and rclpy refuses the transition: then the hooks run directly
+    (so files are written, devices and sessions closed)."""
+    if not isinstance(node, LifecycleNode):
+        return
     try:
-        if isinstance(node, LifecycleNode) and node._state_machine.current_state[1] in (
-                "unconfigured", "inactive", "active"):
-            node.trigger_shutdown()
+        label = node._state_machine.current_state[1]
+    except Exception:
+        label = "unknown"
+    if label not in ("unconfigured", "inactive", "active"):
+        return
+    try:
+        node.trigger_shutdown()
+        return
     except Exception:
         pass
+    if isinstance(node, DecLifecycleNode):
+        if label == "active":
+            node._run_hook("stop", node.stop)
+        if node._configured:
+            node._run_hook("release", node.release)
+            node._configured = False

@@ -120,8 +120,14 @@ class InhibitionOfReturn:
     def weight(self, entry: IorEntry, now: float) -> float:
         return self.max_suppression * 0.5 ** ((now - entry.t) / self.half_life)
 
-    def add(self, yaw: float, pitch: float, now: float) -> None:
+    def add(self, yaw: float, pitch: float, now: float, merge_radius: float = 0.0) -> None:
+        """Inhibit a place just attended; a place within ``merge_radius`` of an existing entry is the same
+        place: that entry is renewed instead of adding another."""
         self.cleanup(now)
+        for e in self.entries:
+            if angular_distance((yaw, pitch), (e.yaw, e.pitch)) <= merge_radius:
+                e.t = now
+                return
         self.entries.append(IorEntry(yaw, pitch, now))
         del self.entries[:-IOR_MAX_ENTRIES]
 
@@ -220,7 +226,7 @@ class AttentionController:
                 # dwelled long enough: move on to another place, or explore when there is none in view
                 same = math.radians(self.s.same_target_threshold_deg)
                 if self.s.enable_ior:
-                    self.ior.add(current.yaw, current.pitch, now)
+                    self.ior.add(current.yaw, current.pitch, now, same)
                 self.target = None
                 others = [c for c in pool
                           if angular_distance((c.yaw, c.pitch), (current.yaw, current.pitch)) > same
@@ -260,7 +266,7 @@ class AttentionController:
 
     def _switch(self, candidate: Candidate, now: float) -> Candidate:
         if self.target is not None and self.target.kind == "saliency" and self.s.enable_ior:
-            self.ior.add(self.target.yaw, self.target.pitch, now)
+            self.ior.add(self.target.yaw, self.target.pitch, now, math.radians(self.s.same_target_threshold_deg))
         self.target, self.target_since, self.last_switch = candidate, now, now
         return candidate
 

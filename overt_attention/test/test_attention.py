@@ -68,6 +68,9 @@ def test_ior_bookkeeping():
     assert len(ior.entries) == 20
     ior.cleanup(100.0)
     assert ior.entries == []                                      # decayed below 0.05
+    ior.add(0.0, 0.0, 200.0, merge_radius=0.05)
+    ior.add(0.03, 0.0, 201.0, merge_radius=0.05)                  # the same place: renewed, not added
+    assert len(ior.entries) == 1 and ior.entries[0].t == 201.0 and ior.entries[0].yaw == 0.0
 
 
 def test_pixel_to_angle_against_the_field_of_view():

@@ -46,6 +46,7 @@ class Utterance:
     message: str = ""
     interrupted: bool = False
     stop_reason: str = ""
+    playing: bool = False                     # true from the first sample until the last has played
     # timeline, monotonic seconds
     submitted: float = field(default_factory=time.monotonic)
     first_audio: Optional[float] = None
@@ -90,6 +91,7 @@ def speak(utt: Utterance, engine, sink: Optional[AudioSink], hooks: Hooks, looka
 
 def _speak_on_robot(utt: Utterance, engine: RobotSpeech, sentences: list[str], hooks: Hooks) -> None:
     hooks.playback_started(utt)
+    utt.playing = True
     try:
         for i, sentence in enumerate(sentences):
             if utt.stopped:
@@ -104,6 +106,7 @@ def _speak_on_robot(utt: Utterance, engine: RobotSpeech, sentences: list[str], h
                 time.sleep(0.01)
             utt.spans.append((start, min(end, time.monotonic())))
     finally:
+        utt.playing = False
         utt.audio_end = time.monotonic()
         hooks.playback_ended(utt)
     _finish_stopped_or_done(utt)
@@ -162,6 +165,7 @@ def _speak_pcm(utt: Utterance, engine: SpeechEngine, sink: AudioSink, sentences:
             if not started:
                 started = True
                 hooks.playback_started(utt)
+                utt.playing = True
             utt.sentence_index = i
             hooks.sentence_started(utt)
             if not sink.play(samples, rate, lambda: utt.stopped):
@@ -180,6 +184,7 @@ def _speak_pcm(utt: Utterance, engine: SpeechEngine, sink: AudioSink, sentences:
         abandon.set()
         worker.join(timeout=5.0)
         utt.spans = list(sink.spans)
+        utt.playing = False
         if started:
             utt.first_audio = utt.spans[0][0] if utt.spans else utt.first_audio
             utt.audio_end = time.monotonic() if utt.stopped else max((e for _, e in utt.spans), default=None)

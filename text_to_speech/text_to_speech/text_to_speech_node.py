@@ -102,9 +102,10 @@ class TextToSpeechNode(DecLifecycleNode):
         self.queue: Optional[SpeechQueue] = None
         self.server: Optional[DecActionServer] = None
         self.speaking_pub = self.speech_pub = None
-        self.clients: dict[str, Any] = {}
+        self.bridge_clients: dict[str, Any] = {}   # service and action clients by role
         self.subs: list = []
         self._mute_warned = False
+        self.last_utterance: Optional[Utterance] = None    # the latest one spoken (timeline for benchmarks)
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
@@ -123,7 +124,7 @@ class TextToSpeechNode(DecLifecycleNode):
                 raise RuntimeError(f"engine {params['engine']}: {exc}") from exc
             self.sink = self._make_sink(where, params, group)
             self.sink.open()
-        self.clients["mute"] = self.create_client(SetBool, params["mute_service"], callback_group=group)
+        self.bridge_clients["mute"] = self.create_client(SetBool, params["mute_service"], callback_group=group)
         self.server = DecActionServer(self, TTS, params["action_name"], self._execute, validate=self._validate,
                                       concurrent=True, callback_group=group)
         self.get_logger().info(f"engine {params['engine']}"
@@ -152,7 +153,7 @@ class TextToSpeechNode(DecLifecycleNode):
         timeout = p["bridge_timeout"]
         if p["playback_method"] == "stream":
             send = self.create_client(SendAudioBuffer, p["send_audio_service"], callback_group=group)
-            self.clients["send"] = send
+            self.bridge_clients["send"] = send
 
             def stream(pcm) -> None:
                 call = ServiceCall(send, SendAudioBuffer.Request(audio_data=array.array("h", pcm.tobytes())),
@@ -164,7 +165,7 @@ class TextToSpeechNode(DecLifecycleNode):
         load = self.create_client(LoadAudioFile, p["load_audio_service"], callback_group=group)
         unload = self.create_client(UnloadAudioFile, p["unload_audio_service"], callback_group=group)
         player = ActionClient(self, PlayAudio, p["play_audio_action"], callback_group=group)
-        self.clients.update(load=load, unload=unload, play=player)
+        self.bridge_clients.update(load=load, unload=unload, play=player)
 
         def load_file(data: bytes) -> str:
             call = ServiceCall(load, LoadAudioFile.Request(audio_data=array.array("B", data)),
@@ -219,12 +220,12 @@ class TextToSpeechNode(DecLifecycleNode):
         if self.engine is not None and hasattr(self.engine, "close"):
             self.engine.close()
         self.engine = None
-        for client in self.clients.values():
+        for client in self.bridge_clients.values():
             if isinstance(client, ActionClient):
                 client.destroy()
             else:
                 self.destroy_client(client)
-        self.clients = {}
+        self.bridge_clients = {}
         for pub in (self.speaking_pub, self.speech_pub):
             if pub is not None:
                 self.destroy_lifecycle_publisher(pub)
@@ -288,14 +289,14 @@ class TextToSpeechNode(DecLifecycleNode):
     def _on_voice_activity(self, msg: Bool) -> None:
         queue = self.queue
         utt = queue.current if queue is not None else None
-        if msg.data and self.params["barge_in"] and utt is not None and utt.first_audio is not None \
-                and not utt.done.is_set():
+        if msg.data and self.params["barge_in"] and utt is not None and utt.playing:
             self.get_logger().info(f"barge-in: the visitor speaks; dropping the rest of '{utt.label}'")
             utt.stop("barge-in")
 
     # ------------------------------------------------------------------ playback
     def _speak(self, utt: Utterance) -> None:
         self.debug(f"speaking ({utt.source}): {utt.text!r}")
+        self.last_utterance = utt
         speak(utt, self.engine, self.sink, Hooks(playback_started=self._playback_started,
                                                  playback_ended=self._playback_ended))
         self.debug(f"done: {utt.message}")
@@ -314,7 +315,7 @@ class TextToSpeechNode(DecLifecycleNode):
         """Mute (True) or unmute speech recognition; absent service: warn once and carry on speaking."""
         if not self.params["mute_microphone"]:
             return
-        client = self.clients.get("mute")
+        client = self.bridge_clients.get("mute")
         if client is None or not client.service_is_ready():
             if not self._mute_warned:
                 self.get_logger().warning(f"{self.params['mute_service']} is not available: speaking without "
