@@ -1,0 +1,1 @@
+"""behavior_controller: BehaviorTree.CPP v4 missions on py_trees, the DEC node library and knowledge bases."""

@@ -1,0 +1,101 @@
+"""BehaviorTree.CPP-style blackboards: one scope per tree instance, SubTree port remapping, _autoremap,
+and typed reads of `{key}` references and literals (no ROS)."""
+from __future__ import annotations
+
+import re
+from typing import Any, Optional
+
+REFERENCE = re.compile(r"^\{([^{}]+)\}$")
+_MISSING = object()
+
+
+class PortError(ValueError):
+    """A port value that cannot be read or converted (the message names the port and value)."""
+
+
+def reference(raw: Any) -> Optional[str]:
+    """The blackboard key of a `{key}` port value, else None."""
+    if isinstance(raw, str):
+        m = REFERENCE.match(raw.strip())
+        if m:
+            return m.group(1).strip()
+    return None
+
+
+def convert(value: Any, kind: type, what: str) -> Any:
+    """Convert a literal or blackboard value to the port's type (BT.CPP's string conversions)."""
+    if kind is object or value is None:
+        return value
+    if kind is bool:
+        if isinstance(value, bool):
+            return value
+        text = str(value).strip().lower()
+        if text in ("true", "1", "yes"):
+            return True
+        if text in ("false", "0", "no"):
+            return False
+        raise PortError(f"{what}: {value!r} is not a boolean (true/false)")
+    if kind in (int, float):
+        if isinstance(value, bool):
+            raise PortError(f"{what}: {value!r} is not a number")
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise PortError(f"{what}: {value!r} is not a number") from None
+        if kind is int:
+            if number != int(number):
+                raise PortError(f"{what}: {value!r} is not an integer")
+            return int(number)
+        return number
+    if kind is str:
+        return value if isinstance(value, str) else str(value)
+    if kind is list:
+        if isinstance(value, (list, tuple)):
+            return list(value)
+        if isinstance(value, str):
+            return [v.strip() for v in value.split(";") if v.strip()]
+        raise PortError(f"{what}: {value!r} is not a list")
+    return value
+
+
+class Blackboard:
+    """Entries of one tree scope. A SubTree's scope maps its keys to the parent's through ``remap``
+    (internal key -> "{parent_key}" or a literal) and, with ``autoremap``, shares every other key."""
+
+    def __init__(self, parent: Optional["Blackboard"] = None, remap: Optional[dict[str, str]] = None,
+                 autoremap: bool = False):
+        self.parent = parent
+        self.remap = dict(remap or {})
+        self.autoremap = autoremap
+        self._entries: dict[str, Any] = {}
+
+    def get(self, key: str, default: Any = _MISSING) -> Any:
+        if key in self._entries:
+            return self._entries[key]
+        if self.parent is not None:
+            if key in self.remap:
+                ref = reference(self.remap[key])
+                return self.parent.get(ref, default) if ref is not None else self.remap[key]
+            if self.autoremap:
+                return self.parent.get(key, default)
+        if default is _MISSING:
+            raise KeyError(key)
+        return default
+
+    def has(self, key: str) -> bool:
+        return self.get(key, _MISSING) is not _MISSING
+
+    def set(self, key: str, value: Any) -> None:
+        if self.parent is not None:
+            if key in self.remap:
+                ref = reference(self.remap[key])
+                if ref is not None:
+                    self.parent.set(ref, value)
+                    return
+            elif self.autoremap:
+                self.parent.set(key, value)
+                return
+        self._entries[key] = value
+
+    def items(self) -> dict[str, Any]:
+        return dict(self._entries)
