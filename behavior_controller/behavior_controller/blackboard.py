@@ -7,6 +7,7 @@ from typing import Any, Optional
 
 REFERENCE = re.compile(r"^\{([^{}]+)\}$")
 _MISSING = object()
+_ABSENT = object()
 
 
 class PortError(ValueError):
@@ -83,7 +84,7 @@ class Blackboard:
         return default
 
     def has(self, key: str) -> bool:
-        return self.get(key, _MISSING) is not _MISSING
+        return self.get(key, _ABSENT) is not _ABSENT
 
     def set(self, key: str, value: Any) -> None:
         if self.parent is not None:

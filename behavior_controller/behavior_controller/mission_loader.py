@@ -201,7 +201,7 @@ class MissionLoader:
         node_id = el.attrs.get("ID") if el.tag in WRAPPER_TAGS else el.tag
         if el.tag in WRAPPER_TAGS and not node_id:
             raise MissionError(f"{el.where}: <{el.tag}> needs an ID ({parent_path})")
-        label = el.attrs.get("name") or node_id
+        label = el.attrs.get("name") or (el.attrs.get("ID", node_id) if node_id == "SubTree" else node_id)
         path = f"{parent_path}/{label}"
         if node_id == "SubTree":
             return self._build_subtree(el, blackboard, path, stack)

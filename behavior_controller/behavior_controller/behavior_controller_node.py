@@ -1,0 +1,229 @@
+"""behavior_controller (lifecycle): loads the mission and the knowledge bases on configure, ticks the tree
+at tick_rate while active, halts it on deactivate, and reports every status change and LogEvent as a
+TourEvent on /behavior_controller/events."""
+from __future__ import annotations
+
+import threading
+import time
+from pathlib import Path
+from typing import Any, Optional
+
+from py_trees.common import Status
+from rclpy.action import ActionClient
+from rclpy.callback_groups import ReentrantCallbackGroup
+from std_msgs.msg import String
+from std_srvs.srv import SetBool, Trigger
+
+from dec_common.calls import ActionCall, ServiceCall
+from dec_common.lifecycle_node import DecLifecycleNode, spin_node
+from dec_common.messages import get_interface
+from dec_common.parameters import ParamSpec
+from dec_common.paths import resolve_config_path
+from dec_common.periodic import PeriodicThread
+from dec_common.qos import RELIABLE_SENSOR_QOS
+from dec_interfaces.action import TTS, AnimateBehavior, ConversationManager, Gesture, SpeechRecognition
+from dec_interfaces.msg import FaceDetection, PersonDetection, TourEvent
+from dec_interfaces.srv import SetAttentionMode
+from naoqi_bridge_msgs.action import SpeechWithFeedback
+
+from .bt_node import BtNode, TreeContext
+from .knowledge import KnowledgeManager
+from .library import DEC_LIBRARY
+from .mission_loader import MissionLoader, Registry
+from .tree_view import render_ascii
+
+ACTIONS = {  # role: (parameter, default name, type)
+    "animate": ("animate_behavior_action", "/animate_behavior", AnimateBehavior),
+    "gesture": ("gesture_action", "/gesture_execution", Gesture),
+    "tts": ("tts_action", "/text_to_speech", TTS),
+    "speech_with_feedback": ("speech_with_feedback_action", "/naoqi_driver/speech_with_feedback", SpeechWithFeedback),
+    "speech_recognition": ("speech_recognition_action", "/speech_recognition", SpeechRecognition),
+    "conversation": ("conversation_action", "/conversation_manager", ConversationManager),
+}
+SERVICES = {
+    "animate_stop": ("animate_stop_service", "/animate_behavior/stop", Trigger),
+    "attention_enabled": ("attention_enabled_service", "/overt_attention/set_enabled", SetBool),
+    "attention_mode": ("attention_mode_service", "/overt_attention/set_mode", SetAttentionMode),
+    "speech_listening": ("speech_listening_service", "/speech_event/set_enabled", SetBool),
+}
+TOPICS = {
+    "faces": ("faces_topic", "/face_detection/data", FaceDetection),
+    "persons": ("persons_topic", "/person_detection/data", PersonDetection),
+    "speech_text": ("speech_text_topic", "/speech_event/text", String),
+}
+LEVELS = ("debug", "info", "warn", "error")
+
+
+def _name_params() -> list[ParamSpec]:
+    specs = []
+    for role, (param, default, _) in list(ACTIONS.items()) + list(SERVICES.items()) + list(TOPICS.items()):
+        specs.append(ParamSpec(param, default, f"Name of the {role} server or topic."))
+    return specs
+
+
+class BehaviorControllerNode(DecLifecycleNode):
+    PARAMETERS = (
+        ParamSpec("scenario_specification", "first_tour", "Mission XML: a path, or a name under config/tour/."),
+        ParamSpec("environment_knowledge_base", "dec_environment", "Environment knowledge base: path or name."),
+        ParamSpec("culture_knowledge_base", "dec_culture", "Culture knowledge base: path or name."),
+        ParamSpec("main_tree", "", "Tree to run (empty: main_tree_to_execute)."),
+        ParamSpec("language", "english", "Language of exhibit speech and phrases put on the blackboard."),
+        ParamSpec("tick_rate", 50.0, "Tree ticks per second.", minimum=1.0, maximum=200.0),
+        ParamSpec("server_timeout", 5.0, "Longest wait for an action or service server (s).", minimum=0.1,
+                  maximum=120.0),
+        ParamSpec("navigate_action", "/navigate_to_pose", "Name of the navigation action."),
+        ParamSpec("navigate_action_type", "dec_interfaces/action/NavigateToPose",
+                  "Navigation action type (nav2_msgs/action/NavigateToPose works too)."),
+        ParamSpec("use_speech_with_feedback", False, "SpeechWithFeedback uses the bridge's action, not TTS."),
+        ParamSpec("print_tree", False, "Print the tree with statuses whenever a status changes (verbose)."),
+        ParamSpec("restart_when_done", False, "Start the mission again from the root after it ends."),
+        *_name_params(),
+    )
+
+    def __init__(self, **kwargs: Any):
+        super().__init__("behavior_controller", **kwargs)
+        self.mission = None
+        self.knowledge: Optional[KnowledgeManager] = None
+        self.events_pub = None
+        self.action_clients: dict[str, ActionClient] = {}
+        self.service_clients: dict[str, Any] = {}
+        self.subs: list = []
+        self.latest_msgs: dict[str, tuple[Any, float]] = {}
+        self.loop: Optional[PeriodicThread] = None
+        self.outcome: Optional[Status] = None
+        self._changed = False
+        self._lock = threading.Lock()
+        self.tick_times: list[float] = []
+
+    # ------------------------------------------------------------------ lifecycle
+    def acquire(self, params: dict[str, Any]) -> None:
+        mission_path = resolve_config_path(params["scenario_specification"], "tour", (".xml",))
+        env = resolve_config_path(params["environment_knowledge_base"], "tour", (".yaml",))
+        culture = resolve_config_path(params["culture_knowledge_base"], "tour", (".yaml",))
+        self.knowledge = KnowledgeManager.load(env, culture)
+        for warning in self.knowledge.warnings:
+            self.get_logger().warning(warning)
+        context = TreeContext(observer=self._on_status, host=self, knowledge=self.knowledge)
+        t0 = time.perf_counter()
+        self.mission = MissionLoader(Registry(DEC_LIBRARY), context).load(mission_path, params["main_tree"])
+        self.get_logger().info(f"mission {mission_path} ({len(self.mission.nodes())} nodes, tree "
+                               f"'{self.mission.main_tree}') loaded in {(time.perf_counter() - t0) * 1000:.0f} ms")
+        self._fill_blackboard(params["language"])
+        self.events_pub = self.create_lifecycle_publisher(TourEvent, "/behavior_controller/events", 50)
+        group = ReentrantCallbackGroup()
+        for role, (param, _, kind) in ACTIONS.items():
+            self.action_clients[role] = ActionClient(self, kind, params[param], callback_group=group)
+        nav_type = get_interface(params["navigate_action_type"])
+        self.navigate_type = nav_type
+        self.action_clients["navigate"] = ActionClient(self, nav_type, params["navigate_action"], callback_group=group)
+        for role, (param, _, kind) in SERVICES.items():
+            self.service_clients[role] = self.create_client(kind, params[param], callback_group=group)
+
+    def _fill_blackboard(self, language: str) -> None:
+        """Phrases of the culture knowledge base as entries the mission can speak: {phrase_greeting},
+        {utility_phrase_1}, ... in the configured language."""
+        bb = self.mission.blackboard
+        for key in self.knowledge.culture:
+            if key.startswith("phrase_") and key.endswith("_english"):
+                name = key[len("phrase_"):-len("_english")]
+                bb.set(f"phrase_{name}", self.knowledge.phrase(name, language))
+        for number in (self.knowledge.culture.get("utility_phrases") or {}).get("english", {}):
+            bb.set(f"utility_phrase_{number}", self.knowledge.utility_phrase(int(number), language))
+        bb.set("language", language)
+
+    def start(self) -> None:
+        for role, (param, _, kind) in TOPICS.items():
+            self.subs.append(self.create_subscription(
+                kind, self.params[param], lambda m, r=role: self.latest_msgs.__setitem__(r, (m, time.monotonic())),
+                RELIABLE_SENSOR_QOS))
+        self.outcome = None
+        self.event("info", "behavior_controller", "mission_started", f"mission '{self.mission.main_tree}' started")
+        self.loop = PeriodicThread(self.params["tick_rate"], self._tick, "behavior_tree",
+                                   on_error=lambda e: self.get_logger().error(f"tick: {e}")).start()
+
+    def stop(self) -> None:
+        if self.loop is not None:
+            self.loop.stop()
+            self.loop = None
+        if self.mission is not None:
+            with self._lock:
+                self.mission.root.halt()       # every running action is cancelled
+        for sub in self.subs:
+            self.destroy_subscription(sub)
+        self.subs = []
+
+    def release(self) -> None:
+        for client in self.action_clients.values():
+            client.destroy()
+        for client in self.service_clients.values():
+            self.destroy_client(client)
+        self.action_clients, self.service_clients = {}, {}
+        if self.events_pub is not None:
+            self.destroy_lifecycle_publisher(self.events_pub)
+            self.events_pub = None
+        self.mission = None
+
+    # ------------------------------------------------------------------ ticking
+    def _tick(self) -> None:
+        with self._lock:
+            if self.mission is None or self.outcome is not None:
+                return
+            self.tick_times.append(time.monotonic())
+            del self.tick_times[:-20000]
+            self.mission.root.tick_once()
+            status = self.mission.root.status
+            if self._changed and self.params["print_tree"] and self.verbose:
+                self.get_logger().info("\n" + render_ascii(self.mission.root))
+            self._changed = False
+            if status in (Status.SUCCESS, Status.FAILURE):
+                self.event("info" if status == Status.SUCCESS else "error", "behavior_controller",
+                           "mission_finished", f"mission '{self.mission.main_tree}' ended with {status.name}",
+                           status=status.name)
+                if self.params["restart_when_done"]:
+                    self.mission.root.halt()
+                else:
+                    self.outcome = status
+
+    def _on_status(self, node: BtNode, old: Status, new: Status) -> None:
+        self._changed = True
+        self.event("debug", node.path, "status", f"{old.name} -> {new.name}", node_id=getattr(node, "node_id", ""),
+                   old=old.name, new=new.name)
+
+    # ------------------------------------------------------------------ the host the leaves use
+    def event(self, level: str, source: str, event: str, message: str, **values: str) -> None:
+        level = level if level in LEVELS else "info"
+        if level != "debug" or self.verbose:
+            log = {"info": self.get_logger().info, "warn": self.get_logger().warning,
+                   "error": self.get_logger().error, "debug": self.get_logger().info}[level]
+            log(f"[{event}] {source}: {message}")
+        if self.events_pub is None:
+            return
+        msg = TourEvent(level=level, source=source, event=event, message=message,
+                        keys=list(values), values=[str(v) for v in values.values()])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.events_pub.publish(msg)
+
+    def send_goal(self, role: str, goal: Any) -> ActionCall:
+        return ActionCall(self.action_clients[role], goal, server_timeout=self.params["server_timeout"])
+
+    def call_service(self, role: str, request: Any) -> ServiceCall:
+        return ServiceCall(self.service_clients[role], request, server_timeout=self.params["server_timeout"],
+                           response_timeout=self.params["server_timeout"])
+
+    def latest(self, role: str) -> tuple[Any, float]:
+        return self.latest_msgs.get(role, (None, -1.0))
+
+    def navigate_goal(self) -> Any:
+        return self.navigate_type.Goal()
+
+    @property
+    def uses_speech_with_feedback(self) -> bool:
+        return bool(self.params["use_speech_with_feedback"])
+
+
+def main(args: Optional[list[str]] = None) -> None:
+    spin_node(BehaviorControllerNode, args, threads=6)
+
+
+if __name__ == "__main__":
+    main()
