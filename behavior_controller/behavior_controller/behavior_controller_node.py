@@ -3,6 +3,8 @@ at tick_rate while active, halts it on deactivate, and reports every status chan
 TourEvent on /behavior_controller/events."""
 from __future__ import annotations
 
+import os
+import sys
 import threading
 import time
 from pathlib import Path
@@ -30,6 +32,7 @@ from .bt_node import BtNode, TreeContext
 from .knowledge import KnowledgeManager
 from .library import DEC_LIBRARY
 from .mission_loader import MissionLoader, Registry
+from .tour_record import TourRecord
 from .tree_view import render_ascii
 
 ACTIONS = {  # role: (parameter, default name, type)
@@ -77,6 +80,10 @@ class BehaviorControllerNode(DecLifecycleNode):
         ParamSpec("use_speech_with_feedback", False, "SpeechWithFeedback uses the bridge's action, not TTS."),
         ParamSpec("print_tree", False, "Print the tree with statuses whenever a status changes (verbose)."),
         ParamSpec("restart_when_done", False, "Start the mission again from the root after it ends."),
+        ParamSpec("exit_when_done", False, "End the process when the mission ends (exit 0 on success, 3 on "
+                  "failure), so a launch profile can end with the tour."),
+        ParamSpec("output_dir", "", "Where tour_events.jsonl, transcript.txt and summary.txt go (empty: "
+                  "$DEC_RUN_DIR; neither: not written)."),
         *_name_params(),
     )
 
@@ -94,12 +101,16 @@ class BehaviorControllerNode(DecLifecycleNode):
         self._changed = False
         self._lock = threading.Lock()
         self.tick_times: list[float] = []
+        self.record: Optional[TourRecord] = None
+        self.exit_code = 0
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
         mission_path = resolve_config_path(params["scenario_specification"], "tour", (".xml",))
         env = resolve_config_path(params["environment_knowledge_base"], "tour", (".yaml",))
         culture = resolve_config_path(params["culture_knowledge_base"], "tour", (".yaml",))
+        out = params["output_dir"] or os.environ.get("DEC_RUN_DIR", "")
+        self.record = TourRecord(Path(out) if out else None)
         self.knowledge = KnowledgeManager.load(env, culture)
         for warning in self.knowledge.warnings:
             self.get_logger().warning(warning)
@@ -161,6 +172,9 @@ class BehaviorControllerNode(DecLifecycleNode):
         if self.events_pub is not None:
             self.destroy_lifecycle_publisher(self.events_pub)
             self.events_pub = None
+        if self.record is not None:
+            self.record.close()
+            self.record = None
         self.mission = None
 
     # ------------------------------------------------------------------ ticking
@@ -183,6 +197,14 @@ class BehaviorControllerNode(DecLifecycleNode):
                     self.mission.root.halt()
                 else:
                     self.outcome = status
+                    if self.record is not None:
+                        stats = tick_statistics(self.tick_times)
+                        self.record.tick_stats = stats
+                        for line in self.record.summary(status.name).splitlines():
+                            self.get_logger().info(line)
+                    if self.params["exit_when_done"]:
+                        self.exit_code = 0 if status == Status.SUCCESS else 3
+                        threading.Thread(target=self._exit, daemon=True).start()
 
     def _on_status(self, node: BtNode, old: Status, new: Status) -> None:
         self._changed = True
@@ -190,18 +212,26 @@ class BehaviorControllerNode(DecLifecycleNode):
                    old=old.name, new=new.name)
 
     # ------------------------------------------------------------------ the host the leaves use
+    def _exit(self) -> None:
+        time.sleep(0.2)              # let the last TourEvents go out
+        self.context.try_shutdown()
+
     def event(self, level: str, source: str, event: str, message: str, **values: str) -> None:
         level = level if level in LEVELS else "info"
-        if level != "debug" or self.verbose:
-            log = {"info": self.get_logger().info, "warn": self.get_logger().warning,
-                   "error": self.get_logger().error, "debug": self.get_logger().info}[level]
-            log(f"[{event}] {source}: {message}")
+        line = self.record.add(level, source, event, message, values) if self.record is not None else None
+        if line is not None:
+            {"warn": self.get_logger().warning, "error": self.get_logger().error}.get(level, self.get_logger().info)(line)
+        elif level != "debug" or self.verbose:
+            self.get_logger().info(f"[{event}] {source}: {message}")
         if self.events_pub is None:
             return
         msg = TourEvent(level=level, source=source, event=event, message=message,
                         keys=list(values), values=[str(v) for v in values.values()])
         msg.header.stamp = self.get_clock().now().to_msg()
-        self.events_pub.publish(msg)
+        try:
+            self.events_pub.publish(msg)
+        except Exception:        # the context is gone (shutting down): the record above still has it
+            pass
 
     def send_goal(self, role: str, goal: Any) -> ActionCall:
         return ActionCall(self.action_clients[role], goal, server_timeout=self.params["server_timeout"])
@@ -221,8 +251,20 @@ class BehaviorControllerNode(DecLifecycleNode):
         return bool(self.params["use_speech_with_feedback"])
 
 
+def tick_statistics(times: list[float]) -> dict[str, float]:
+    """Tick period p50 / p99 / max and jitter (standard deviation), milliseconds."""
+    import numpy as np
+    if len(times) < 3:
+        return {}
+    periods = np.diff(np.asarray(times)) * 1000.0
+    return {"ticks": len(times), "p50_ms": float(np.percentile(periods, 50)),
+            "p99_ms": float(np.percentile(periods, 99)), "max_ms": float(periods.max()),
+            "jitter_ms": float(periods.std())}
+
+
 def main(args: Optional[list[str]] = None) -> None:
-    spin_node(BehaviorControllerNode, args, threads=6)
+    node = spin_node(BehaviorControllerNode, args, threads=6)
+    sys.exit(getattr(node, "exit_code", 0))
 
 
 if __name__ == "__main__":

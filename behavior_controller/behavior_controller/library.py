@@ -159,6 +159,12 @@ class Gesture(ActionLeaf):
     def make_goal(self):
         from dec_interfaces.action import Gesture as G
         kind = self.get_input("gesture_type").strip().lower()
+        if kind in ("point", "deictic"):
+            what = f"points at ({self.get_input('location_x'):.2f}, {self.get_input('location_y'):.2f}, " \
+                   f"{self.get_input('location_z'):.2f})"
+        else:
+            what = " ".join(w for w in (kind, self.get_input("gesture_name")) if w)
+        self.context.host.event("info", self.path, "robot_gesture", what)
         return G.Goal(gesture_type=kind, gesture_name=self.get_input("gesture_name"),
                       gesture_duration=self.get_input("gesture_duration"), bow_nod_angle=self.get_input("bow_nod_angle"),
                       location_x=self.get_input("location_x"), location_y=self.get_input("location_y"),

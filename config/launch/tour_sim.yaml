@@ -41,3 +41,10 @@ nodes:
     executable: text_to_speech
     params_files: [text_to_speech_configuration.yaml]
     respawn: true
+  - name: behavior_controller
+    package: behavior_controller
+    executable: behavior_controller
+    params_files: [behavior_controller_configuration.yaml]
+    # until face_detection lands, the simulator's ground-truth faces tell the mission a visitor is there
+    parameters: {scenario_specification: first_tour, faces_topic: /sim/face_detection/data, exit_when_done: true}
+    ends_launch: true

@@ -234,8 +234,9 @@ def declare_parameter_table(node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
 
 
 def spin_node(node_factory: Callable[[], LifecycleNode], args: Optional[list[str]] = None,
-              threads: int = 0) -> None:
-    """main() body of every node: init, spin on a multi-threaded executor, shut down cleanly on Ctrl-C."""
+              threads: int = 0) -> Optional[LifecycleNode]:
+    """main() body of every node: init, spin on a multi-threaded executor, shut down cleanly on Ctrl-C
+    (or when the node shuts its context down itself); returns the node, destroyed."""
     import rclpy
     from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 
@@ -254,6 +255,7 @@ def spin_node(node_factory: Callable[[], LifecycleNode], args: Optional[list[str
             node.destroy_node()
         if rclpy.ok():
             rclpy.try_shutdown()
+    return node
 
 
 def _shutdown_lifecycle(node: LifecycleNode) -> None:

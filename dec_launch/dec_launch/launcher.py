@@ -323,9 +323,12 @@ class Launcher:
             return
         code = node.proc.returncode
         node.lifecycle = "exited"
-        if code == 0 and node.spec.exit_ok:
+        if code == 0 and (node.spec.exit_ok or node.spec.ends_launch):
             self.say(f"{node.spec.name} finished (exit 0)")
             node.expected_exit = True
+            if node.spec.ends_launch:
+                self.say(f"{node.spec.name} ends the launch")
+                self.stop_event.set()
             return
         self.say(f"{node.spec.name} died (exit code {code})")
         if not node.spec.respawn:

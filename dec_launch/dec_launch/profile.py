@@ -21,6 +21,7 @@ A profile::
         respawn_delay: 1.0              # seconds before the first restart; doubles each time (max 30)
         order: 10                       # start order, lower first (default: file order)
         exit_ok: false                  # a process that may end on its own (exit 0) without failing
+        ends_launch: false              # its exit 0 ends the whole launch (e.g. the tour is over); implies exit_ok
         startup_timeout: 20.0           # seconds to wait for the lifecycle services
     overrides: {heartbeat.rate_hz: 5}  # parameter overrides for nodes of included profiles
 """
@@ -42,7 +43,7 @@ class ProfileError(ValueError):
 
 _NODE_KEYS = {"name", "package", "executable", "namespace", "params_files", "parameters", "remappings",
               "env", "arguments", "managed", "respawn", "max_respawns", "respawn_delay", "order",
-              "exit_ok", "startup_timeout"}
+              "exit_ok", "ends_launch", "startup_timeout"}
 _PROFILE_KEYS = {"description", "include", "environment", "nodes", "overrides"}
 
 
@@ -64,6 +65,7 @@ class NodeSpec:
     respawn_delay: float = 1.0
     order: float = 0.0
     exit_ok: bool = False
+    ends_launch: bool = False
     startup_timeout: float = 20.0
     source: str = ""
 
@@ -124,7 +126,7 @@ def _node_from(data: Any, source: str, index: int, environment: dict) -> NodeSpe
                     order=float(index), source=source)
     typed = {"namespace": str, "params_files": list, "parameters": dict, "remappings": dict, "env": dict,
              "arguments": list, "managed": bool, "respawn": bool, "max_respawns": int,
-             "respawn_delay": (int, float), "order": (int, float), "exit_ok": bool,
+             "respawn_delay": (int, float), "order": (int, float), "exit_ok": bool, "ends_launch": bool,
              "startup_timeout": (int, float)}
     for key, kind in typed.items():
         if key in data:

@@ -1,0 +1,172 @@
+"""The DEC leaves against a fake host: goals and requests built from ports, success, failure, a server
+that is not up (the leaf fails with an event naming it), cancel on halt, perception conditions, the
+exhibit list leaves and blackboard leaves."""
+import math
+from types import SimpleNamespace
+
+import pytest
+from py_trees.common import Status
+
+from behavior_controller.bt_node import TreeContext
+from behavior_controller.controls import Sequence
+from behavior_controller.knowledge import KnowledgeManager
+from behavior_controller.library import DEC_LIBRARY, is_affirmative
+from behavior_controller.mission_loader import MissionLoader, Registry
+from dec_common.paths import config_dir
+from dec_interfaces.action import NavigateToPose
+
+S, F, R = Status.SUCCESS, Status.FAILURE, Status.RUNNING
+TOUR = config_dir() / "tour"
+
+
+class FakeCall:
+    def __init__(self, request, states, result=None, error=""):
+        self.request, self.states, self.result, self.response = request, list(states), result, result
+        self.error, self.feedback, self.cancelled = error, None, False
+
+    def poll(self):
+        state = self.states.pop(0) if len(self.states) > 1 else self.states[0]
+        return SimpleNamespace(value=state)
+
+    def cancel(self):
+        self.cancelled = True
+
+
+class FakeHost:
+    uses_speech_with_feedback = False
+
+    def __init__(self):
+        self.calls, self.events, self.script, self.topics = [], [], {}, {}
+
+    def send_goal(self, role, goal):
+        states, result, error = self.script.get(role, (["pending", "succeeded"], SimpleNamespace(success=True,
+                                                                                             message="ok"), ""))
+        call = FakeCall(goal, states, result, error)
+        self.calls.append((role, call))
+        return call
+
+    call_service = send_goal
+
+    def latest(self, role):
+        return self.topics.get(role, (None, -1.0))
+
+    def navigate_goal(self):
+        return NavigateToPose.Goal()
+
+    def event(self, level, source, event, message, **values):
+        self.events.append((level, event, message))
+
+
+class Clock:
+    t = 100.0
+
+    def __call__(self):
+        return self.t
+
+
+def build(tmp_path, xml, host=None, clock=None):
+    path = tmp_path / "m.xml"
+    path.write_text(f'<root BTCPP_format="4"><BehaviorTree ID="Main">{xml}</BehaviorTree></root>')
+    host = host or FakeHost()
+    k = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
+    ctx = TreeContext(host=host, knowledge=k, clock=clock or Clock())
+    return MissionLoader(Registry(DEC_LIBRARY), ctx).load(path), host
+
+
+def run(mission, ticks=5):
+    for _ in range(ticks):
+        mission.root.tick_once()
+        if mission.root.status != R:
+            break
+    return mission.root.status
+
+
+def test_every_dec_id_is_registered():
+    for node_id in ("AnimateBehavior", "StopAnimateBehavior", "SetOvertAttention", "SetSpeechListening", "Gesture",
+                    "TTS", "SpeechWithFeedback", "Navigate", "SpeechRecognition", "GetVisitorResponse",
+                    "ListenForSpeech", "ConversationManager", "IsVisitorResponseYes", "CheckFaceDetected",
+                    "IsVisitorDiscovered", "IsMutualGazeDiscovered", "SelectExhibit", "RetrieveListOfExhibits",
+                    "PopExhibitFromList", "IsListWithExhibit", "LogEvent", "SetBlackboardValue", "CheckBlackboard",
+                    "SetOvertAttentionMode"):
+        assert node_id in DEC_LIBRARY
+
+
+def test_action_leaves_build_goals_from_ports_and_poll(tmp_path):
+    m, host = build(tmp_path, '<Sequence><Gesture gesture_type="Point" location_x="1.5" location_y="2" '
+                              'location_z="{z}"/><TTS text="Hello" language="sw"/>'
+                              '<Navigate goal_x="3" goal_y="4" goal_theta="1.5708"/></Sequence>')
+    m.blackboard.set("z", 1.2)
+    assert run(m, 10) == S
+    (role1, gesture), (role2, tts), (role3, nav) = host.calls
+    assert role1 == "gesture" and gesture.request.gesture_type == "point" and gesture.request.location_z == 1.2
+    assert gesture.request.gesture_duration == 3000
+    assert role2 == "tts" and tts.request.text == "Hello" and tts.request.language == "sw"
+    assert nav.request.pose.pose.position.x == 3.0 and nav.request.pose.header.frame_id == "map"
+    assert nav.request.pose.pose.orientation.z == pytest.approx(math.sin(1.5708 / 2))
+    assert ("info", "robot_speech", "Hello") in host.events
+
+
+def test_failure_missing_server_and_cancel_on_halt(tmp_path):
+    m, host = build(tmp_path, '<TTS text="Hi"/>')
+    host.script["tts"] = (["pending", "failed"], SimpleNamespace(success=False, message="engine broke"), "")
+    assert run(m) == F and ("warn", "goal_failed", "engine broke") in host.events
+    m, host = build(tmp_path, '<Gesture gesture_type="nod"/>')
+    host.script["gesture"] = (["waiting", "unavailable"], None,
+                              "action server /gesture_execution not available within 5.0 s")
+    assert run(m) == F
+    assert ("warn", "server_problem", "action server /gesture_execution not available within 5.0 s") in host.events
+    m, host = build(tmp_path, '<AnimateBehavior/>')
+    host.script["animate"] = (["pending"], None, "")
+    assert run(m, 3) == R
+    m.root.halt()
+    assert host.calls[0][1].cancelled and m.root.status == Status.INVALID
+
+
+def test_services_and_conditions(tmp_path):
+    m, host = build(tmp_path, '<Sequence><SetOvertAttention enabled="false"/><SetOvertAttentionMode mode="seeking"/>'
+                              '<StopAnimateBehavior/></Sequence>')
+    assert run(m, 10) == S
+    assert host.calls[0][1].request.data is False and host.calls[1][1].request.mode == "seeking"
+    clock = Clock()
+    m, host = build(tmp_path, '<IsMutualGazeDiscovered timeout="2" min_duration="0.5"/>', clock=clock)
+    face = SimpleNamespace(faces=[SimpleNamespace(mutual_gaze=True)])
+    assert run(m, 1) == R
+    host.topics["faces"] = (face, clock.t)
+    assert run(m, 1) == R                      # gaze starts
+    clock.t += 0.6
+    host.topics["faces"] = (face, clock.t)
+    assert run(m, 1) == S
+    m, host = build(tmp_path, '<IsVisitorDiscovered timeout="1"/>', clock=clock)
+    assert run(m, 1) == R
+    clock.t += 1.5
+    assert run(m, 1) == F                      # nobody came
+
+
+def test_exhibit_list_leaves_walk_the_tour(tmp_path):
+    m, host = build(tmp_path, '''<Sequence>
+      <RetrieveListOfExhibits exhibit_list="{queue}"/>
+      <SelectExhibit exhibit_list="{queue}" language="sw"/>
+      <PopExhibitFromList exhibit_list="{queue}" remaining_count="{left}"/></Sequence>''')
+    assert run(m) == S
+    bb = m.blackboard
+    assert bb.get("queue") == [3, 4, 5, 6] and bb.get("left") == 4
+    assert bb.get("exhibit_name") == "Smart farming kiosk" and bb.get("exhibit_speech").startswith("Hapa")
+    assert bb.get("exhibit_goal_theta") == pytest.approx(math.pi / 2)
+    assert bb.get("exhibit_location_z") == 1.35
+
+
+def test_visitor_response_classification_and_blackboard_leaves(tmp_path):
+    assert is_affirmative("Yes please, I would love a tour") and is_affirmative("sure")
+    assert not is_affirmative("No thank you") and not is_affirmative("not now") and not is_affirmative("")
+    m, _ = build(tmp_path, '<Sequence><SetBlackboardValue key="answer" value="yes"/>'
+                           '<CheckBlackboard key="answer" expected="YES"/>'
+                           '<IsVisitorResponseYes visitor_response="{answer}"/></Sequence>')
+    assert run(m) == S
+    m, host = build(tmp_path, '<LogEvent level="loud" message="x"/>')
+    assert run(m) == F and host.events[-1][1] == "node_error"
+
+
+def test_a_missing_blackboard_entry_fails_the_leaf_with_an_event(tmp_path):
+    m, host = build(tmp_path, '<TTS text="{never_set}"/>')
+    assert run(m) == F
+    assert host.events[-1][0] == "error" and "blackboard entry 'never_set' is not set" in host.events[-1][2]

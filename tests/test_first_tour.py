@@ -1,0 +1,46 @@
+"""The first simulated tour end to end, through the same launch profile as `make tour` (tour_sim), with a
+two-exhibit environment knowledge base so it stays short: every node comes up, the mission greets,
+points at and describes each exhibit, says goodbye and ends the launch with exit 0; the run folder keeps
+the TourEvents, the transcript, the summary and the robot's audio."""
+import json
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from dec_common.paths import config_dir
+from dec_common.testing import ros_env
+
+pytestmark = pytest.mark.process
+
+
+def test_first_tour_runs_to_the_end(tmp_path):
+    env = yaml.safe_load((config_dir() / "tour" / "dec_environment.yaml").read_text())
+    env["tour_specification"] = [1, 2, 4]
+    kb = tmp_path / "short_environment.yaml"
+    kb.write_text(yaml.safe_dump(env))
+    run_dir = tmp_path / "run"
+    proc = subprocess.run(
+        [sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir", str(run_dir),
+         "--set", f"behavior_controller.environment_knowledge_base={kb}",
+         "--set", "naoqi_bridge.camera_fps=10.0", "--duration", "240"],
+        capture_output=True, text=True, timeout=300, env=ros_env())
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-4000:]
+    assert "behavior_controller ends the launch" in out, out[-3000:]
+    events = [json.loads(line) for line in (run_dir / "tour_events.jsonl").read_text().splitlines()]
+    names = [e["event"] for e in events]
+    for expected in ("mission_started", "visitor_discovered", "robot_gesture", "exhibit_selected",
+                     "exhibit_presented", "tour_finished", "mission_finished"):
+        assert expected in names, expected
+    presented = [e["message"] for e in events if e["event"] == "exhibit_presented"]
+    assert presented == ["Smart farming kiosk", "Drone delivery model"]
+    finished = [e for e in events if e["event"] == "mission_finished"][-1]
+    assert finished["status"] == "SUCCESS"
+    assert not [e for e in events if e["level"] == "error"], [e for e in events if e["level"] == "error"]
+    transcript = (run_dir / "transcript.txt").read_text()
+    assert 'Pepper says: "Over here is the smart farming kiosk.' in transcript
+    assert "Tour summary: SUCCESS" in (run_dir / "summary.txt").read_text()
+    audio = list((run_dir / "robot_audio").glob("*.wav"))
+    assert len(audio) >= 2 and sum(p.stat().st_size for p in audio) > 500_000   # minutes of robot speech
