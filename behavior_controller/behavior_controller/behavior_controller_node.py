@@ -78,7 +78,8 @@ class BehaviorControllerNode(DecLifecycleNode):
         ParamSpec("navigate_action_type", "dec_interfaces/action/NavigateToPose",
                   "Navigation action type (nav2_msgs/action/NavigateToPose works too)."),
         ParamSpec("use_speech_with_feedback", False, "SpeechWithFeedback uses the bridge's action, not TTS."),
-        ParamSpec("print_tree", False, "Print the tree with statuses whenever a status changes (verbose)."),
+        ParamSpec("print_tree", False, "Print the tree with statuses whenever a status changes (always in "
+                  "verbose mode)."),
         ParamSpec("restart_when_done", False, "Start the mission again from the root after it ends."),
         ParamSpec("exit_when_done", False, "End the process when the mission ends (exit 0 on success, 3 on "
                   "failure), so a launch profile can end with the tour."),
@@ -186,7 +187,7 @@ class BehaviorControllerNode(DecLifecycleNode):
             del self.tick_times[:-20000]
             self.mission.root.tick_once()
             status = self.mission.root.status
-            if self._changed and self.params["print_tree"] and self.verbose:
+            if self._changed and (self.params["print_tree"] or self.verbose):
                 self.get_logger().info("\n" + render_ascii(self.mission.root))
             self._changed = False
             if status in (Status.SUCCESS, Status.FAILURE):
@@ -219,10 +220,16 @@ class BehaviorControllerNode(DecLifecycleNode):
     def event(self, level: str, source: str, event: str, message: str, **values: str) -> None:
         level = level if level in LEVELS else "info"
         line = self.record.add(level, source, event, message, values) if self.record is not None else None
+        if line is None and (level != "debug" or self.verbose):
+            line = f"[{event}] {source}: {message}"
         if line is not None:
-            {"warn": self.get_logger().warning, "error": self.get_logger().error}.get(level, self.get_logger().info)(line)
-        elif level != "debug" or self.verbose:
-            self.get_logger().info(f"[{event}] {source}: {message}")
+            # one call site per severity: rclpy refuses a severity change at the same call site
+            if level == "error":
+                self.get_logger().error(line)
+            elif level == "warn":
+                self.get_logger().warning(line)
+            else:
+                self.get_logger().info(line)
         if self.events_pub is None:
             return
         msg = TourEvent(level=level, source=source, event=event, message=message,
