@@ -44,6 +44,109 @@ def _channels(rgb: np.ndarray, space: str) -> list[np.ndarray]:
     return out
 
 
+def _reconstruct_hybrid(seed: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Grayscale reconstruction by dilation (8-connected) with Vincent's hybrid algorithm (a raster
+    scan, an anti-raster scan, then a FIFO propagation): O(pixels) instead of one dilation per pixel of
+    geodesic distance. Compiled with numba. If its queue ever overflowed, the iterative reconstruction
+    finishes from where it got (any marker between seed and result converges to the same result)."""
+    mask = np.ascontiguousarray(mask, dtype=np.uint8)
+    j, complete = _hybrid(np.minimum(seed, mask).astype(np.uint8), mask)
+    return j if complete else _reconstruct(j, mask, dilate=True)
+
+
+def _hybrid_python(j: np.ndarray, mask: np.ndarray):
+    h, w = j.shape
+    for y in range(h):
+        for x in range(w):
+            m = j[y, x]
+            for dy, dx in ((-1, -1), (-1, 0), (-1, 1), (0, -1)):
+                yy, xx = y + dy, x + dx
+                if 0 <= yy < h and 0 <= xx < w and j[yy, xx] > m:
+                    m = j[yy, xx]
+            j[y, x] = min(m, mask[y, x])
+    capacity = h * w * 4
+    queue_y = np.empty(capacity, np.int32)
+    queue_x = np.empty(capacity, np.int32)
+    head = 0
+    count = 0
+    complete = True
+    for y in range(h - 1, -1, -1):
+        for x in range(w - 1, -1, -1):
+            m = j[y, x]
+            for dy, dx in ((1, 1), (1, 0), (1, -1), (0, 1)):
+                yy, xx = y + dy, x + dx
+                if 0 <= yy < h and 0 <= xx < w and j[yy, xx] > m:
+                    m = j[yy, xx]
+            j[y, x] = min(m, mask[y, x])
+            for dy, dx in ((1, 1), (1, 0), (1, -1), (0, 1)):
+                yy, xx = y + dy, x + dx
+                if 0 <= yy < h and 0 <= xx < w and j[yy, xx] < j[y, x] and j[yy, xx] < mask[yy, xx]:
+                    if count < capacity:
+                        i = (head + count) % capacity
+                        queue_y[i], queue_x[i] = y, x
+                        count += 1
+                    else:
+                        complete = False
+                    break
+    while count > 0:
+        y, x = queue_y[head], queue_x[head]
+        head = (head + 1) % capacity
+        count -= 1
+        for dy in (-1, 0, 1):
+            for dx in (-1, 0, 1):
+                yy, xx = y + dy, x + dx
+                if (dy != 0 or dx != 0) and 0 <= yy < h and 0 <= xx < w and j[yy, xx] < j[y, x] \
+                        and j[yy, xx] != mask[yy, xx]:
+                    j[yy, xx] = min(j[y, x], mask[yy, xx])
+                    if count < capacity:
+                        i = (head + count) % capacity
+                        queue_y[i], queue_x[i] = yy, xx
+                        count += 1
+                    else:
+                        complete = False
+    return j, complete
+
+
+def _normalised_sum_python(flat: np.ndarray) -> np.ndarray:
+    """For binary maps as the columns of ``flat`` (pixels x maps, uint8 0/1): the sum of the maps, each
+    divided by its L2 norm (the square root of its count); empty maps add nothing."""
+    n, c = flat.shape
+    counts = np.zeros(c, np.int64)
+    for i in range(n):
+        for k in range(c):
+            counts[k] += flat[i, k]
+    weights = np.zeros(c, np.float32)
+    for k in range(c):
+        if counts[k] > 0:
+            weights[k] = 1.0 / np.sqrt(np.float32(counts[k]))
+    out = np.zeros(n, np.float32)
+    for i in range(n):
+        acc = np.float32(0.0)
+        for k in range(c):
+            if flat[i, k]:
+                acc += weights[k]
+        out[i] = acc
+    return out
+
+
+def _normalised_sum_numpy(flat: np.ndarray) -> np.ndarray:
+    values = flat.astype(np.float32)
+    counts = np.ones(values.shape[0], np.float32) @ values
+    weights = np.where(counts > 0, 1.0 / np.sqrt(np.maximum(counts, 1.0)), 0.0).astype(np.float32)
+    return values @ weights
+
+
+try:
+    from numba import njit
+    _hybrid = njit(cache=True, nogil=True)(_hybrid_python)
+    _normalised_sum = njit(cache=True, nogil=True)(_normalised_sum_python)
+    HAVE_NUMBA = True
+except ImportError:            # the slower, equally exact numpy paths below are used instead
+    _hybrid = None
+    _normalised_sum = _normalised_sum_numpy
+    HAVE_NUMBA = False
+
+
 def _border_levels(ch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """For every pixel, the best threshold at which it is still connected to the border (8-connected):
     ``above[p]``: the largest t such that a path of pixels > t joins p to the border is ... the bottleneck
@@ -53,11 +156,18 @@ def _border_levels(ch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     reconstruction."""
     seed = np.zeros_like(ch)
     seed[0], seed[-1], seed[:, 0], seed[:, -1] = ch[0], ch[-1], ch[:, 0], ch[:, -1]
+    if HAVE_NUMBA:
+        above = _reconstruct_hybrid(seed, ch)
+        inverse = 255 - ch                      # reconstruction by erosion = dilation of the complement
+        seed = np.zeros_like(inverse)
+        seed[0], seed[-1], seed[:, 0], seed[:, -1] = inverse[0], inverse[-1], inverse[:, 0], inverse[:, -1]
+        below = 255 - _reconstruct_hybrid(seed, inverse)
+        return above, below
     above = _reconstruct(seed, ch, dilate=True)
     seed = np.full_like(ch, 255)
     seed[0], seed[-1], seed[:, 0], seed[:, -1] = ch[0], ch[-1], ch[:, 0], ch[:, -1]
     below = _reconstruct(seed, ch, dilate=False)
-    return above.astype(np.float32), below.astype(np.float32)
+    return above, below
 
 
 _CROSS8 = np.ones((3, 3), np.uint8)
@@ -123,10 +233,8 @@ def saliency_map(rgb: np.ndarray, settings: Optional[BmsSettings] = None) -> np.
                 chunk = cv2.dilate(chunk, kernel)
                 if chunk.ndim == 2:
                     chunk = chunk[..., None]
-            flat = chunk.reshape(-1, chunk.shape[2]).astype(np.float32)
-            counts = np.ones(flat.shape[0], np.float32) @ flat           # binary maps: L2 norm = sqrt(count)
-            weights = np.where(counts > 0, 1.0 / np.sqrt(np.maximum(counts, 1.0)), 0.0).astype(np.float32)
-            total += (flat @ weights).reshape(h, w)
+            # binary maps: the L2 norm is the square root of the count
+            total += _normalised_sum(np.ascontiguousarray(chunk.reshape(-1, chunk.shape[2]))).reshape(h, w)
     if total.max() <= 0:
         return total
     total /= total.max()

@@ -66,6 +66,8 @@ class SaliencyNode(Node):
             self.get_logger().fatal(str(exc))
             raise
         p = self.params
+        # compile (or load from cache) the numba kernels before the first frame
+        saliency_map(np.random.default_rng(0).integers(0, 255, (12, 16, 3), dtype=np.uint8))
         topics = TopicMap.load(p["topic_map_file"] or None)
         color = topics.resolve("color_image", p["camera_type"], compressed=p["use_compressed"])
         self._latest: dict[str, Any] = {}

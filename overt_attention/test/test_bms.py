@@ -65,3 +65,21 @@ def test_peaks_keep_their_distance_and_depth_weights():
     depth = np.array([[0.1, 1.0, 20.0, np.nan]], np.float32)
     assert depth_weights(depth, 0.3, 10.0, 0.2).tolist() == [[pytest.approx(0.2), 1.0, pytest.approx(0.2),
                                                               pytest.approx(0.2)]]
+
+
+def test_compiled_paths_equal_the_numpy_ones():
+    """The numba reconstruction (Vincent's hybrid algorithm) and map sum give exactly what the iterative
+    numpy reconstruction and the BLAS sum give, on photos and on noise."""
+    import cv2
+    from skimage import data
+    from overt_attention import bms
+    assert bms.HAVE_NUMBA
+    rng = np.random.default_rng(1)
+    for img in (data.coffee(), data.astronaut(), rng.integers(0, 255, (120, 160, 3), dtype=np.uint8)):
+        for ch in bms._channels(cv2.resize(img, (160, 120)), "lab"):
+            seed = np.zeros_like(ch)
+            seed[0], seed[-1], seed[:, 0], seed[:, -1] = ch[0], ch[-1], ch[:, 0], ch[:, -1]
+            assert np.array_equal(bms._reconstruct_hybrid(seed, ch), bms._reconstruct(seed, ch, True))
+    flat = (rng.random((500, 40)) > 0.6).astype(np.uint8)
+    flat[:, 3] = 0                                          # an empty map adds nothing
+    assert np.allclose(bms._normalised_sum(flat), bms._normalised_sum_numpy(flat), atol=1e-5)
