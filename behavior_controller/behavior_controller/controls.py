@@ -8,9 +8,12 @@ from .bt_node import IDLE, ControlNode, in_port
 S, F, R = Status.SUCCESS, Status.FAILURE, Status.RUNNING
 
 
-class Sequence(ControlNode):
-    """Ticks children in order; remembers the running child; a failure resets to the first child."""
-    MEMORY_ON_FAILURE = False
+class _InOrder(ControlNode):
+    """Sequence and Fallback: tick children in order, remembering the running child. ``ENDS_ON`` is the
+    child status that ends the node with that status at once (FAILURE for a Sequence, SUCCESS for a
+    Fallback); when every child returned the other status, the node returns it."""
+    ENDS_ON = F
+    MEMORY_ON_END = False
 
     def reset(self) -> None:
         self.index = 0
@@ -24,24 +27,29 @@ class Sequence(ControlNode):
             status = self.tick_child(self.children[self.index])
             if status == R:
                 return R
-            if status == F:
-                keep = self.index if self.MEMORY_ON_FAILURE else 0
+            if status == self.ENDS_ON:
+                keep = self.index if self.MEMORY_ON_END else 0
                 self.halt_children()
                 self.index = keep
-                return F
+                return status
             self.index += 1
         self.index = 0
-        return S
+        return S if self.ENDS_ON == F else F
 
     def stop(self, new_status: Status = IDLE) -> None:
-        keep = getattr(self, "index", 0) if (self.MEMORY_ON_FAILURE and new_status == F) else 0
+        keep = getattr(self, "index", 0) if (self.MEMORY_ON_END and new_status == self.ENDS_ON) else 0
         super().stop(new_status)
         self.index = keep
 
 
+class Sequence(_InOrder):
+    """Ticks children in order; remembers the running child; a failure resets to the first child."""
+    ENDS_ON = F
+
+
 class SequenceWithMemory(Sequence):
     """Like Sequence, but after a failure the next tick resumes at the child that failed."""
-    MEMORY_ON_FAILURE = True
+    MEMORY_ON_END = True
 
 
 class ReactiveSequence(ControlNode):
@@ -59,28 +67,9 @@ class ReactiveSequence(ControlNode):
         return S
 
 
-class Fallback(ControlNode):
+class Fallback(_InOrder):
     """Ticks children in order until one succeeds; remembers the running child."""
-
-    def reset(self) -> None:
-        self.index = 0
-
-    def initialise(self) -> None:
-        if not hasattr(self, "index"):
-            self.index = 0
-
-    def update(self) -> Status:
-        while self.index < len(self.children):
-            status = self.tick_child(self.children[self.index])
-            if status == R:
-                return R
-            if status == S:
-                self.halt_children()
-                self.index = 0
-                return S
-            self.index += 1
-        self.index = 0
-        return F
+    ENDS_ON = S
 
 
 class ReactiveFallback(ControlNode):

@@ -244,14 +244,15 @@ class Navigate(ActionLeaf):
 # ---------------------------------------------------------------------- listening and conversation
 class SpeechRecognition(ActionLeaf):
     ROLE = "speech_recognition"
+    WAIT_PORT, TEXT_PORT = "wait", "transcription"
     PORTS = {"wait": in_port(float, "10.0", "seconds to wait for speech"), "transcription": out_port(str)}
 
     def make_goal(self):
         from dec_interfaces.action import SpeechRecognition as A
-        return A.Goal(wait=self.get_input("wait"))
+        return A.Goal(wait=self.get_input(self.WAIT_PORT))
 
     def on_result(self, result):
-        self.set_output("transcription", result.transcription)
+        self.set_output(self.TEXT_PORT, result.transcription)
         if not result.transcription.strip():
             return F
         self.context.host.event("info", self.path, "visitor_speech", result.transcription)
@@ -259,18 +260,8 @@ class SpeechRecognition(ActionLeaf):
 
 
 class GetVisitorResponse(SpeechRecognition):
+    WAIT_PORT, TEXT_PORT = "timeout", "visitor_response"
     PORTS = {"timeout": in_port(float, "10.0"), "visitor_response": out_port(str)}
-
-    def make_goal(self):
-        from dec_interfaces.action import SpeechRecognition as A
-        return A.Goal(wait=self.get_input("timeout"))
-
-    def on_result(self, result):
-        self.set_output("visitor_response", result.transcription)
-        if not result.transcription.strip():
-            return F
-        self.context.host.event("info", self.path, "visitor_speech", result.transcription)
-        return S
 
 
 class ListenForSpeech(StatefulAction):

@@ -117,6 +117,15 @@ def _speak_pcm(utt: Utterance, engine: SpeechEngine, sink: AudioSink, sentences:
     ready: queue.Queue = queue.Queue(maxsize=lookahead)
     abandon = threading.Event()
 
+    def hand_over(item) -> None:
+        """Put for the player, giving up when the player has abandoned the utterance."""
+        while not abandon.is_set():
+            try:
+                ready.put(item, timeout=0.05)
+                return
+            except queue.Full:
+                continue
+
     def synthesise() -> None:
         for i, sentence in enumerate(sentences):
             if utt.stopped or abandon.is_set():
@@ -127,20 +136,10 @@ def _speak_pcm(utt: Utterance, engine: SpeechEngine, sink: AudioSink, sentences:
                 item = (i, None, 0, f"sentence {i + 1}: {exc}")
             except Exception as exc:      # a broken engine must not leave the player waiting
                 item = (i, None, 0, f"sentence {i + 1}: {type(exc).__name__}: {exc}")
-            while not abandon.is_set():
-                try:
-                    ready.put(item, timeout=0.05)
-                    break
-                except queue.Full:
-                    continue
+            hand_over(item)
             if item[3] is not None:
                 return
-        while not abandon.is_set():
-            try:
-                ready.put(None, timeout=0.05)
-                return
-            except queue.Full:
-                continue
+        hand_over(None)
 
     worker = threading.Thread(target=synthesise, name="tts_synthesis", daemon=True)
     worker.start()
