@@ -58,9 +58,11 @@ def test_node_runs_a_mission_against_fake_servers(tmp_path):
         assert wait_for(lambda: ("tts", "A very long speech.") in goals, 20.0), (goals, [e.message for e in events])
         assert goals[0][0] == "tts" and "welcome" in goals[0][1].lower()     # the culture KB's greeting
         assert ("gesture", "nod", 15) in goals
+        assert wait_for(lambda: any(e.event == "no_animation" for e in events), 5.0)   # events arrive asynchronously
         problem = [e for e in events if e.event == "server_problem"]
         assert problem and "/animate_behavior" in problem[0].message and "not available" in problem[0].message
-        assert any(e.event == "no_animation" for e in events)
+        assert wait_for(lambda: len([e for e in events if e.event == "status"
+                                     and e.source == "Main/Sequence/Gesture"]) >= 2, 5.0)
         gesture_status = [e.message for e in events if e.event == "status" and e.source == "Main/Sequence/Gesture"]
         assert gesture_status[:2] == ["INVALID -> RUNNING", "RUNNING -> SUCCESS"], gesture_status
 
