@@ -123,9 +123,21 @@ def _normalised_sum_python(flat: np.ndarray) -> np.ndarray:
     for i in range(n):
         acc = np.float32(0.0)
         for k in range(c):
-            if flat[i, k]:
-                acc += weights[k]
+            acc += weights[k] * flat[i, k]      # branch-free, so the compiler vectorises it
         out[i] = acc
+    return out
+
+
+def _range_maps_python(k_above: np.ndarray, k_ch: np.ndarray, k_below: np.ndarray, n: int) -> np.ndarray:
+    """The 2n surrounded maps per pixel from the three threshold indices (see ``_boolean_maps``)."""
+    size = k_ch.shape[0]
+    out = np.zeros((size, 2 * n), np.uint8)
+    for i in range(size):
+        a, c, b = k_above[i], k_ch[i], k_below[i]
+        for k in range(a, c):
+            out[i, k] = 1
+        for k in range(c, b):
+            out[i, n + k] = 1
     return out
 
 
@@ -139,11 +151,13 @@ def _normalised_sum_numpy(flat: np.ndarray) -> np.ndarray:
 try:
     from numba import njit
     _hybrid = njit(cache=True, nogil=True)(_hybrid_python)
-    _normalised_sum = njit(cache=True, nogil=True)(_normalised_sum_python)
+    _normalised_sum = njit(cache=True, nogil=True, fastmath=True)(_normalised_sum_python)
+    _range_maps = njit(cache=True, nogil=True)(_range_maps_python)
     HAVE_NUMBA = True
 except ImportError:            # the slower, equally exact numpy paths below are used instead
     _hybrid = None
     _normalised_sum = _normalised_sum_numpy
+    _range_maps = None
     HAVE_NUMBA = False
 
 
@@ -206,6 +220,8 @@ def _boolean_maps(ch: np.ndarray, above: np.ndarray, below: np.ndarray, t0: int,
     k(x) = ceil((x - t0) / step), and in not-B_k iff ch[p] <= t_k < below[p], k in [k(ch), k(below))."""
     k_ch, k_above, k_below = (np.clip(np.ceil((x.astype(np.float32) - t0) / step), 0, n).astype(np.intp).ravel()
                               for x in (ch, above, below))
+    if HAVE_NUMBA:
+        return _range_maps(k_above, k_ch, k_below, n).reshape(ch.shape + (2 * n,))
     table = _range_table(n)
     out = np.empty((ch.size, 2), table.dtype)
     out[:, 0] = table[k_above * (n + 1) + k_ch]

@@ -80,6 +80,14 @@ def test_compiled_paths_equal_the_numpy_ones():
             seed = np.zeros_like(ch)
             seed[0], seed[-1], seed[:, 0], seed[:, -1] = ch[0], ch[-1], ch[:, 0], ch[:, -1]
             assert np.array_equal(bms._reconstruct_hybrid(seed, ch), bms._reconstruct(seed, ch, True))
+        above, below = bms._border_levels(ch)
+        t0, n = int(ch.min()), len(range(int(ch.min()), int(ch.max()), 8))
+        compiled = bms._boolean_maps(ch, above, below, t0, 8, n)
+        bms.HAVE_NUMBA = False
+        try:
+            assert np.array_equal(compiled, bms._boolean_maps(ch, above, below, t0, 8, n))   # the table gather
+        finally:
+            bms.HAVE_NUMBA = True
     flat = (rng.random((500, 40)) > 0.6).astype(np.uint8)
     flat[:, 3] = 0                                          # an empty map adds nothing
     assert np.allclose(bms._normalised_sum(flat), bms._normalised_sum_numpy(flat), atol=1e-5)
