@@ -78,6 +78,9 @@ class BehaviorControllerNode(DecLifecycleNode):
         ParamSpec("navigate_action_type", "dec_interfaces/action/NavigateToPose",
                   "Navigation action type (nav2_msgs/action/NavigateToPose works too)."),
         ParamSpec("use_speech_with_feedback", False, "SpeechWithFeedback uses the bridge's action, not TTS."),
+        ParamSpec("tick_thread_priority", 0, "SCHED_FIFO priority of the tick thread (1-99; 0 = normal "
+                  "scheduling). Needs CAP_SYS_NICE or an rtprio limit; without it the thread runs normally.",
+                  minimum=0, maximum=99),
         ParamSpec("print_tree", False, "Print the tree with statuses whenever a status changes (always in "
                   "verbose mode)."),
         ParamSpec("restart_when_done", False, "Start the mission again from the root after it ends."),
@@ -102,6 +105,7 @@ class BehaviorControllerNode(DecLifecycleNode):
         self._changed = False
         self._lock = threading.Lock()
         self.tick_times: list[float] = []
+        self.tick_durations: list[float] = []
         self.record: Optional[TourRecord] = None
         self.exit_code = 0
 
@@ -149,6 +153,7 @@ class BehaviorControllerNode(DecLifecycleNode):
                 kind, self.params[param], lambda m, r=role: self.latest_msgs.__setitem__(r, (m, time.monotonic())),
                 RELIABLE_SENSOR_QOS))
         self.outcome = None
+        self._priority_tried = False
         self.event("info", "behavior_controller", "mission_started", f"mission '{self.mission.main_tree}' started")
         self.loop = PeriodicThread(self.params["tick_rate"], self._tick, "behavior_tree",
                                    on_error=lambda e: self.get_logger().error(f"tick: {e}")).start()
@@ -179,13 +184,32 @@ class BehaviorControllerNode(DecLifecycleNode):
         self.mission = None
 
     # ------------------------------------------------------------------ ticking
+    def _raise_tick_priority(self) -> None:
+        """Real-time scheduling for the tick thread only (Linux: pid 0 is the calling thread), so a busy
+        machine does not make the tree miss periods; refused without the privilege, which is fine."""
+        priority = self.params["tick_thread_priority"]
+        self._priority_tried = True
+        if priority <= 0 or not hasattr(os, "sched_setscheduler"):
+            return
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+            self.debug(f"tick thread at SCHED_FIFO priority {priority}")
+        except (PermissionError, OSError) as exc:
+            self.get_logger().info(f"tick thread keeps normal scheduling ({exc.strerror or exc}); grant an "
+                                   f"rtprio limit for steadier ticks")
+
     def _tick(self) -> None:
+        if not getattr(self, "_priority_tried", False):
+            self._raise_tick_priority()
         with self._lock:
             if self.mission is None or self.outcome is not None:
                 return
-            self.tick_times.append(time.monotonic())
+            started = time.monotonic()
+            self.tick_times.append(started)
             del self.tick_times[:-20000]
             self.mission.root.tick_once()
+            self.tick_durations.append(time.monotonic() - started)
+            del self.tick_durations[:-20000]
             status = self.mission.root.status
             if self._changed and (self.params["print_tree"] or self.verbose):
                 self.get_logger().info("\n" + render_ascii(self.mission.root))
@@ -199,7 +223,7 @@ class BehaviorControllerNode(DecLifecycleNode):
                 else:
                     self.outcome = status
                     if self.record is not None:
-                        stats = tick_statistics(self.tick_times)
+                        stats = tick_statistics(self.tick_times, self.tick_durations)
                         self.record.tick_stats = stats
                         for line in self.record.summary(status.name).splitlines():
                             self.get_logger().info(line)
@@ -258,19 +282,20 @@ class BehaviorControllerNode(DecLifecycleNode):
         return bool(self.params["use_speech_with_feedback"])
 
 
-def tick_statistics(times: list[float]) -> dict[str, float]:
-    """Tick period p50 / p99 / max and jitter (standard deviation), milliseconds."""
+def tick_statistics(times: list[float], durations: list[float]) -> dict[str, float]:
+    """Tick period p50 / p99 / max and jitter (standard deviation), and tick duration p99, milliseconds."""
     import numpy as np
     if len(times) < 3:
         return {}
     periods = np.diff(np.asarray(times)) * 1000.0
     return {"ticks": len(times), "p50_ms": float(np.percentile(periods, 50)),
             "p99_ms": float(np.percentile(periods, 99)), "max_ms": float(periods.max()),
-            "jitter_ms": float(periods.std())}
+            "jitter_ms": float(periods.std()),
+            "duration_p99_ms": float(np.percentile(np.asarray(durations) * 1000.0, 99)) if durations else 0.0}
 
 
 def main(args: Optional[list[str]] = None) -> None:
-    node = spin_node(BehaviorControllerNode, args, threads=6)
+    node = spin_node(BehaviorControllerNode, args, threads=4)
     sys.exit(getattr(node, "exit_code", 0))
 
 

@@ -26,6 +26,18 @@ def load_times(n: int = 20) -> list[float]:
     return times
 
 
+def bare_loop_p99(seconds: float = 20.0) -> float:
+    """The floor this machine sets: p99 period of an empty 50 Hz loop on the same fixed-rate thread,
+    with nothing else running."""
+    import numpy as np
+    from dec_common.periodic import PeriodicThread
+    stamps: list[float] = []
+    loop = PeriodicThread(50.0, lambda: stamps.append(time.monotonic()), "bare_loop").start()
+    time.sleep(seconds)
+    loop.stop()
+    return float(np.percentile(np.diff(stamps) * 1000.0, 99))
+
+
 def tour_ticks() -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         env = yaml.safe_load((config_dir() / "tour" / "dec_environment.yaml").read_text())
@@ -44,6 +56,7 @@ def tour_ticks() -> dict:
 
 def main() -> None:
     loads = load_times()
+    floor = bare_loop_p99()
     ticks = tour_ticks()
     print(f"mission load: median {statistics.median(loads):.1f} ms; ticks: {ticks}", file=sys.stderr)
     print(json.dumps([
@@ -54,6 +67,10 @@ def main() -> None:
         {"name": "tree tick period p99 during the simulated tour", "value": ticks["p99_ms"], "unit": "ms",
          "target": "< 25", "ok": bool(ticks["p99_ms"] < 25.0)},
         {"name": "tree tick jitter (std) during the simulated tour", "value": ticks["jitter_ms"], "unit": "ms",
+         "target": "-", "ok": True},
+        {"name": "tick duration p99 during the simulated tour", "value": ticks["duration_p99_ms"], "unit": "ms",
+         "target": "-", "ok": True},
+        {"name": "machine floor: p99 period of an empty 50 Hz loop, idle machine", "value": floor, "unit": "ms",
          "target": "-", "ok": True},
     ]))
 

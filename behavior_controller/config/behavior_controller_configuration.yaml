@@ -12,6 +12,7 @@ behavior_controller:
     navigate_action: "/navigate_to_pose"
     navigate_action_type: "dec_interfaces/action/NavigateToPose"
     use_speech_with_feedback: false
+    tick_thread_priority: 0          # SCHED_FIFO priority for the tick thread when permitted (0 = off)
     print_tree: false
     restart_when_done: false
     animate_behavior_action: "/animate_behavior"
