@@ -144,10 +144,24 @@ class ActionCall:
         return self.state
 
     def cancel(self) -> None:
-        """Request cancellation (now, or as soon as the goal is accepted)."""
+        """Request cancellation: now, or as soon as the goal is accepted (even if nobody polls again, as
+        after a behaviour-tree halt)."""
         self._cancel_sent = True
-        if self._goal_handle is not None and not self.state.done:
+        if self.state.done:
+            return
+        if self._goal_handle is not None:
             self._goal_handle.cancel_goal_async()
+        elif self._goal_future is not None:
+            self._goal_future.add_done_callback(self._cancel_when_accepted)
+
+    @staticmethod
+    def _cancel_when_accepted(future) -> None:
+        try:
+            handle = future.result()
+        except Exception:          # the goal request itself failed: nothing to cancel
+            return
+        if handle is not None and handle.accepted:
+            handle.cancel_goal_async()
 
     def wait(self, period: float = 0.01) -> CallState:
         """Block (outside executor callbacks) until the goal is done."""

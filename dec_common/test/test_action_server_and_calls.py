@@ -1,4 +1,5 @@
 """DecActionServer (validation with a message, pre-emption, cancel, feedback) and the polled calls."""
+import time
 import pytest
 from rclpy.action import ActionClient
 from std_srvs.srv import Trigger
@@ -71,6 +72,19 @@ def test_cancel(setup):
     call = ActionCall(client, goal(5000), server_timeout=10.0)
     assert wait_for(lambda: call.poll() is CallState.PENDING and call._goal_handle is not None, 10.0)
     call.cancel()
+    assert call.wait() is CallState.CANCELED
+
+
+def test_cancel_before_acceptance_reaches_the_server_without_more_polling(setup):
+    """A behaviour-tree halt cancels a goal whose acceptance has not arrived yet and never polls again."""
+    _, server, _, client = setup
+    call = ActionCall(client, goal(5000), server_timeout=10.0)
+    assert wait_for(lambda: client.server_is_ready(), 10.0)
+    call.poll()                                   # sent; the goal response is still on its way
+    assert call._goal_handle is None
+    call.cancel()
+    time.sleep(1.5)                               # nobody polls: the cancel must go out by itself
+    assert not server._running                    # the 5 s goal is not executing any more
     assert call.wait() is CallState.CANCELED
 
 
