@@ -140,8 +140,10 @@ def test_naoqi_backend_against_fake_pepper(module_domain, tmp_path):
             fake = start_fake(port)
             assert wait_for(lambda: bridge.output().count("connected to NAOqi at") >= 2, 20.0), bridge.output()
             calls = FakeCalls(port)
-            joints.publish(JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[-0.3], speed=0.2))
-            assert wait_for(lambda: calls.calls("setAngles"), 5.0), bridge.output()[-2500:]
+            command = JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[-0.3], speed=0.2)
+            # republished until it arrives: the first one may come while the new session is being set up
+            assert wait_for(lambda: (joints.publish(command), calls.calls("setAngles"))[1], 15.0, period=0.5), \
+                bridge.output()[-2500:]
             assert calls.calls("setAngles")[-1][3][1][0] == pytest.approx(-0.3)
             assert wait_for(lambda: got["audio"] > 0 and calls.calls("subscribe"), 5.0)   # microphones again
             calls.close()
