@@ -114,6 +114,7 @@ class BagRecorder:
         self._queue: queue.Queue = queue.Queue()
         self._subs = {}
         self._closed = False
+        self._discover_lock = threading.Lock()   # the first discover() runs here while the timer may fire
         opened = threading.Event()
         self._thread = threading.Thread(target=self._writer_loop, args=(opened,), daemon=True)
         self._thread.start()
@@ -151,6 +152,10 @@ class BagRecorder:
 
     def discover(self) -> None:
         """Subscribe to wanted topics that have appeared since the last look."""
+        with self._discover_lock:
+            self._discover()
+
+    def _discover(self) -> None:
         from dec_common.messages import get_interface
         if self._closed:
             return
