@@ -187,9 +187,11 @@ class BagRecorder:
     def close(self) -> dict[str, int]:
         """Stop recording and finish the bag; returns messages per topic."""
         self.node.destroy_timer(self._timer)
-        for sub in self._subs.values():
-            if sub is not None:
-                self.node.destroy_subscription(sub)
+        with self._discover_lock:
+            for sub in self._subs.values():
+                if sub is not None:
+                    self.node.destroy_subscription(sub)
+            self._subs = {topic: None for topic in self._subs}
         if not self._closed:
             self._closed = True
             self._queue.put(("close",))
