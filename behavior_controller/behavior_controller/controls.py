@@ -52,8 +52,10 @@ class SequenceWithMemory(Sequence):
     MEMORY_ON_END = True
 
 
-class ReactiveSequence(ControlNode):
-    """Ticks every child from the first on each tick; a RUNNING child halts the ones after it."""
+class _Reactive(ControlNode):
+    """ReactiveSequence and ReactiveFallback: every tick starts again from the first child; a RUNNING
+    child halts the ones after it; ``ENDS_ON`` ends the node at once with that status."""
+    ENDS_ON = F
 
     def update(self) -> Status:
         for i, child in enumerate(self.children):
@@ -61,10 +63,15 @@ class ReactiveSequence(ControlNode):
             if status == R:
                 self.halt_children(i + 1)
                 return R
-            if status == F:
+            if status == self.ENDS_ON:
                 self.halt_children()
-                return F
-        return S
+                return status
+        return S if self.ENDS_ON == F else F
+
+
+class ReactiveSequence(_Reactive):
+    """Ticks every child from the first on each tick; a RUNNING child halts the ones after it."""
+    ENDS_ON = F
 
 
 class Fallback(_InOrder):
@@ -72,19 +79,9 @@ class Fallback(_InOrder):
     ENDS_ON = S
 
 
-class ReactiveFallback(ControlNode):
+class ReactiveFallback(_Reactive):
     """Ticks every child from the first on each tick until one succeeds."""
-
-    def update(self) -> Status:
-        for i, child in enumerate(self.children):
-            status = self.tick_child(child)
-            if status == R:
-                self.halt_children(i + 1)
-                return R
-            if status == S:
-                self.halt_children()
-                return S
-        return F
+    ENDS_ON = S
 
 
 def _threshold(value: int, n: int) -> int:
