@@ -7,7 +7,8 @@ nodes:
     package: naoqi_bridge
     executable: naoqi_bridge
     params_files: [naoqi_bridge_configuration.yaml]
-    parameters: {backend: sim, scenario: tour_default}
+    # nothing in the tour reads the JPEG stream: not encoding it leaves the CPU to the modules
+    parameters: {backend: sim, scenario: tour_default, publish_compressed: false}
     respawn: true
     max_respawns: 3
   - name: animate_behavior

@@ -49,13 +49,16 @@
             <SelectExhibit exhibit_list="{exhibit_queue}" language="{language}"/>
             <SetOvertAttentionMode mode="location" location_x="{exhibit_location_x}"
                                    location_y="{exhibit_location_y}" location_z="{exhibit_location_z}"/>
-            <Parallel name="PointAndDescribe" success_count="-1" failure_count="1">
-              <ForceSuccess>
-                <Gesture gesture_type="point" gesture_duration="4000" location_x="{exhibit_location_x}"
-                         location_y="{exhibit_location_y}" location_z="{exhibit_location_z}"/>
-              </ForceSuccess>
-              <TTS text="{exhibit_speech}"/>
-            </Parallel>
+            <!-- a description that fails (a speech error is reported as a TourEvent) does not end the tour -->
+            <ForceSuccess>
+              <Parallel name="PointAndDescribe" success_count="-1" failure_count="1">
+                <ForceSuccess>
+                  <Gesture gesture_type="point" gesture_duration="4000" location_x="{exhibit_location_x}"
+                           location_y="{exhibit_location_y}" location_z="{exhibit_location_z}"/>
+                </ForceSuccess>
+                <TTS text="{exhibit_speech}"/>
+              </Parallel>
+            </ForceSuccess>
             <SetOvertAttentionMode mode="social"/>
             <PopExhibitFromList exhibit_list="{exhibit_queue}" remaining_count="{remaining}"/>
             <LogEvent event="exhibit_presented" message="{exhibit_name}"/>

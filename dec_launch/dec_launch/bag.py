@@ -86,6 +86,13 @@ def _subscription_qos(node: Node, topic: str) -> QoSProfile:
 
 
 # ---------------------------------------------------------------------- record
+def _received_ns(info) -> int:
+    """When the middleware received the message (what rosbag2 records), not when a callback thread got to
+    it: with a multi-threaded executor the callbacks of two topics can run in either order."""
+    stamp = info.get("received_timestamp") if isinstance(info, dict) else None
+    return int(stamp) if stamp else time.time_ns()
+
+
 class BagRecorder:
     """Record topics of a running system into a rosbag2 bag (mcap by default, or sqlite3).
 
@@ -177,7 +184,7 @@ class BagRecorder:
             self.counts[topic] = 0
             self._queue.put(("connection", topic, msgtype))
             self._subs[topic] = self.node.create_subscription(
-                cls, topic, lambda data, t=topic: self._queue.put(("message", t, time.time_ns(), data)),
+                cls, topic, lambda data, info, t=topic: self._queue.put(("message", t, _received_ns(info), data)),
                 _subscription_qos(self.node, topic), raw=True)
 
     def missing(self) -> list[str]:
