@@ -4,16 +4,14 @@ from __future__ import annotations
 import threading
 import time
 from typing import Any, Optional
-
 from geometry_msgs.msg import Twist
-from rclpy.action import ActionClient
 from rclpy.callback_groups import ReentrantCallbackGroup
 from sensor_msgs.msg import JointState
 from std_msgs.msg import ColorRGBA
 from std_srvs.srv import Trigger
 
 from dec_common.action_server import DecActionServer
-from dec_common.calls import ActionCall
+from dec_common.calls import ActionCall, DecActionClient
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
@@ -87,7 +85,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
                                       validate=self._validate, preempt=True,
                                       feedback_period=1.0 / params["feedback_rate"], callback_group=group)
         self.stop_srv = self.create_service(Trigger, "/animate_behavior/stop", self._on_stop, callback_group=group)
-        self.led_client = ActionClient(self, RunLed, params["run_led_action"], callback_group=group)
+        self.led_client = DecActionClient(self, RunLed, params["run_led_action"], callback_group=group)
         self.settings = AnimatorSettings(
             update_rate=params["gesture_update_rate"], smoothing=params["gesture_smoothing_factor"],
             interval_min=params["gesture_interval_min"], interval_max=params["gesture_interval_max"],

@@ -4,11 +4,10 @@ import time
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 from nav_msgs.msg import Odometry
-from rclpy.action import ActionClient
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from dec_common.calls import ActionCall, CallState, ServiceCall
+from dec_common.calls import ActionCall, CallState, DecActionClient, ServiceCall
 from dec_common.pepper import GROUPS, REST_POSE
 from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
 from dec_interfaces.action import AnimateBehavior
@@ -33,7 +32,7 @@ def test_animate_behavior_in_the_simulator(tmp_path):
         bring_up(node, "/naoqi_bridge")
         bring_up(node, "/animate_behavior")
         assert wait_for(lambda: state["joints"] is not None and state["pose"] is not None, 20.0)
-        client = ActionClient(node, AnimateBehavior, "/animate_behavior")
+        client = DecActionClient(node, AnimateBehavior, "/animate_behavior")
 
         def angles():
             return dict(zip(state["joints"].name, state["joints"].position))

@@ -9,14 +9,12 @@ import threading
 import time
 from pathlib import Path
 from typing import Any, Optional
-
 from py_trees.common import Status
-from rclpy.action import ActionClient
 from rclpy.callback_groups import ReentrantCallbackGroup
 from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
-from dec_common.calls import ActionCall, ServiceCall
+from dec_common.calls import ActionCall, DecActionClient, ServiceCall
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.messages import get_interface
 from dec_common.parameters import ParamSpec
@@ -96,7 +94,7 @@ class BehaviorControllerNode(DecLifecycleNode):
         self.mission = None
         self.knowledge: Optional[KnowledgeManager] = None
         self.events_pub = None
-        self.action_clients: dict[str, ActionClient] = {}
+        self.action_clients: dict[str, DecActionClient] = {}
         self.service_clients: dict[str, Any] = {}
         self.subs: list = []
         self.latest_msgs: dict[str, tuple[Any, float]] = {}
@@ -128,10 +126,10 @@ class BehaviorControllerNode(DecLifecycleNode):
         self.events_pub = self.create_lifecycle_publisher(TourEvent, "/behavior_controller/events", 50)
         group = ReentrantCallbackGroup()
         for role, (param, _, kind) in ACTIONS.items():
-            self.action_clients[role] = ActionClient(self, kind, params[param], callback_group=group)
+            self.action_clients[role] = DecActionClient(self, kind, params[param], callback_group=group)
         nav_type = get_interface(params["navigate_action_type"])
         self.navigate_type = nav_type
-        self.action_clients["navigate"] = ActionClient(self, nav_type, params["navigate_action"], callback_group=group)
+        self.action_clients["navigate"] = DecActionClient(self, nav_type, params["navigate_action"], callback_group=group)
         for role, (param, _, kind) in SERVICES.items():
             self.service_clients[role] = self.create_client(kind, params[param], callback_group=group)
 

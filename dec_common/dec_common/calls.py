@@ -6,9 +6,9 @@ thread (for tools and tests running outside the executor's callbacks).
 from __future__ import annotations
 
 import enum
+import threading
 import time
 from typing import Any, Optional
-
 from action_msgs.msg import GoalStatus
 from rclpy.action import ActionClient
 from rclpy.client import Client
@@ -73,6 +73,36 @@ class ServiceCall:
         while not self.poll().done:
             time.sleep(period)
         return self.state
+
+
+class DecActionClient(ActionClient):
+    """rclpy's ActionClient with its request/response race closed.
+
+    rclpy (Jazzy) sends a goal, cancel or result request and only then records its sequence number; with
+    a multi-threaded executor the response can be handled in between, is dropped as "unexpected", and the
+    caller's future never completes (a goal that hangs forever). Here sending-and-recording and handling a
+    response hold one lock, so a response always finds its request."""
+
+    def __init__(self, *args: Any, **kwargs: Any):
+        super().__init__(*args, **kwargs)
+        self._request_lock = threading.RLock()
+
+    def send_goal_async(self, goal, feedback_callback=None, goal_uuid=None):
+        with self._request_lock:
+            return super().send_goal_async(goal, feedback_callback=feedback_callback, goal_uuid=goal_uuid)
+
+    def _cancel_goal_async(self, goal_handle):
+        with self._request_lock:
+            return super()._cancel_goal_async(goal_handle)
+
+    def _get_result_async(self, goal_handle):
+        with self._request_lock:
+            return super()._get_result_async(goal_handle)
+
+    async def execute(self, taken_data):
+        # rclpy's execute has no suspension point: it runs to completion inside the lock
+        with self._request_lock:
+            return await super().execute(taken_data)
 
 
 class ActionCall:

@@ -1,11 +1,11 @@
 """DecActionServer (validation with a message, pre-emption, cancel, feedback) and the polled calls."""
 import time
+
 import pytest
-from rclpy.action import ActionClient
 from std_srvs.srv import Trigger
 
 from dec_common.action_server import DecActionServer
-from dec_common.calls import ActionCall, CallState, ServiceCall
+from dec_common.calls import ActionCall, CallState, DecActionClient, ServiceCall
 from dec_common.testing import RosHarness, wait_for
 from dec_interfaces.action import Gesture
 
@@ -32,7 +32,7 @@ def setup():
         server = DecActionServer(server_node, Gesture, "/test_gesture", execute, validate=validate,
                                  feedback_period=0.02)
         client_node = harness.make_node("client")
-        client = ActionClient(client_node, Gesture, "/test_gesture")
+        client = DecActionClient(client_node, Gesture, "/test_gesture")
         yield harness, server, client_node, client
 
 
@@ -96,7 +96,7 @@ def test_result_timeout_cancels(setup):
 
 def test_missing_servers_fail_fast_with_their_name(setup):
     harness, _, client_node, _ = setup
-    missing_action = ActionCall(ActionClient(client_node, Gesture, "/nobody_home"), goal(1), server_timeout=0.3)
+    missing_action = ActionCall(DecActionClient(client_node, Gesture, "/nobody_home"), goal(1), server_timeout=0.3)
     assert missing_action.wait() is CallState.UNAVAILABLE and "/nobody_home" in missing_action.error
     missing_service = ServiceCall(client_node.create_client(Trigger, "/no_service"), Trigger.Request(),
                                   server_timeout=0.3)

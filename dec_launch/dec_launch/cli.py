@@ -377,10 +377,10 @@ def cmd_action(args: argparse.Namespace) -> int:
 
 def _send_goal(cli, args) -> int:
     from action_msgs.msg import GoalStatus
-    from rclpy.action import ActionClient
+    from dec_common.calls import DecActionClient
     action = _get_type(args.action_type)
     goal = _fill(action.Goal, args.goal)
-    client = ActionClient(cli.node, action, args.action_name)
+    client = DecActionClient(cli.node, action, args.action_name)
     print("Waiting for an action server to become available...", flush=True)
     if not client.wait_for_server(timeout_sec=args.timeout):
         raise CliError(f"action server {args.action_name} is not available (waited {args.timeout:.0f} s)")

@@ -5,11 +5,10 @@ import time
 
 import pytest
 from nav_msgs.msg import Odometry
-from rclpy.action import ActionClient
 from sensor_msgs.msg import JointState
 from visualization_msgs.msg import Marker
 
-from dec_common.calls import ActionCall, CallState
+from dec_common.calls import ActionCall, CallState, DecActionClient
 from dec_common.pepper import REST_POSE
 from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
 from dec_interfaces.action import Gesture
@@ -34,7 +33,7 @@ def test_gestures_in_the_simulator(tmp_path):
         bring_up(node, "/naoqi_bridge")
         bring_up(node, "/gesture_execution")
         assert wait_for(lambda: state["joints"] is not None and state["pose"] is not None, 20.0)
-        client = ActionClient(node, Gesture, "/gesture_execution")
+        client = DecActionClient(node, Gesture, "/gesture_execution")
 
         def angles():
             return dict(zip(state["joints"].name, state["joints"].position))

@@ -9,11 +9,10 @@ import numpy as np
 import pytest
 from geometry_msgs.msg import Twist, Vector3
 from nav_msgs.msg import Odometry
-from rclpy.action import ActionClient
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import ColorRGBA, String
 
-from dec_common.calls import ActionCall, CallState, ServiceCall
+from dec_common.calls import ActionCall, CallState, DecActionClient, ServiceCall
 from dec_common.qos import SENSOR_QOS
 from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
 from naoqi_bridge_msgs.action import RunLed
@@ -116,7 +115,7 @@ def test_naoqi_backend_against_fake_pepper(module_domain, tmp_path):
             cmd.publish(Twist())
             speech.publish(String(data="Hello from ROS"))
             assert wait_for(lambda: calls.calls("say"), 5.0) and calls.calls("say")[-1][3] == ["Hello from ROS"]
-            led = ActionCall(ActionClient(node, RunLed, "/naoqi_driver/run_led"),
+            led = ActionCall(DecActionClient(node, RunLed, "/naoqi_driver/run_led"),
                              RunLed.Goal(target="FaceLeds", mode=RunLed.Goal.MODE_RGB_FADE,
                                          color=ColorRGBA(r=0.0, g=0.0, b=1.0), duration=0.2), server_timeout=10.0,
                              result_timeout=15.0)

@@ -8,12 +8,11 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from rclpy.action import ActionClient
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import ColorRGBA, String
 
 from dec_common.audio import wav_bytes
-from dec_common.calls import ActionCall, CallState, ServiceCall
+from dec_common.calls import ActionCall, CallState, DecActionClient, ServiceCall
 from dec_common.pepper import JOINTS
 from dec_common.qos import SENSOR_QOS
 from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
@@ -172,7 +171,7 @@ def test_06_cmd_vel_moves_odometry_and_a_wall_stops_it(bridge):
 
 def test_07_led_action(bridge):
     _, harness, probe, _ = bridge
-    client = ActionClient(probe.node, RunLed, "/naoqi_driver/run_led")
+    client = DecActionClient(probe.node, RunLed, "/naoqi_driver/run_led")
     goal = RunLed.Goal(target="FaceLeds", mode=RunLed.Goal.MODE_RGB_FADE, color=ColorRGBA(r=1.0, g=0.0, b=0.0),
                        duration=0.3)
     call = ActionCall(client, goal, server_timeout=10.0)
@@ -189,7 +188,7 @@ def test_08_audio_file_stream_and_speech(bridge):
     load = ServiceCall(probe.node.create_client(LoadAudioFile, "/naoqi_driver/load_audio_file"),
                        LoadAudioFile.Request(audio_data=list(wav_bytes(tone, 16000))), server_timeout=10.0)
     assert load.wait() is CallState.SUCCEEDED and load.response.success, load.response
-    play_client = ActionClient(probe.node, PlayAudio, "/naoqi_driver/play_audio")
+    play_client = DecActionClient(probe.node, PlayAudio, "/naoqi_driver/play_audio")
     t0 = time.monotonic()
     play = ActionCall(play_client, PlayAudio.Goal(file_id=load.response.file_id, volume=1.0), server_timeout=10.0)
     assert play.wait() is CallState.SUCCEEDED
@@ -204,7 +203,7 @@ def test_08_audio_file_stream_and_speech(bridge):
     odd = ServiceCall(probe.node.create_client(SendAudioBuffer, "/naoqi_driver/send_audio_buffer"),
                       SendAudioBuffer.Request(audio_data=[1, 2, 3]), server_timeout=10.0)
     assert odd.wait() is CallState.SUCCEEDED and not odd.response.success and "stereo" in odd.response.message
-    speech = ActionCall(ActionClient(probe.node, SpeechWithFeedback, "/naoqi_driver/speech_with_feedback"),
+    speech = ActionCall(DecActionClient(probe.node, SpeechWithFeedback, "/naoqi_driver/speech_with_feedback"),
                         SpeechWithFeedback.Goal(say="Would you like a tour?"), server_timeout=10.0)
     assert speech.wait() is CallState.SUCCEEDED and speech.result.success
     files = sorted((out / "robot_audio").glob("*.wav"))

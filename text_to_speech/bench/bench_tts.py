@@ -8,11 +8,10 @@ import sys
 import tempfile
 import time
 
-from rclpy.action import ActionClient
 from rclpy.parameter import Parameter
 from std_msgs.msg import Bool
 
-from dec_common.calls import ActionCall, CallState
+from dec_common.calls import ActionCall, CallState, DecActionClient
 from dec_common.testing import RosHarness, wait_for
 from dec_interfaces.action import TTS
 from text_to_speech import text_to_speech_node
@@ -36,7 +35,7 @@ def measure(engine: str, out: str, **params):
         voice = probe.create_publisher(Bool, "/speech_event/voice_activity", 10)
         node.trigger_configure()
         node.trigger_activate()
-        client = ActionClient(probe, TTS, "/text_to_speech")
+        client = DecActionClient(probe, TTS, "/text_to_speech")
         wait_for(lambda: client.server_is_ready() and voice.get_subscription_count() > 0, 10.0)
         results = {"first_20": [], "first_paragraph": [], "gaps": [], "completion": [], "barge_in": []}
         for _ in range(REPEATS):

@@ -3,14 +3,13 @@ the audio, mute/unmute bracket playback and the speaking flag, barge-in and canc
 refused, topic text queues in order, naoqi_ros hands text to /speech; a missing model fails configure."""
 import time
 
-from rclpy.action import ActionClient
 from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
 from std_msgs.msg import Bool, String
 from std_srvs.srv import SetBool
 
 from dec_common.audio import read_wav
-from dec_common.calls import ActionCall, CallState
+from dec_common.calls import ActionCall, CallState, DecActionClient
 from dec_common.qos import LATCHED_QOS
 from dec_common.testing import RosHarness, wait_for
 from dec_interfaces.action import TTS
@@ -45,7 +44,7 @@ def test_action_blocks_for_the_audio_with_muting_and_speaking_flag(tmp_path, mon
         text_pub = probe.create_publisher(String, "/text_to_speech/input", 10)
         assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
         assert node.trigger_activate() == TransitionCallbackReturn.SUCCESS
-        client = ActionClient(probe, TTS, "/text_to_speech")
+        client = DecActionClient(probe, TTS, "/text_to_speech")
         assert wait_for(lambda: node.bridge_clients["mute"].service_is_ready(), 10.0)
         assert wait_for(lambda: voice.get_subscription_count() > 0 and text_pub.get_subscription_count() > 0, 10.0)
 
@@ -109,7 +108,7 @@ def test_naoqi_ros_engine_and_configure_errors(tmp_path):
         probe.create_subscription(String, "/speech", lambda m: said.append(m.data), 10)
         assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
         assert node.trigger_activate() == TransitionCallbackReturn.SUCCESS
-        client = ActionClient(probe, TTS, "/text_to_speech")
+        client = DecActionClient(probe, TTS, "/text_to_speech")
         t0 = time.monotonic()
         call = ActionCall(client, TTS.Goal(text="Hello visitor. Follow me please."), server_timeout=10.0)
         assert call.wait() is CallState.SUCCEEDED

@@ -6,10 +6,9 @@ import sys
 import time
 
 import pytest
-from rclpy.action import ActionClient
 
 from dec_common.audio import read_wav
-from dec_common.calls import ActionCall, CallState
+from dec_common.calls import ActionCall, CallState, DecActionClient
 from dec_common.speech_recognition import transcribe, word_error_rate
 from dec_common.testing import NodeProcess, RosHarness, bring_up, ros_env
 from dec_interfaces.action import TTS
@@ -35,7 +34,7 @@ def test_both_pepper_playback_methods_reach_the_simulated_robot(tmp_path):
         with NodeProcess.module("text_to_speech.text_to_speech_node",
                                 ros_args=["-p", "engine:=espeak_pepper", "-p", "playback_method:=file"]):
             bring_up(node, "/text_to_speech")
-            client = ActionClient(node, TTS, "/text_to_speech")
+            client = DecActionClient(node, TTS, "/text_to_speech")
             t0 = time.monotonic()
             call = ActionCall(client, TTS.Goal(text=WELCOME + " Please follow me."), server_timeout=10.0)
             assert call.wait() is CallState.SUCCEEDED and call.result.success, call.error

@@ -8,14 +8,12 @@ import tempfile
 import time
 from pathlib import Path
 from typing import Any, Optional
-
-from rclpy.action import ActionClient
 from rclpy.callback_groups import ReentrantCallbackGroup
 from std_msgs.msg import Bool, String
 from std_srvs.srv import SetBool
 
 from dec_common.action_server import DecActionServer
-from dec_common.calls import ActionCall, CallState, ServiceCall
+from dec_common.calls import ActionCall, CallState, DecActionClient, ServiceCall
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.qos import COMMAND_QOS, LATCHED_QOS
@@ -164,7 +162,7 @@ class TextToSpeechNode(DecLifecycleNode):
             return PepperStreamSink(stream, p["stream_volume"], p["stream_chunk_frames"])
         load = self.create_client(LoadAudioFile, p["load_audio_service"], callback_group=group)
         unload = self.create_client(UnloadAudioFile, p["unload_audio_service"], callback_group=group)
-        player = ActionClient(self, PlayAudio, p["play_audio_action"], callback_group=group)
+        player = DecActionClient(self, PlayAudio, p["play_audio_action"], callback_group=group)
         self.bridge_clients.update(load=load, unload=unload, play=player)
 
         def load_file(data: bytes) -> str:
@@ -221,7 +219,7 @@ class TextToSpeechNode(DecLifecycleNode):
             self.engine.close()
         self.engine = None
         for client in self.bridge_clients.values():
-            if isinstance(client, ActionClient):
+            if isinstance(client, DecActionClient):
                 client.destroy()
             else:
                 self.destroy_client(client)
