@@ -5,7 +5,7 @@ to the children of composites and decorators and which calls ``terminate`` (leav
 there). Status changes are reported to the tree's observer."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable, Optional
 
 import py_trees

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
-from .bt_node import IDLE, BtNode, DecoratorNode, StatefulAction, in_port
+from .bt_node import BtNode, DecoratorNode, StatefulAction, in_port
 
 S, F, R = Status.SUCCESS, Status.FAILURE, Status.RUNNING
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import xml.sax
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Optional
+from typing import Optional
 
 from .blackboard import Blackboard, PortError, convert, reference
 from .bt_node import BtNode, ControlNode, Port, TreeContext

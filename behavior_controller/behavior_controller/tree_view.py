@@ -7,7 +7,7 @@ from pathlib import Path
 
 from py_trees.common import Status
 
-from .bt_node import BtNode, ControlNode, Port
+from .bt_node import BtNode
 from .mission_loader import Mission, Registry, SubTreeNode
 
 MARKS = {Status.SUCCESS: "+", Status.FAILURE: "x", Status.RUNNING: "*", Status.INVALID: " "}
