@@ -280,8 +280,9 @@ class BehaviorControllerNode(DecLifecycleNode):
         return bool(self.params["use_speech_with_feedback"])
 
 
-def tick_statistics(times: list[float], durations: list[float]) -> dict[str, float]:
-    """Tick period p50 / p99 / max and jitter (standard deviation), and tick duration p99, milliseconds."""
+def tick_statistics(times: list[float], durations: list[float]) -> dict[str, Any]:
+    """Tick period p50 / p99 / max and jitter (standard deviation), and tick duration p99, milliseconds;
+    ``window_monotonic_s`` is the first and last tick's time.monotonic()."""
     import numpy as np
     if len(times) < 3:
         return {}
@@ -289,7 +290,8 @@ def tick_statistics(times: list[float], durations: list[float]) -> dict[str, flo
     return {"ticks": len(times), "p50_ms": float(np.percentile(periods, 50)),
             "p99_ms": float(np.percentile(periods, 99)), "max_ms": float(periods.max()),
             "jitter_ms": float(periods.std()),
-            "duration_p99_ms": float(np.percentile(np.asarray(durations) * 1000.0, 99)) if durations else 0.0}
+            "duration_p99_ms": float(np.percentile(np.asarray(durations) * 1000.0, 99)) if durations else 0.0,
+            "window_monotonic_s": [times[0], times[-1]]}
 
 
 def main(args: Optional[list[str]] = None) -> None:

@@ -1,7 +1,13 @@
 """Benchmark: mission load time (the DEC tour, with its include and TreeNodesModel), and the tree's tick
 period p50 / p99 / jitter at 50 Hz while the first tour runs with the whole simulated system (tour_sim,
-two exhibits) on this machine."""
+three exhibits) on this machine.
+
+The tick period's tail is mostly the machine's: a thread that sleeps until a deadline wakes late when the
+host is slow to resume an idle vCPU. So the benchmark also runs, during the same tour, a reference process
+with an empty loop on the same fixed-rate thread: its p99 is the floor the machine sets under that load,
+and the controller's own cost is the difference."""
 import json
+import signal
 import statistics
 import subprocess
 import sys
@@ -11,6 +17,7 @@ from pathlib import Path
 
 import yaml
 
+from behavior_controller.behavior_controller_node import tick_statistics
 from behavior_controller.bt_node import TreeContext
 from behavior_controller.library import DEC_LIBRARY
 from behavior_controller.mission_loader import MissionLoader, Registry
@@ -38,27 +45,53 @@ def bare_loop_p99(seconds: float = 20.0) -> float:
     return float(np.percentile(np.diff(stamps) * 1000.0, 99))
 
 
-def tour_ticks() -> dict:
+def reference_loop(out_file: str) -> None:
+    """Tick an empty 50 Hz loop until SIGTERM, then write its tick times (CLOCK_MONOTONIC, the same in
+    every process) to ``out_file``."""
+    import threading
+    from dec_common.periodic import PeriodicThread
+    stamps: list[float] = []
+    stop = threading.Event()
+    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    loop = PeriodicThread(50.0, lambda: stamps.append(time.monotonic()), "reference_loop").start()
+    stop.wait()
+    loop.stop()
+    Path(out_file).write_text(json.dumps(stamps))
+
+
+def tour_ticks() -> tuple[dict, dict]:
+    """The controller's tick statistics during a three-exhibit tour, and the reference loop's over the
+    same time."""
     with tempfile.TemporaryDirectory() as tmp:
         env = yaml.safe_load((config_dir() / "tour" / "dec_environment.yaml").read_text())
         env["tour_specification"] = [1, 2, 4]
         kb = Path(tmp) / "env.yaml"
         kb.write_text(yaml.safe_dump(env))
         run = Path(tmp) / "run"
-        proc = subprocess.run([sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir",
-                               str(run), "--set", f"behavior_controller.environment_knowledge_base={kb}",
-                               "--duration", "240"], capture_output=True, text=True, timeout=300)
+        reference_file = Path(tmp) / "reference.json"
+        reference = subprocess.Popen([sys.executable, __file__, "--reference-loop", str(reference_file)])
+        try:
+            proc = subprocess.run([sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet",
+                                   "--run-dir", str(run), "--set",
+                                   f"behavior_controller.environment_knowledge_base={kb}", "--duration", "240"], capture_output=True, text=True, timeout=300)
+        finally:
+            reference.terminate()
+            reference.wait(10)
         stats_file = run / "tick_stats.json"
         if proc.returncode != 0 or not stats_file.is_file():
             raise RuntimeError(f"the tour did not finish: {(proc.stdout + proc.stderr)[-2000:]}")
-        return json.loads(stats_file.read_text())
+        ticks = json.loads(stats_file.read_text())
+        first, last = ticks["window_monotonic_s"]
+        stamps = [t for t in json.loads(reference_file.read_text()) if first <= t <= last]
+        return ticks, tick_statistics(stamps, [])
 
 
 def main() -> None:
     loads = load_times()
     floor = bare_loop_p99()
-    ticks = tour_ticks()
-    print(f"mission load: median {statistics.median(loads):.1f} ms; ticks: {ticks}", file=sys.stderr)
+    ticks, reference = tour_ticks()
+    print(f"mission load: median {statistics.median(loads):.1f} ms; ticks: {ticks}; empty loop during the "
+          f"tour: {reference}", file=sys.stderr)
     print(json.dumps([
         {"name": "load + validate dec_tour.xml (median of 20)", "value": statistics.median(loads), "unit": "ms",
          "target": "< 200", "ok": bool(statistics.median(loads) < 200)},
@@ -72,8 +105,13 @@ def main() -> None:
          "target": "-", "ok": True},
         {"name": "machine floor: p99 period of an empty 50 Hz loop, idle machine", "value": floor, "unit": "ms",
          "target": "-", "ok": True},
+        {"name": "machine floor: p99 period of an empty 50 Hz loop in another process during the tour",
+         "value": reference["p99_ms"], "unit": "ms", "target": "-", "ok": True},
     ]))
 
 
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) == 3 and sys.argv[1] == "--reference-loop":
+        reference_loop(sys.argv[2])
+    else:
+        main()

@@ -10,7 +10,7 @@ from dec_common.action_server import DecActionServer
 from dec_common.testing import RosHarness, wait_for
 from dec_interfaces.action import TTS, Gesture
 from dec_interfaces.msg import TourEvent
-from behavior_controller.behavior_controller_node import BehaviorControllerNode
+from behavior_controller.behavior_controller_node import BehaviorControllerNode, tick_statistics
 
 MISSION = '''<root BTCPP_format="4" main_tree_to_execute="Main">
   <BehaviorTree ID="Main">
@@ -83,3 +83,16 @@ def test_node_runs_a_mission_against_fake_servers(tmp_path):
         bad = harness.add_node(BehaviorControllerNode(context=harness.context, parameter_overrides=[
             Parameter("scenario_specification", value=str(broken))]))
         assert bad.trigger_configure() == TransitionCallbackReturn.FAILURE
+
+
+def test_tick_statistics_from_tick_times():
+    times = [10.0 + 0.02 * i for i in range(101)]
+    times[50] += 0.01                     # one tick 10 ms late: one 30 ms period, then a 10 ms one
+    stats = tick_statistics(times, [0.001] * 101)
+    assert stats["ticks"] == 101
+    assert abs(stats["p50_ms"] - 20.0) < 1e-6
+    assert abs(stats["max_ms"] - 30.0) < 1e-6
+    assert 20.0 < stats["p99_ms"] <= 30.0
+    assert abs(stats["duration_p99_ms"] - 1.0) < 1e-6
+    assert stats["window_monotonic_s"] == [10.0, times[-1]]
+    assert tick_statistics([1.0, 1.02], []) == {}
