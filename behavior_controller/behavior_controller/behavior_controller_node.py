@@ -134,16 +134,10 @@ class BehaviorControllerNode(DecLifecycleNode):
             self.service_clients[role] = self.create_client(kind, params[param], callback_group=group)
 
     def _fill_blackboard(self, language: str) -> None:
-        """Phrases of the culture knowledge base as entries the mission can speak: {phrase_greeting},
-        {utility_phrase_1}, ... in the configured language."""
-        bb = self.mission.blackboard
-        for key in self.knowledge.culture:
-            if key.startswith("phrase_") and key.endswith("_english"):
-                name = key[len("phrase_"):-len("_english")]
-                bb.set(f"phrase_{name}", self.knowledge.phrase(name, language))
-        for number in (self.knowledge.culture.get("utility_phrases") or {}).get("english", {}):
-            bb.set(f"utility_phrase_{number}", self.knowledge.utility_phrase(int(number), language))
-        bb.set("language", language)
+        """Phrases of the culture knowledge base as entries the mission can speak ({phrase_greeting},
+        {utility_phrase_1}, ...) in the configured language."""
+        for key, value in self.knowledge.blackboard_entries(language).items():
+            self.mission.blackboard.set(key, value)
 
     def start(self) -> None:
         for role, (param, _, kind) in TOPICS.items():

@@ -168,5 +168,18 @@ class KnowledgeManager:
                 return str(value)
         raise KnowledgeError(f"the culture knowledge base has no phrase_{name}_english")
 
+    def blackboard_entries(self, language: str = "english") -> dict[str, str]:
+        """The phrases as entries a mission can speak: ``phrase_greeting``, ``utility_phrase_1``, ... in
+        ``language`` (English where it has none), and ``language`` itself."""
+        entries = {}
+        for key in self.culture:
+            if key.startswith("phrase_") and key.endswith("_english"):
+                name = key[len("phrase_"):-len("_english")]
+                entries[f"phrase_{name}"] = self.phrase(name, language)
+        for number in (self.culture.get("utility_phrases") or {}).get("english", {}):
+            entries[f"utility_phrase_{number}"] = self.utility_phrase(int(number), language)
+        entries["language"] = language
+        return entries
+
     def value(self, key: str, default: Any = None) -> Any:
         return self.culture.get(key, default)

@@ -59,3 +59,12 @@ def test_broken_culture_file(tmp_path):
     path.write_text("[not, a, mapping]\n")
     with pytest.raises(KnowledgeError, match="must be a mapping"):
         KnowledgeManager.load(TOUR / "dec_environment.yaml", path)
+
+
+def test_blackboard_entries_in_a_language_fall_back_to_english():
+    k = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
+    sw = k.blackboard_entries("sw")
+    assert sw["phrase_offer_tour"] == "Ungependa nikutembeze?"
+    assert sw["phrase_decline"] == k.phrase("decline")            # no Swahili entry: the English one
+    assert sw["utility_phrase_1"] == "Tafadhali nifuate." and sw["language"] == "sw"
+    assert k.blackboard_entries()["utility_phrase_6"] == "I am sorry, I did not catch that."

@@ -170,3 +170,92 @@ def test_a_missing_blackboard_entry_fails_the_leaf_with_an_event(tmp_path):
     m, host = build(tmp_path, '<TTS text="{never_set}"/>')
     assert run(m) == F
     assert host.events[-1][0] == "error" and "blackboard entry 'never_set' is not set" in host.events[-1][2]
+
+
+class TourHost(FakeHost):
+    """A visitor who looks at the robot and answers from ``answers`` (one per listening goal), a conversation
+    manager that answers every prompt, a navigation stack that fails the goals whose (x, y) is in
+    ``unreachable``, and an animation that runs until it is cancelled."""
+
+    def __init__(self, clock, answers, unreachable=()):
+        super().__init__()
+        self.clock, self.answers, self.unreachable = clock, list(answers), set(unreachable)
+        self.script["animate"] = (["pending"], None, "")
+
+    def send_goal(self, role, goal):
+        if role == "speech_recognition":
+            text = self.answers.pop(0) if self.answers else ""
+            self.script[role] = (["pending", "succeeded"], SimpleNamespace(transcription=text), "")
+        elif role == "conversation":
+            self.script[role] = (["pending", "succeeded"], SimpleNamespace(
+                success=True, response=f"You asked: {goal.prompt}", intent="ASK_EXHIBIT_QUESTION"), "")
+        elif role == "navigate":
+            where = (goal.pose.pose.position.x, goal.pose.pose.position.y)
+            code = 1 if where in self.unreachable else 0
+            self.script[role] = (["pending", "succeeded"], SimpleNamespace(error_code=code, error_msg="blocked"), "")
+        return super().send_goal(role, goal)
+
+    def latest(self, role):
+        if role == "faces":
+            return SimpleNamespace(faces=[SimpleNamespace(mutual_gaze=True)]), self.clock.t
+        return None, -1.0
+
+    def said(self):
+        return [call.request.text for role, call in self.calls if role == "tts"]
+
+
+def run_dec_tour(host, clock, max_ticks=5000):
+    k = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
+    m = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=k, clock=clock)).load(
+        TOUR / "dec_tour.xml")
+    for key, value in k.blackboard_entries("english").items():
+        m.blackboard.set(key, value)
+    for _ in range(max_ticks):
+        m.root.tick_once()
+        clock.t += 0.02
+        if m.root.status != R:
+            break
+    return m.root.status, k
+
+
+def test_the_dec_tour_mission_runs_to_the_end_with_a_willing_visitor():
+    clock = Clock()
+    answers = ["yes please", "what powers this kiosk"] + ["no"] * 10
+    host = TourHost(clock, answers)
+    status, k = run_dec_tour(host, clock)
+    assert status == S
+    goals = [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in host.calls
+             if r == "navigate"]
+    exhibits = k.exhibits()
+    assert goals == [(e.x, e.y) for e in exhibits] + [(1.5, 4.5)]          # every exhibit in order, then home
+    points = [(c.request.location_x, c.request.location_y) for r, c in host.calls
+              if r == "gesture" and c.request.gesture_type == "point"]
+    assert points == [pytest.approx(e.target[:2]) for e in exhibits]
+    said = host.said()
+    assert k.phrase("offer_tour") in said and k.phrase("goodbye") in said
+    assert [e.message() for e in exhibits] == [t for t in said if t in {e.message() for e in exhibits}]
+    assert "You asked: what powers this kiosk" in said                     # the answer to the one question
+    assert host.calls[0][0] == "attention_enabled" and host.calls[1][1].cancelled   # animation halted on sight
+    assert len(answers) - len(host.answers) == 1 + len(exhibits)          # the offer, then once per exhibit
+
+
+def test_the_dec_tour_mission_when_the_visitor_declines_or_an_exhibit_cannot_be_reached():
+    clock = Clock()
+    host = TourHost(clock, ["no thank you"])
+    status, k = run_dec_tour(host, clock)
+    assert status == S
+    assert not [r for r, _ in host.calls if r == "navigate"]
+    assert k.phrase("decline") in host.said()
+    assert any(r == "gesture" and c.request.gesture_type == "bow" for r, c in host.calls)
+
+    clock = Clock()
+    exhibits = k.exhibits()
+    host = TourHost(clock, ["yes"] + ["no"] * 10, unreachable=[(exhibits[1].x, exhibits[1].y)])
+    status, _ = run_dec_tour(host, clock)
+    assert status == S
+    goals = [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in host.calls
+             if r == "navigate"]
+    second = (exhibits[1].x, exhibits[1].y)
+    assert goals == [(exhibits[0].x, exhibits[0].y)] + [second] * 3 + [(1.5, 4.5)]   # 3 tries, then the end
+    assert sum(1 for level, event, _ in host.events if event == "navigation_failed") == 3
+    assert k.phrase("goodbye") in host.said()
