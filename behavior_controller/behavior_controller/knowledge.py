@@ -168,10 +168,12 @@ class KnowledgeManager:
                 return str(value)
         raise KnowledgeError(f"the culture knowledge base has no phrase_{name}_english")
 
-    def blackboard_entries(self, language: str = "english") -> dict[str, str]:
+    def blackboard_entries(self, language: str = "english") -> dict[str, Any]:
         """The phrases as entries a mission can speak: ``phrase_greeting``, ``utility_phrase_1``, ... in
-        ``language`` (English where it has none), and ``language`` itself."""
-        entries = {}
+        ``language`` (English where it has none), ``language`` itself, and the tour's start pose
+        (``start_x``, ``start_y``, ``start_theta`` in radians)."""
+        start = self.start()
+        entries: dict[str, Any] = {"start_x": start.x, "start_y": start.y, "start_theta": start.theta}
         for key in self.culture:
             if key.startswith("phrase_") and key.endswith("_english"):
                 name = key[len("phrase_"):-len("_english")]

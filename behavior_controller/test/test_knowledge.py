@@ -68,3 +68,4 @@ def test_blackboard_entries_in_a_language_fall_back_to_english():
     assert sw["phrase_decline"] == k.phrase("decline")            # no Swahili entry: the English one
     assert sw["utility_phrase_1"] == "Tafadhali nifuate." and sw["language"] == "sw"
     assert k.blackboard_entries()["utility_phrase_6"] == "I am sorry, I did not catch that."
+    assert (sw["start_x"], sw["start_y"], sw["start_theta"]) == (1.5, 4.5, 0.0)

@@ -227,7 +227,7 @@ def test_the_dec_tour_mission_runs_to_the_end_with_a_willing_visitor():
     goals = [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in host.calls
              if r == "navigate"]
     exhibits = k.exhibits()
-    assert goals == [(e.x, e.y) for e in exhibits] + [(1.5, 4.5)]          # every exhibit in order, then home
+    assert goals == [(e.x, e.y) for e in exhibits] + [(k.start().x, k.start().y)]   # each exhibit, then home
     points = [(c.request.location_x, c.request.location_y) for r, c in host.calls
               if r == "gesture" and c.request.gesture_type == "point"]
     assert points == [pytest.approx(e.target[:2]) for e in exhibits]
@@ -256,6 +256,6 @@ def test_the_dec_tour_mission_when_the_visitor_declines_or_an_exhibit_cannot_be_
     goals = [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in host.calls
              if r == "navigate"]
     second = (exhibits[1].x, exhibits[1].y)
-    assert goals == [(exhibits[0].x, exhibits[0].y)] + [second] * 3 + [(1.5, 4.5)]   # 3 tries, then the end
+    assert goals == [(exhibits[0].x, exhibits[0].y)] + [second] * 3 + [(k.start().x, k.start().y)]  # 3 tries, end
     assert sum(1 for level, event, _ in host.events if event == "navigation_failed") == 3
     assert k.phrase("goodbye") in host.said()

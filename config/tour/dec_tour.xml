@@ -117,7 +117,7 @@
       </Parallel>
       <LogEvent level="info" event="tour_finished" message="returning to the start"/>
       <SetOvertAttention enabled="false"/>
-      <Navigate goal_x="1.5" goal_y="4.5" goal_theta="0.0"/>
+      <Navigate goal_x="{start_x}" goal_y="{start_y}" goal_theta="{start_theta}"/>
     </Sequence>
   </BehaviorTree>
 </root>
