@@ -7,8 +7,10 @@ import os
 import sys
 import threading
 import time
+from collections import deque
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any, Optional, Sequence
+
 from py_trees.common import Status
 from rclpy.callback_groups import ReentrantCallbackGroup
 from std_msgs.msg import String
@@ -53,6 +55,7 @@ TOPICS = {
     "speech_text": ("speech_text_topic", "/speech_event/text", String),
 }
 LEVELS = ("debug", "info", "warn", "error")
+TICKS_KEPT = 20000          # tick statistics cover the last 400 s at 50 Hz
 
 
 def _name_params() -> list[ParamSpec]:
@@ -102,8 +105,8 @@ class BehaviorControllerNode(DecLifecycleNode):
         self.outcome: Optional[Status] = None
         self._changed = False
         self._lock = threading.Lock()
-        self.tick_times: list[float] = []
-        self.tick_durations: list[float] = []
+        self.tick_times: deque[float] = deque(maxlen=TICKS_KEPT)
+        self.tick_durations: deque[float] = deque(maxlen=TICKS_KEPT)
         self.record: Optional[TourRecord] = None
         self.exit_code = 0
 
@@ -198,10 +201,8 @@ class BehaviorControllerNode(DecLifecycleNode):
                 return
             started = time.monotonic()
             self.tick_times.append(started)
-            del self.tick_times[:-20000]
             self.mission.root.tick_once()
             self.tick_durations.append(time.monotonic() - started)
-            del self.tick_durations[:-20000]
             status = self.mission.root.status
             if self._changed and (self.params["print_tree"] or self.verbose):
                 self.get_logger().info("\n" + render_ascii(self.mission.root))
@@ -274,7 +275,7 @@ class BehaviorControllerNode(DecLifecycleNode):
         return bool(self.params["use_speech_with_feedback"])
 
 
-def tick_statistics(times: list[float], durations: list[float]) -> dict[str, Any]:
+def tick_statistics(times: Sequence[float], durations: Sequence[float]) -> dict[str, Any]:
     """Tick period p50 / p99 / max and jitter (standard deviation), and tick duration p99, milliseconds;
     ``window_monotonic_s`` is the first and last tick's time.monotonic()."""
     import numpy as np

@@ -12,8 +12,10 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
+from typing import Callable
 
 import yaml
 
@@ -22,6 +24,7 @@ from behavior_controller.bt_node import TreeContext
 from behavior_controller.library import DEC_LIBRARY
 from behavior_controller.mission_loader import MissionLoader, Registry
 from dec_common.paths import config_dir
+from dec_common.periodic import PeriodicThread
 
 
 def load_times(n: int = 20) -> list[float]:
@@ -33,30 +36,26 @@ def load_times(n: int = 20) -> list[float]:
     return times
 
 
-def bare_loop_p99(seconds: float = 20.0) -> float:
-    """The floor this machine sets: p99 period of an empty 50 Hz loop on the same fixed-rate thread,
-    with nothing else running."""
-    import numpy as np
-    from dec_common.periodic import PeriodicThread
+def empty_loop_ticks(wait: Callable[[], object]) -> list[float]:
+    """Tick times (CLOCK_MONOTONIC, the same in every process) of an empty 50 Hz loop on the tree's
+    fixed-rate thread, ticking while ``wait()`` blocks."""
     stamps: list[float] = []
-    loop = PeriodicThread(50.0, lambda: stamps.append(time.monotonic()), "bare_loop").start()
-    time.sleep(seconds)
+    loop = PeriodicThread(50.0, lambda: stamps.append(time.monotonic()), "empty_loop").start()
+    wait()
     loop.stop()
-    return float(np.percentile(np.diff(stamps) * 1000.0, 99))
+    return stamps
+
+
+def bare_loop_p99(seconds: float = 20.0) -> float:
+    """The floor this machine sets: p99 period of an empty 50 Hz loop with nothing else running."""
+    return tick_statistics(empty_loop_ticks(lambda: time.sleep(seconds)), [])["p99_ms"]
 
 
 def reference_loop(out_file: str) -> None:
-    """Tick an empty 50 Hz loop until SIGTERM, then write its tick times (CLOCK_MONOTONIC, the same in
-    every process) to ``out_file``."""
-    import threading
-    from dec_common.periodic import PeriodicThread
-    stamps: list[float] = []
+    """Tick an empty 50 Hz loop until SIGTERM, then write its tick times to ``out_file``."""
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
-    loop = PeriodicThread(50.0, lambda: stamps.append(time.monotonic()), "reference_loop").start()
-    stop.wait()
-    loop.stop()
-    Path(out_file).write_text(json.dumps(stamps))
+    Path(out_file).write_text(json.dumps(empty_loop_ticks(stop.wait)))
 
 
 def tour_ticks() -> tuple[dict, dict]:

@@ -9,6 +9,7 @@ import enum
 import threading
 import time
 from typing import Any, Optional
+
 from action_msgs.msg import GoalStatus
 from rclpy.action import ActionClient
 from rclpy.client import Client
