@@ -11,7 +11,9 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
-        ("share/" + package_name + "/config", glob("config/*.yaml")),
+        ("share/" + package_name + "/config", glob("config/*.yaml") + glob("config/*.xml")),
+        # sets FASTRTPS_DEFAULT_PROFILES_FILE when install/setup.bash is sourced (listed in colcon.pkg)
+        ("share/" + package_name + "/hook", glob("hook/*")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

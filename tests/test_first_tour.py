@@ -15,6 +15,19 @@ from dec_common.testing import ros_env
 pytestmark = pytest.mark.process
 
 
+def _why(run_dir) -> str:
+    """What the mission said when it failed: its warnings and errors, and the last TourEvents."""
+    lines = []
+    log = run_dir / "behavior_controller.log"
+    if log.is_file():
+        lines += [line for line in log.read_text(errors="replace").splitlines()
+                  if "WARN" in line or "ERROR" in line][-25:]
+    events = run_dir / "tour_events.jsonl"
+    if events.is_file():
+        lines += events.read_text().splitlines()[-15:]
+    return "\n--- behavior_controller ---\n" + "\n".join(lines)
+
+
 def test_first_tour_runs_to_the_end(tmp_path):
     env = yaml.safe_load((config_dir() / "tour" / "dec_environment.yaml").read_text())
     env["tour_specification"] = [1, 2, 4]
@@ -27,7 +40,7 @@ def test_first_tour_runs_to_the_end(tmp_path):
          "--set", "naoqi_bridge.camera_fps=10.0", "--duration", "240"],
         capture_output=True, text=True, timeout=300, env=ros_env())
     out = proc.stdout + proc.stderr
-    assert proc.returncode == 0, out[-4000:]
+    assert proc.returncode == 0, out[-2500:] + _why(run_dir)
     assert "behavior_controller ends the launch" in out, out[-3000:]
     events = [json.loads(line) for line in (run_dir / "tour_events.jsonl").read_text().splitlines()]
     names = [e["event"] for e in events]

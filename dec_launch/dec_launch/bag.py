@@ -279,12 +279,24 @@ class BagPlayer:
                 qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
         return qos
 
-    def wait_for_subscribers(self, timeout: float) -> None:
+    def wait_for_subscribers(self, timeout: float, settle: float = 0.25) -> bool:
+        """Wait until every topic has a subscriber, then ``settle`` s more: a publisher sees the match
+        before the subscriber has matched it back, and what is sent in between is not taken."""
         end = time.monotonic() + timeout
         while time.monotonic() < end:
             if all(p.get_subscription_count() > 0 for p in self.publishers.values()):
-                return
+                time.sleep(settle)
+                return True
             time.sleep(0.02)
+        return False
+
+    def wait_for_acknowledgements(self, timeout: float = 2.0) -> bool:
+        """Wait (bounded) until the reliable subscribers acknowledged everything played: a player that
+        exits at once would drop the last messages that needed resending."""
+        from rclpy.duration import Duration
+        end = time.monotonic() + timeout
+        return all(pub.wait_for_all_acked(Duration(seconds=max(0.0, end - time.monotonic())))
+                   for pub in self.publishers.values())
 
     def _clock_loop(self, stop: threading.Event) -> None:
         from builtin_interfaces.msg import Time
@@ -452,6 +464,8 @@ def play_cli(args) -> int:
         stop = threading.Event()
         try:
             stats = player.play(stop)
+            if not player.wait_for_acknowledgements(2.0):
+                print("[dec bag] some subscribers did not acknowledge every message within 2 s", file=sys.stderr)
         except KeyboardInterrupt:
             stop.set()
             return 130
@@ -467,7 +481,7 @@ def play_cli(args) -> int:
 
 def replay_and_collect(path: str | Path, collect: dict[str, Any], rate: float = 1.0,
                        settle: float = 0.5, linger: float = 0.5, harness=None) -> tuple[dict, PlayStats]:
-    """Replay a bag and return {topic: [(receive time, message), ...]} for the topics in ``collect``
+    """Replay a bag and return {topic: [(receive time in s, message), ...]} for the topics in ``collect``
     (topic -> message class), e.g. to feed recorded sensor data into nodes and read their output."""
     from dec_common.testing import RosHarness
     own = harness is None
@@ -476,12 +490,15 @@ def replay_and_collect(path: str | Path, collect: dict[str, Any], rate: float = 
         node = harness.make_node("bag_replay_collector")
         got: dict[str, list] = {t: [] for t in collect}
         for topic, cls in collect.items():
-            node.create_subscription(cls, topic, lambda m, t=topic: got[t].append((time.perf_counter(), m)),
+            # the middleware's reception time: a callback thread that stalls on a loaded machine would
+            # otherwise reorder messages of different topics
+            node.create_subscription(cls, topic,
+                                     lambda m, info, t=topic: got[t].append((_received_ns(info) / 1e9, m)),
                                      QoSProfile(depth=1000))
         player = BagPlayer(node, path, rate=rate)
-        player.wait_for_subscribers(settle + 5.0)
-        time.sleep(settle)
+        player.wait_for_subscribers(5.0, settle=settle)
         stats = player.play()
+        player.wait_for_acknowledgements()
         time.sleep(linger)
         player.close()
         return got, stats

@@ -104,7 +104,17 @@ def cmd_node(args: argparse.Namespace) -> int:
                 print(name)
             return EXIT_OK
         fqn = args.node if args.node.startswith("/") else "/" + args.node
-        cli.settle(args.spin_time, until=lambda: fqn in cli.nodes())
+
+        def known() -> bool:
+            # the node's endpoints follow its name: wait for its parameter services
+            if fqn not in cli.nodes():
+                return False
+            try:
+                return bool(cli.node.get_service_names_and_types_by_node(*split_node_name(fqn)))
+            except Exception:
+                return False
+
+        cli.settle(args.spin_time, until=known)
         time.sleep(0.3)  # endpoints follow the participant
         if fqn not in cli.nodes():
             raise CliError(f"unable to find node '{fqn}'")
@@ -350,18 +360,19 @@ def cmd_action(args: argparse.Namespace) -> int:
             return EXIT_OK
         if args.verb == "info":
             name = args.action_name
-            cli.settle(args.spin_time, until=lambda: name in cli.actions())
-            time.sleep(0.3)
-            servers, clients = [], []
-            for node_fqn in cli.nodes():
-                from .graph import split_node_name
-                n, ns = split_node_name(node_fqn)
-                srvs = cli.node.get_service_names_and_types_by_node(n, ns)
-                if any(s[0] == f"{name}/_action/send_goal" for s in srvs):
-                    servers.append(node_fqn)
-                clis = cli.node.get_client_names_and_types_by_node(n, ns)
-                if any(c[0] == f"{name}/_action/send_goal" for c in clis):
-                    clients.append(node_fqn)
+            found: tuple[list[str], list[str]] = ([], [])
+
+            def ends() -> bool:
+                # a node's own endpoints are known a little after the action's services are
+                nonlocal found
+                found = _action_ends(cli, name)
+                return bool(found[0] or found[1])
+
+            cli.settle(args.spin_time, until=ends)
+            if found[0] or found[1]:
+                time.sleep(0.3)                 # the other ends of a graph still being discovered
+                ends()
+            servers, clients = found
             if not servers and not clients:
                 raise CliError(f"unknown action '{name}'")
             print(f"Action: {name}")
@@ -373,6 +384,23 @@ def cmd_action(args: argparse.Namespace) -> int:
                 print(f"    {s}")
             return EXIT_OK
         return _send_goal(cli, args)
+
+
+def _action_ends(cli, name: str) -> tuple[list[str], list[str]]:
+    """The nodes that serve ``name`` and the nodes that are its clients, from the graph."""
+    from .graph import split_node_name
+    servers, clients = [], []
+    goal_service = f"{name}/_action/send_goal"
+    for node_fqn in cli.nodes():
+        n, ns = split_node_name(node_fqn)
+        try:
+            if any(s[0] == goal_service for s in cli.node.get_service_names_and_types_by_node(n, ns)):
+                servers.append(node_fqn)
+            if any(c[0] == goal_service for c in cli.node.get_client_names_and_types_by_node(n, ns)):
+                clients.append(node_fqn)
+        except Exception:      # the node left the graph between the two calls
+            continue
+    return servers, clients
 
 
 def _send_goal(cli, args) -> int:
@@ -723,7 +751,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--clock", type=float, nargs="?", const=40.0, default=None,
                    help="publish /clock at this rate in Hz (default 40 when given)")
     p.add_argument("--wait-for-subscribers", type=float, default=0.5,
-                   help="seconds to let subscribers match before playing")
+                   help="longest wait (s) for a subscriber on every topic before playing")
     p = bag.add_parser("info")
     p.add_argument("bag_path")
     for choice in bag.choices.values():

@@ -24,6 +24,7 @@ from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger
 
 from dec_common.action_server import DecActionServer
+from dec_common.callback_gate import CallbackGate
 from dec_common.audio import AudioError, read_wav
 from dec_common.geometry import yaw_quaternion
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
@@ -107,6 +108,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         super().__init__("naoqi_bridge", **kwargs)
         self.backend: Optional[RobotBackend] = None
         self._pubs: dict = {}
+        self._gate = CallbackGate()
         self._action_servers: list = []
         self._bridge_services: list = []
         self._subs: list = []
@@ -215,21 +217,24 @@ class NaoqiBridgeNode(DecLifecycleNode):
     def start(self) -> None:
         p = self.params
         group = ReentrantCallbackGroup()
+        gate = self._gate.wrap
         self._subs = [
-            self.create_subscription(JointAnglesWithSpeed, self.topics["joint_angles"], self._on_joint_angles,
-                                     COMMAND_QOS, callback_group=group),
+            self.create_subscription(JointAnglesWithSpeed, self.topics["joint_angles"],
+                                     gate(self._on_joint_angles), COMMAND_QOS, callback_group=group),
             self.create_subscription(JointAnglesTrajectory, self.topics["joint_angles_trajectory"],
-                                     self._on_trajectory, COMMAND_QOS, callback_group=group),
-            self.create_subscription(Twist, self.topics["cmd_vel"], self._on_cmd_vel, COMMAND_QOS, callback_group=group),
-            self.create_subscription(String, self.topics["speech"], self._on_speech, COMMAND_QOS, callback_group=group),
+                                     gate(self._on_trajectory), COMMAND_QOS, callback_group=group),
+            self.create_subscription(Twist, self.topics["cmd_vel"], gate(self._on_cmd_vel), COMMAND_QOS,
+                                     callback_group=group),
+            self.create_subscription(String, self.topics["speech"], gate(self._on_speech), COMMAND_QOS,
+                                     callback_group=group),
         ]
         if p["backend"] == "sim" and p["robot_speech_events_topic"]:
             self._subs.append(self.create_subscription(TourEvent, p["robot_speech_events_topic"],
-                                                       self._on_tour_event, COMMAND_QOS, callback_group=group))
+                                                       gate(self._on_tour_event), COMMAND_QOS, callback_group=group))
 
         def timer(rate, callback):
             if rate > 0:
-                self._bridge_timers.append(self.create_timer(1.0 / rate, callback,
+                self._bridge_timers.append(self.create_timer(1.0 / rate, gate(callback),
                                                       callback_group=MutuallyExclusiveCallbackGroup()))
 
         # joint states and odometry keep their rate in their own threads (executor timers drop ticks
@@ -246,6 +251,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self._speech_thread = threading.Thread(target=self._speech_worker, daemon=True)
         self._speech_thread.start()
         self._active = True
+        self._gate.open()
 
     def _loop_error(self, exc: BaseException) -> None:
         self.get_logger().error(f"publishing loop: {type(exc).__name__}: {exc}", throttle_duration_sec=5.0)
@@ -260,6 +266,9 @@ class NaoqiBridgeNode(DecLifecycleNode):
         for s in self._subs:
             self.destroy_subscription(s)
         self._bridge_timers, self._subs = [], []
+        # a camera frame being rendered in another executor thread finishes before the publishers go
+        if not self._gate.close(timeout=5.0):
+            self.get_logger().warning("a sensor callback was still running 5 s after deactivation")
         self._speech_queue.put(None)
         if self._speech_thread is not None:
             self._speech_thread.join(timeout=10.0)

@@ -154,9 +154,14 @@ class TextToSpeechNode(DecLifecycleNode):
             self.bridge_clients["send"] = send
 
             def stream(pcm) -> None:
+                sent = time.monotonic()
                 call = ServiceCall(send, SendAudioBuffer.Request(audio_data=array.array("h", pcm.tobytes())),
                                    server_timeout=timeout, response_timeout=timeout)
-                if call.wait() is not CallState.SUCCEEDED or not call.response.success:
+                state = call.wait()
+                if time.monotonic() - sent > 1.0:    # the robot's speakers ran dry meanwhile
+                    self.get_logger().warning(f"send_audio_buffer answered after {time.monotonic() - sent:.1f} s",
+                                              throttle_duration_sec=10.0)
+                if state is not CallState.SUCCEEDED or not call.response.success:
                     raise SinkError(f"send_audio_buffer: {call.error or call.response.message}")
 
             return PepperStreamSink(stream, p["stream_volume"], p["stream_chunk_frames"])
