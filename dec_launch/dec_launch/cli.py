@@ -601,7 +601,9 @@ def build_parser() -> argparse.ArgumentParser:
     verbs = parser.add_subparsers(dest="command", required=True, metavar="VERB")
 
     def spin(p):
-        p.add_argument("--spin-time", type=float, default=3.0, help="seconds to wait for discovery")
+        # Fast DDS re-announces a participant every 3 s: a first announcement that is missed on a busy
+        # machine is seen within 5 s; a graph that is found and stays unchanged for 1 s ends the wait early
+        p.add_argument("--spin-time", type=float, default=5.0, help="longest wait for discovery (s)")
 
     p = verbs.add_parser("run", help="run an executable of a package")
     p.add_argument("package")

@@ -55,9 +55,9 @@ def test_01_lifecycle_verbs(fixture_node, capsys):
 
 
 def test_02_node_verbs(fixture_node, capsys):
-    code, out, _ = run(capsys, "node", "list")
+    code, out, _ = run(capsys, "node", "list", "--spin-time", "10")
     assert code == 0 and "/fixture" in out.split()
-    code, out, _ = run(capsys, "node", "info", "/fixture")
+    code, out, _ = run(capsys, "node", "info", "/fixture", "--spin-time", "10")
     assert "/fixture/chatter: std_msgs/msg/String" in out
     assert "/fixture/set_enabled: std_srvs/srv/SetBool" in out
     assert "Action Servers:\n    /fixture/animate: dec_interfaces/action/AnimateBehavior" in out
@@ -65,7 +65,7 @@ def test_02_node_verbs(fixture_node, capsys):
 
 
 def test_03_topic_verbs(fixture_node, capsys):
-    code, out, _ = run(capsys, "topic", "list", "-t")
+    code, out, _ = run(capsys, "topic", "list", "-t", "--spin-time", "10")
     assert "/fixture/chatter [std_msgs/msg/String]" in out
     code, out, _ = run(capsys, "topic", "info", "/fixture/chatter", "-v")
     assert "Type: std_msgs/msg/String" in out and "Publisher count: 1" in out and "Node name: fixture" in out
@@ -95,7 +95,7 @@ def test_03_topic_verbs(fixture_node, capsys):
 
 
 def test_04_service_verbs(fixture_node, capsys):
-    code, out, _ = run(capsys, "service", "list", "-t")
+    code, out, _ = run(capsys, "service", "list", "-t", "--spin-time", "10")
     assert "/fixture/set_enabled [std_srvs/srv/SetBool]" in out and "/fixture/change_state" in out
     assert run(capsys, "service", "type", "/fixture/set_enabled")[1].strip() == "std_srvs/srv/SetBool"
     code, out, _ = run(capsys, "service", "call", "/fixture/set_enabled", "std_srvs/srv/SetBool", "{data: true}")
@@ -105,9 +105,9 @@ def test_04_service_verbs(fixture_node, capsys):
 
 
 def test_05_action_verbs(fixture_node, capsys):
-    code, out, _ = run(capsys, "action", "list", "-t")
+    code, out, _ = run(capsys, "action", "list", "-t", "--spin-time", "10")
     assert "/fixture/animate [dec_interfaces/action/AnimateBehavior]" in out
-    code, out, _ = run(capsys, "action", "info", "/fixture/animate")
+    code, out, _ = run(capsys, "action", "info", "/fixture/animate", "--spin-time", "10")
     assert "Action servers: 1\n    /fixture" in out
     code, out, _ = run(capsys, "action", "send_goal", "/fixture/animate", "dec_interfaces/action/AnimateBehavior",
                        "{behavior_type: arms, duration_seconds: 1}", "--feedback")
