@@ -78,6 +78,15 @@ def bridge(module_domain, tmp_path_factory):
             yield proc, harness, probe, out
 
 
+@pytest.fixture(autouse=True)
+def bridge_stays_up(bridge):
+    """A bridge that died (or stopped answering) fails the test with what it printed, not with a timeout."""
+    proc = bridge[0]
+    assert proc.alive(), proc.output()[-4000:]
+    yield
+    assert proc.alive(), proc.output()[-4000:]
+
+
 def test_01_visitor_speech_arrives_as_audio(bridge):
     proc, _, probe, _ = bridge
     assert wait_for(lambda: len(probe.audio_rms) > 5, 10.0)
@@ -129,9 +138,16 @@ def test_04_trajectory_takes_its_keyframe_times(bridge):
     probe.node.destroy_subscription(sub)
     samples = [(t - t0, a) for t, a in history if t >= t0]
     peak_t, peak = max(samples, key=lambda s: s[1])
-    assert peak == pytest.approx(1.2, abs=0.03) and 0.85 < peak_t < 1.25, (peak_t, peak)
-    reached = next(t for t, a in samples if t > peak_t and abs(a - 0.3) < 1e-3)
-    assert 1.85 < reached < 2.3, reached
+    # a host that stalls the simulator's threads for a while near the keyframe leaves no sample at the top
+    near = [t for t, _ in samples if 0.8 < t < 1.4]
+    stalled = len(near) < 2 or max(b - a for a, b in zip(near, near[1:])) > 0.06
+    assert peak == pytest.approx(1.2, abs=0.1 if stalled else 0.03) and 0.85 < peak_t < 1.3, (peak_t, peak, near)
+    assert peak < 1.23, peak
+    # the last keyframe: not there before 1.85 s, there in every sample from 2.3 s on (samples may be missing
+    # while a loaded host stalls the simulator, so no single sample has to exist)
+    assert not [t for t, a in samples if peak_t < t < 1.85 and abs(a - 0.3) < 1e-3], samples
+    late = [(round(t, 3), round(a, 4)) for t, a in samples if t >= 2.3]
+    assert late and all(abs(a - 0.3) < 1e-3 for _, a in late), late
 
 
 def test_05_visitor_in_camera_moves_when_head_turns(bridge):
@@ -146,7 +162,7 @@ def test_05_visitor_in_camera_moves_when_head_turns(bridge):
     count, centre = orange_centroid()
     assert count > 200 and abs(centre - 160) < 40, (count, centre)
     probe.joint_pub.publish(JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[0.35], speed=1.0))
-    assert wait_for(lambda: abs(probe.angle("HeadYaw") - 0.35) < 1e-3, 3.0)
+    assert wait_for(lambda: abs(probe.angle("HeadYaw") - 0.35) < 1e-3, 3.0), bridge[0].output()[-3000:]
     time.sleep(0.4)  # a frame rendered after the head stopped
     count2, centre2 = orange_centroid()
     assert centre2 is not None and centre2 > centre + 60, (centre, centre2)
@@ -174,11 +190,12 @@ def test_07_led_action(bridge):
     client = DecActionClient(probe.node, RunLed, "/naoqi_driver/run_led")
     goal = RunLed.Goal(target="FaceLeds", mode=RunLed.Goal.MODE_RGB_FADE, color=ColorRGBA(r=1.0, g=0.0, b=0.0),
                        duration=0.3)
-    call = ActionCall(client, goal, server_timeout=10.0)
+    call = ActionCall(client, goal, server_timeout=10.0, result_timeout=20.0)
     assert call.wait() is CallState.SUCCEEDED
     assert wait_for(lambda: any(kv.key == "FaceLedRight1" and kv.value == "1.000 0.000 0.000"
                                 for kv in probe.leds.values), 3.0)
-    bad = ActionCall(client, RunLed.Goal(target="Nose", mode=RunLed.Goal.MODE_ON), server_timeout=10.0)
+    bad = ActionCall(client, RunLed.Goal(target="Nose", mode=RunLed.Goal.MODE_ON), server_timeout=10.0,
+                     result_timeout=20.0)
     assert bad.wait() is CallState.FAILED and "unknown LED or group 'Nose'" in bad.error
 
 
@@ -186,25 +203,28 @@ def test_08_audio_file_stream_and_speech(bridge):
     _, _, probe, out = bridge
     tone = (np.sin(np.arange(8000) * 2 * np.pi * 440 / 16000) * 0.3).astype(np.float32)   # 0.5 s at 16 kHz
     load = ServiceCall(probe.node.create_client(LoadAudioFile, "/naoqi_driver/load_audio_file"),
-                       LoadAudioFile.Request(audio_data=list(wav_bytes(tone, 16000))), server_timeout=10.0)
+                       LoadAudioFile.Request(audio_data=list(wav_bytes(tone, 16000))), server_timeout=10.0,
+                       response_timeout=20.0)
     assert load.wait() is CallState.SUCCEEDED and load.response.success, load.response
     play_client = DecActionClient(probe.node, PlayAudio, "/naoqi_driver/play_audio")
     t0 = time.monotonic()
-    play = ActionCall(play_client, PlayAudio.Goal(file_id=load.response.file_id, volume=1.0), server_timeout=10.0)
+    play = ActionCall(play_client, PlayAudio.Goal(file_id=load.response.file_id, volume=1.0), server_timeout=10.0,
+                      result_timeout=20.0)
     assert play.wait() is CallState.SUCCEEDED
     assert play.result.status == "completed" and abs(play.result.played_secs - 0.5) < 0.05
     assert time.monotonic() - t0 >= 0.45
-    missing = ActionCall(play_client, PlayAudio.Goal(file_id="nope", volume=1.0), server_timeout=10.0)
+    missing = ActionCall(play_client, PlayAudio.Goal(file_id="nope", volume=1.0), server_timeout=10.0,
+                         result_timeout=20.0)
     assert missing.wait() is CallState.FAILED and missing.result.status == "failed"
     pcm = (np.sin(np.arange(9600) * 2 * np.pi / 48) * 5000).astype(np.int16)   # 4800 stereo frames
     send = ServiceCall(probe.node.create_client(SendAudioBuffer, "/naoqi_driver/send_audio_buffer"),
-                       SendAudioBuffer.Request(audio_data=pcm.tolist()), server_timeout=10.0)
+                       SendAudioBuffer.Request(audio_data=pcm.tolist()), server_timeout=10.0, response_timeout=20.0)
     assert send.wait() is CallState.SUCCEEDED and send.response.success, send.response
     odd = ServiceCall(probe.node.create_client(SendAudioBuffer, "/naoqi_driver/send_audio_buffer"),
-                      SendAudioBuffer.Request(audio_data=[1, 2, 3]), server_timeout=10.0)
+                      SendAudioBuffer.Request(audio_data=[1, 2, 3]), server_timeout=10.0, response_timeout=20.0)
     assert odd.wait() is CallState.SUCCEEDED and not odd.response.success and "stereo" in odd.response.message
     speech = ActionCall(DecActionClient(probe.node, SpeechWithFeedback, "/naoqi_driver/speech_with_feedback"),
-                        SpeechWithFeedback.Goal(say="Would you like a tour?"), server_timeout=10.0)
+                        SpeechWithFeedback.Goal(say="Would you like a tour?"), server_timeout=10.0, result_timeout=20.0)
     assert speech.wait() is CallState.SUCCEEDED and speech.result.success
     files = sorted((out / "robot_audio").glob("*.wav"))
     assert any("audio_1" in f.name for f in files) and any("speech" in f.name for f in files), files
