@@ -360,19 +360,10 @@ def cmd_action(args: argparse.Namespace) -> int:
             return EXIT_OK
         if args.verb == "info":
             name = args.action_name
-            found: tuple[list[str], list[str]] = ([], [])
-
-            def ends() -> bool:
-                # a node's own endpoints are known a little after the action's services are
-                nonlocal found
-                found = _action_ends(cli, name)
-                return bool(found[0] or found[1])
-
-            cli.settle(args.spin_time, until=ends)
-            if found[0] or found[1]:
-                time.sleep(0.3)                 # the other ends of a graph still being discovered
-                ends()
-            servers, clients = found
+            # a node's own endpoints are known a little after the action's services are
+            cli.settle(args.spin_time, until=lambda: any(_action_ends(cli, name)))
+            time.sleep(0.3)                     # the other ends of a graph still being discovered
+            servers, clients = _action_ends(cli, name)
             if not servers and not clients:
                 raise CliError(f"unknown action '{name}'")
             print(f"Action: {name}")

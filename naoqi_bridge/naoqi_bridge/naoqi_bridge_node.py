@@ -24,8 +24,8 @@ from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger
 
 from dec_common.action_server import DecActionServer
-from dec_common.callback_gate import CallbackGate
 from dec_common.audio import AudioError, read_wav
+from dec_common.callback_gate import CallbackGate
 from dec_common.geometry import yaw_quaternion
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
@@ -120,7 +120,6 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self._base_moving = False
         self._speech_queue: queue.Queue = queue.Queue()
         self._speech_thread: Optional[threading.Thread] = None
-        self._active = False
 
     # ================================================================== lifecycle hooks
     def acquire(self, params: dict[str, Any]) -> None:
@@ -250,14 +249,16 @@ class NaoqiBridgeNode(DecLifecycleNode):
             timer(10.0, self._publish_ground_truth)
         self._speech_thread = threading.Thread(target=self._speech_worker, daemon=True)
         self._speech_thread.start()
-        self._active = True
         self._gate.open()
 
     def _loop_error(self, exc: BaseException) -> None:
         self.get_logger().error(f"publishing loop: {type(exc).__name__}: {exc}", throttle_duration_sec=5.0)
 
     def stop(self) -> None:
-        self._active = False
+        # no new callback starts; one still running (a camera frame being rendered in another executor
+        # thread) finishes before anything it uses goes
+        if not self._gate.close(timeout=5.0):
+            self.get_logger().warning("a sensor callback was still running 5 s after deactivation")
         for loop in self._loops:
             loop.stop()
         self._loops = []
@@ -266,9 +267,6 @@ class NaoqiBridgeNode(DecLifecycleNode):
         for s in self._subs:
             self.destroy_subscription(s)
         self._bridge_timers, self._subs = [], []
-        # a camera frame being rendered in another executor thread finishes before the publishers go
-        if not self._gate.close(timeout=5.0):
-            self.get_logger().warning("a sensor callback was still running 5 s after deactivation")
         self._speech_queue.put(None)
         if self._speech_thread is not None:
             self._speech_thread.join(timeout=10.0)
@@ -368,7 +366,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
             text = self._speech_queue.get()
             if text is None:
                 return
-            self._safe(lambda: self.backend.say(text, should_stop=lambda: not self._active), "speech")
+            self._safe(lambda: self.backend.say(text, should_stop=lambda: not self._gate.is_open), "speech")
 
     def _on_tour_event(self, msg: TourEvent) -> None:
         if msg.event == "robot_speech" and msg.message and hasattr(self.backend, "robot_said"):
@@ -456,8 +454,11 @@ class NaoqiBridgeNode(DecLifecycleNode):
             self._pubs["depth_info"].publish(self._camera_info(header, dw, dh))
 
     def _on_microphones(self, samples: np.ndarray, rate: int, channel_map: list) -> None:
+        self._gate.run(self._publish_audio, samples, rate, channel_map)
+
+    def _publish_audio(self, samples: np.ndarray, rate: int, channel_map: list) -> None:
         pub = self._pubs.get("audio")
-        if pub is None or not self._active:
+        if pub is None:
             return
         msg = AudioBuffer(header=self._header("Head"), frequency=rate, channel_map=channel_map)
         msg.data = array.array("h", samples.astype(np.int16).tobytes())

@@ -158,8 +158,9 @@ class TextToSpeechNode(DecLifecycleNode):
                 call = ServiceCall(send, SendAudioBuffer.Request(audio_data=array.array("h", pcm.tobytes())),
                                    server_timeout=timeout, response_timeout=timeout)
                 state = call.wait()
-                if time.monotonic() - sent > 1.0:    # the robot's speakers ran dry meanwhile
-                    self.get_logger().warning(f"send_audio_buffer answered after {time.monotonic() - sent:.1f} s",
+                took = time.monotonic() - sent
+                if took > 1.0:    # the robot's speakers ran dry meanwhile
+                    self.get_logger().warning(f"send_audio_buffer answered after {took:.1f} s",
                                               throttle_duration_sec=10.0)
                 if state is not CallState.SUCCEEDED or not call.response.success:
                     raise SinkError(f"send_audio_buffer: {call.error or call.response.message}")
