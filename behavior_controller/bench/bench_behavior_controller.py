@@ -72,7 +72,8 @@ def tour_ticks() -> tuple[dict, dict]:
         try:
             proc = subprocess.run([sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet",
                                    "--run-dir", str(run), "--set",
-                                   f"behavior_controller.environment_knowledge_base={kb}", "--duration", "240"], capture_output=True, text=True, timeout=300)
+                                   f"behavior_controller.environment_knowledge_base={kb}", "--duration", "240"],
+                                  capture_output=True, text=True, timeout=300)
         finally:
             reference.terminate()
             reference.wait(10)

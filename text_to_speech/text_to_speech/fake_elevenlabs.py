@@ -12,7 +12,6 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from typing import Optional
 from urllib.parse import parse_qs, urlparse
 
-
 from dec_common.audio import espeak, resample, to_int16
 
 PATH = re.compile(r"^/v1/text-to-speech/([^/]+)(/stream)?$")
