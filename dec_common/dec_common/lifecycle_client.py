@@ -42,8 +42,18 @@ class LifecycleClient:
                                                f"{self.target}/get_available_transitions")
 
     def wait_for_services(self, timeout: float = 10.0) -> bool:
-        return self._change.wait_for_service(timeout_sec=timeout) and \
-            self._get.wait_for_service(timeout_sec=timeout)
+        """True once the node's lifecycle services are up and get_state has answered: a node that was
+        just discovered may not have matched this client's reply reader yet, and a first request sent
+        then goes unanswered (get_state is re-sent; change_state is not)."""
+        end = time.monotonic() + timeout
+        if not (self._change.wait_for_service(timeout_sec=timeout) and
+                self._get.wait_for_service(timeout_sec=max(0.0, end - time.monotonic()))):
+            return False
+        try:
+            self.get_state(timeout=max(0.1, end - time.monotonic()))
+        except TimeoutError:
+            return False
+        return True
 
     def _call(self, client, request, timeout: float, resend_every: float = 0.0):
         """Call and wait. ``resend_every`` > 0 re-sends an idempotent request: right after a node
