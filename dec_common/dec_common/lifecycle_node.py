@@ -7,6 +7,10 @@ A subclass lists its parameters once in ``PARAMETERS`` and implements four hooks
 * ``stop()``           - on_deactivate: cancel what ``start`` began
 * ``release()``        - on_cleanup and on_shutdown: destroy what ``acquire`` created
 
+Cross-node names come from the interface registry (config/interfaces.yaml): ``self.interface("tts_action")``
+gives the ROS name for this node (camera topics by its ``camera_type`` parameter, per-node
+``interface_overrides`` applied) and ``self.interface_qos(...)`` its QoS profile.
+
 A bad parameter value makes ``configure`` fail with a log line naming the key and the allowed values; an
 exception in a hook makes the transition fail (not the process), and a failed ``acquire`` releases what it
 made so configure can be retried.
@@ -21,7 +25,9 @@ from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.parameter import Parameter
 
+from .interfaces import InterfaceError, InterfaceRegistry
 from .parameters import ParameterError, ParamSpec, validate_all, with_common
+from .qos import profile as qos_profile
 
 _TRANSITION_IDS = {
     Transition.TRANSITION_CONFIGURE, Transition.TRANSITION_CLEANUP, Transition.TRANSITION_ACTIVATE,
@@ -50,6 +56,15 @@ def _ros_type(spec: ParamSpec) -> Parameter.Type:
             str: Parameter.Type.STRING}[spec.value_type]
 
 
+def declare_typed(node, spec: ParamSpec) -> None:
+    """Declare one parameter of a table on any rclpy node."""
+    default = list(spec.default) if spec.value_type is list else spec.default
+    declared = node.declare_parameter(spec.name, default, descriptor_for(spec))
+    if spec.value_type is list and declared.value in (None, []) and declared.type_ != _ros_type(spec):
+        # an empty list has no element type (a params file's [] even arrives unset): type it
+        node.set_parameters([Parameter(spec.name, _ros_type(spec), [])])
+
+
 #: rclpy keeps the node's entities in these attributes; a subclass that assigns one silently
 #: disconnects its services or timers from the executor
 _RCLPY_ENTITY_LISTS = frozenset({"_publishers", "_subscriptions", "_clients", "_services", "_timers",
@@ -67,13 +82,10 @@ class DecLifecycleNode(LifecycleNode):
         super().__init__(node_name, **kwargs)
         self.param_specs = {s.name: s for s in with_common(self.PARAMETERS)}
         for spec in self.param_specs.values():
-            default = list(spec.default) if spec.value_type is list else spec.default
-            declared = self.declare_parameter(spec.name, default, descriptor_for(spec))
-            if spec.value_type is list and declared.value in (None, []) and declared.type_ != _ros_type(spec):
-                # an empty list has no element type (a params file's [] even arrives unset): type it
-                self.set_parameters([Parameter(spec.name, _ros_type(spec), [])])
+            declare_typed(self, spec)
         self.params: dict[str, Any] = {}
         self.verbose = False
+        self.interfaces: Optional[InterfaceRegistry] = None
         self._configured = False
         self._guard_change_state()
         self.add_on_set_parameters_callback(self._check_parameter_update)
@@ -104,6 +116,19 @@ class DecLifecycleNode(LifecycleNode):
             values[name] = self.get_parameter(name).value
         return validate_all(self.param_specs.values(), values)
 
+    def interface(self, logical: str, compressed: bool = False) -> str:
+        """The ROS name of a registry entry for this node (relative names follow its namespace)."""
+        if self.interfaces is None:
+            raise RuntimeError("interface() is available from configure on")
+        return self.interfaces.resolve(logical, self.params.get("camera_type", "pepper"), compressed)
+
+    def interface_qos(self, logical: str):
+        """The QoS profile the registry gives a topic."""
+        entry = self.interfaces.get(logical) if self.interfaces is not None else None
+        if entry is None or entry.qos is None:
+            raise InterfaceError(f"'{logical}' is not a topic of the interface registry")
+        return qos_profile(entry.qos, entry.depth)
+
     def debug(self, message: str) -> None:
         """Log at info level in verbose mode, else at debug level."""
         (self.get_logger().info if self.verbose else self.get_logger().debug)(message)
@@ -126,7 +151,8 @@ class DecLifecycleNode(LifecycleNode):
         """SUCCESS when parameters are valid and resources were made; FAILURE (resources freed) otherwise."""
         try:
             self.params = self.read_parameters()
-        except ParameterError as exc:
+            self.interfaces = load_registry(self.params)
+        except (ParameterError, InterfaceError) as exc:
             self.get_logger().error(f"configure failed: {exc}")
             return TransitionCallbackReturn.FAILURE
         self.verbose = bool(self.params["verbose_mode"])
@@ -223,13 +249,17 @@ class DecLifecycleNode(LifecycleNode):
         return self._state_machine.current_state[1]
 
 
+def load_registry(params: dict[str, Any]) -> InterfaceRegistry:
+    """The interface registry named by a node's common parameters, with its overrides applied."""
+    return InterfaceRegistry.load(params["interfaces_file"] or None).with_overrides(params["interface_overrides"])
+
+
 def declare_parameter_table(node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
-    """For plain (non-lifecycle) nodes: declare the table (plus verbose_mode) and return the validated
+    """For plain (non-lifecycle) nodes: declare the table (plus the common parameters) and return the validated
     values; a bad value raises ParameterError naming the key, which stops the node at start-up."""
     table = with_common(specs)
     for spec in table:
-        node.declare_parameter(spec.name, list(spec.default) if spec.value_type is list else spec.default,
-                               descriptor_for(spec))
+        declare_typed(node, spec)
     return validate_all(table, {spec.name: node.get_parameter(spec.name).value for spec in table})
 
 

@@ -122,17 +122,23 @@ class ParamSpec:
 
 
 VERBOSE_MODE = ParamSpec("verbose_mode", False, "Log every step at info level and publish diagnostic output.")
+INTERFACES_FILE = ParamSpec("interfaces_file", "", "Interface registry YAML with the ROS names of every "
+                            "cross-node topic, service and action (empty: config/interfaces.yaml).")
+INTERFACE_OVERRIDES = ParamSpec("interface_overrides", [], "Registry entries to rename for this node, as "
+                                "logical_name=ros/name (relative names follow the node's namespace).",
+                                list_of=str)
+#: the parameters every pepper-tour node has
+COMMON_PARAMETERS = (VERBOSE_MODE, INTERFACES_FILE, INTERFACE_OVERRIDES)
 
 
 def with_common(specs: Iterable[ParamSpec]) -> list[ParamSpec]:
-    """The node's own specs plus the parameters every pepper-tour node has (verbose_mode)."""
+    """The node's own specs plus the parameters every pepper-tour node has (COMMON_PARAMETERS)."""
     specs = list(specs)
     names = [s.name for s in specs]
     duplicates = {n for n in names if names.count(n) > 1}
     if duplicates:
         raise ValueError(f"parameter table declares {sorted(duplicates)} more than once")
-    if "verbose_mode" not in names:
-        specs.append(VERBOSE_MODE)
+    specs.extend(spec for spec in COMMON_PARAMETERS if spec.name not in names)
     return specs
 
 

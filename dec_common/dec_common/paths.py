@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Optional
 
 CONFIG_ENV = "DEC_CONFIG_DIR"
-_MARKER = "pepper_topics.yaml"
+_MARKER = "interfaces.yaml"
 
 
 def _search_up(start: Path) -> Optional[Path]:

@@ -51,7 +51,8 @@ def make(harness, **overrides):
 
 def test_declares_every_parameter_with_description(harness):
     node = make(harness)
-    assert set(node.param_specs) == {"speed", "engine", "names", "explode", "verbose_mode"}
+    assert set(node.param_specs) == {"speed", "engine", "names", "explode", "verbose_mode",
+                                   "interfaces_file", "interface_overrides"}
     descriptor = node.describe_parameter("speed")
     assert "Speed fraction." in descriptor.description and "[0.0, 1.0]" in descriptor.description
     assert node.get_parameter("names").type_ == Parameter.Type.STRING_ARRAY

@@ -45,9 +45,10 @@ def test_int_bool_and_lists():
 
 def test_validate_all_reports_every_bad_key():
     specs = with_common([ParamSpec("a", 1.0, "A.", maximum=2.0), ParamSpec("b", "x", "B.", choices=("x",))])
-    assert [s.name for s in specs] == ["a", "b", "verbose_mode"]
+    assert [s.name for s in specs] == ["a", "b", "verbose_mode", "interfaces_file", "interface_overrides"]
     with pytest.raises(ParameterError) as info:
-        validate_all(specs, {"a": 3.0, "b": "y", "verbose_mode": False})
+        validate_all(specs, {"a": 3.0, "b": "y", "verbose_mode": False, "interfaces_file": "",
+                             "interface_overrides": []})
     assert "'a'" in str(info.value) and "'b'" in str(info.value)
 
 
