@@ -16,8 +16,6 @@ from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
 from dec_common.periodic import PeriodicThread
-from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS
-from dec_common.topic_map import TopicMap
 from dec_interfaces.action import AnimateBehavior
 from naoqi_bridge_msgs.action import RunLed
 from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
@@ -52,10 +50,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
         ParamSpec("home_speed", 0.2, "Speed of the return to the home pose.", minimum=0.01, maximum=1.0),
         ParamSpec("feedback_rate", 2.0, "Action feedback rate (Hz).", minimum=0.1, maximum=30.0),
         ParamSpec("limbs_file", "", "Limb definitions (empty: the package's data/limbs.yaml)."),
-        ParamSpec("run_led_action", "/naoqi_driver/run_led", "RunLed action of the bridge."),
         ParamSpec("seed", -1, "Random seed (-1: a new one every goal).", minimum=-1),
-        ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
-        ParamSpec("topic_overrides", [], "Topic map entries to override (logical=/ros/name).", list_of=str),
     )
 
     def __init__(self, **kwargs: Any):
@@ -76,16 +71,16 @@ class AnimateBehaviorNode(DecLifecycleNode):
             raise ValueError("gesture_interval_min must not exceed gesture_interval_max")
         self.data = load_limbs(params["limbs_file"] or package_data_file("animate_behavior", "data/limbs.yaml",
                                                                           __file__))
-        topics = TopicMap.load(params["topic_map_file"] or None).with_overrides(params["topic_overrides"])
-        self.topics = {n: topics.resolve(n) for n in ("joint_angles", "cmd_vel", "joint_states")}
-        self.joint_pub = self.create_lifecycle_publisher(JointAnglesWithSpeed, self.topics["joint_angles"], COMMAND_QOS)
-        self.cmd_pub = self.create_lifecycle_publisher(Twist, self.topics["cmd_vel"], COMMAND_QOS)
+        self.joint_pub = self.create_lifecycle_publisher(JointAnglesWithSpeed, self.interface("joint_angles"),
+                                                         self.interface_qos("joint_angles"))
+        self.cmd_pub = self.create_lifecycle_publisher(Twist, self.interface("cmd_vel"), self.interface_qos("cmd_vel"))
         group = ReentrantCallbackGroup()
-        self.server = DecActionServer(self, AnimateBehavior, "/animate_behavior", self._execute,
-                                      validate=self._validate, preempt=True,
+        self.server = DecActionServer(self, AnimateBehavior, self.interface("animate_behavior_action"),
+                                      self._execute, validate=self._validate, preempt=True,
                                       feedback_period=1.0 / params["feedback_rate"], callback_group=group)
-        self.stop_srv = self.create_service(Trigger, "/animate_behavior/stop", self._on_stop, callback_group=group)
-        self.led_client = DecActionClient(self, RunLed, params["run_led_action"], callback_group=group)
+        self.stop_srv = self.create_service(Trigger, self.interface("animate_stop"), self._on_stop,
+                                            callback_group=group)
+        self.led_client = DecActionClient(self, RunLed, self.interface("run_led"), callback_group=group)
         self.settings = AnimatorSettings(
             update_rate=params["gesture_update_rate"], smoothing=params["gesture_smoothing_factor"],
             interval_min=params["gesture_interval_min"], interval_max=params["gesture_interval_max"],
@@ -93,8 +88,8 @@ class AnimateBehaviorNode(DecLifecycleNode):
             rotation_angle=params["rotation_angle_deg"] * 3.141592653589793 / 180.0)
 
     def start(self) -> None:
-        self.joint_sub = self.create_subscription(JointState, self.topics["joint_states"], self._on_joints,
-                                                  RELIABLE_SENSOR_QOS)
+        self.joint_sub = self.create_subscription(JointState, self.interface("joint_states"), self._on_joints,
+                                                  self.interface_qos("joint_states"))
         self.loop = PeriodicThread(self.params["gesture_update_rate"], self._tick, "animate_behavior",
                                    on_error=lambda e: self.get_logger().error(f"animation tick: {e}")).start()
 
@@ -235,7 +230,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
         steps, length = led_cycle(self.data.led_layers, p["led_white_step"], p["led_dark_step"],
                                   p["led_fade_duration"], p["led_white_hold"], p["led_dark_pause"])
         if not self.led_client.wait_for_server(timeout_sec=2.0):
-            self.get_logger().warning(f"LED server {p['run_led_action']} not available: no LED cascade")
+            self.get_logger().warning(f"LED server {self.interface('run_led')} not available: no LED cascade")
             return
         while not self._led_stop.is_set():
             t0 = time.monotonic()

@@ -20,7 +20,6 @@ animate_behavior:
     home_speed: 0.2
     feedback_rate: 2.0
     limbs_file: ""
-    run_led_action: "/naoqi_driver/run_led"
     seed: -1
-    topic_map_file: ""
-    topic_overrides: []
+    interfaces_file: ""
+    interface_overrides: []

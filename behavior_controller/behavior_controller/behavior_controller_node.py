@@ -1,6 +1,6 @@
 """behavior_controller (lifecycle): loads the mission and the knowledge bases on configure, ticks the tree
 at tick_rate while active, halts it on deactivate, and reports every status change and LogEvent as a
-TourEvent on /behavior_controller/events."""
+TourEvent (registry name tour_events)."""
 from __future__ import annotations
 
 import os
@@ -22,7 +22,6 @@ from dec_common.messages import get_interface
 from dec_common.parameters import ParamSpec
 from dec_common.paths import resolve_config_path
 from dec_common.periodic import PeriodicThread
-from dec_common.qos import RELIABLE_SENSOR_QOS
 from dec_interfaces.action import TTS, AnimateBehavior, ConversationManager, Gesture, SpeechRecognition
 from dec_interfaces.msg import FaceDetection, PersonDetection, TourEvent
 from dec_interfaces.srv import SetAttentionMode
@@ -35,34 +34,27 @@ from .mission_loader import MissionLoader, Registry
 from .tour_record import TourRecord
 from .tree_view import render_ascii
 
-ACTIONS = {  # role: (parameter, default name, type)
-    "animate": ("animate_behavior_action", "/animate_behavior", AnimateBehavior),
-    "gesture": ("gesture_action", "/gesture_execution", Gesture),
-    "tts": ("tts_action", "/text_to_speech", TTS),
-    "speech_with_feedback": ("speech_with_feedback_action", "/naoqi_driver/speech_with_feedback", SpeechWithFeedback),
-    "speech_recognition": ("speech_recognition_action", "/speech_recognition", SpeechRecognition),
-    "conversation": ("conversation_action", "/conversation_manager", ConversationManager),
+ACTIONS = {  # role: (registry name, type)
+    "animate": ("animate_behavior_action", AnimateBehavior),
+    "gesture": ("gesture_action", Gesture),
+    "tts": ("tts_action", TTS),
+    "speech_with_feedback": ("speech_with_feedback", SpeechWithFeedback),
+    "speech_recognition": ("speech_recognition_action", SpeechRecognition),
+    "conversation": ("conversation_action", ConversationManager),
 }
 SERVICES = {
-    "animate_stop": ("animate_stop_service", "/animate_behavior/stop", Trigger),
-    "attention_enabled": ("attention_enabled_service", "/overt_attention/set_enabled", SetBool),
-    "attention_mode": ("attention_mode_service", "/overt_attention/set_mode", SetAttentionMode),
-    "speech_listening": ("speech_listening_service", "/speech_event/set_enabled", SetBool),
+    "animate_stop": ("animate_stop", Trigger),
+    "attention_enabled": ("attention_set_enabled", SetBool),
+    "attention_mode": ("attention_set_mode", SetAttentionMode),
+    "speech_listening": ("speech_set_enabled", SetBool),
 }
 TOPICS = {
-    "faces": ("faces_topic", "/face_detection/data", FaceDetection),
-    "persons": ("persons_topic", "/person_detection/data", PersonDetection),
-    "speech_text": ("speech_text_topic", "/speech_event/text", String),
+    "faces": ("faces", FaceDetection),
+    "persons": ("persons", PersonDetection),
+    "speech_text": ("speech_text", String),
 }
 LEVELS = ("debug", "info", "warn", "error")
 TICKS_KEPT = 20000          # tick statistics cover the last 400 s at 50 Hz
-
-
-def _name_params() -> list[ParamSpec]:
-    specs = []
-    for role, (param, default, _) in list(ACTIONS.items()) + list(SERVICES.items()) + list(TOPICS.items()):
-        specs.append(ParamSpec(param, default, f"Name of the {role} server or topic."))
-    return specs
 
 
 class BehaviorControllerNode(DecLifecycleNode):
@@ -75,7 +67,6 @@ class BehaviorControllerNode(DecLifecycleNode):
         ParamSpec("tick_rate", 50.0, "Tree ticks per second.", minimum=1.0, maximum=200.0),
         ParamSpec("server_timeout", 5.0, "Longest wait for an action or service server (s).", minimum=0.1,
                   maximum=120.0),
-        ParamSpec("navigate_action", "/navigate_to_pose", "Name of the navigation action."),
         ParamSpec("navigate_action_type", "dec_interfaces/action/NavigateToPose",
                   "Navigation action type (nav2_msgs/action/NavigateToPose works too)."),
         ParamSpec("use_speech_with_feedback", False, "SpeechWithFeedback uses the bridge's action, not TTS."),
@@ -89,7 +80,6 @@ class BehaviorControllerNode(DecLifecycleNode):
                   "failure), so a launch profile can end with the tour."),
         ParamSpec("output_dir", "", "Where tour_events.jsonl, transcript.txt and summary.txt go (empty: "
                   "$DEC_RUN_DIR; neither: not written)."),
-        *_name_params(),
     )
 
     def __init__(self, **kwargs: Any):
@@ -126,15 +116,17 @@ class BehaviorControllerNode(DecLifecycleNode):
         self.get_logger().info(f"mission {mission_path} ({len(self.mission.nodes())} nodes, tree "
                                f"'{self.mission.main_tree}') loaded in {(time.perf_counter() - t0) * 1000:.0f} ms")
         self._fill_blackboard(params["language"])
-        self.events_pub = self.create_lifecycle_publisher(TourEvent, "/behavior_controller/events", 50)
+        self.events_pub = self.create_lifecycle_publisher(TourEvent, self.interface("tour_events"),
+                                                          self.interface_qos("tour_events"))
         group = ReentrantCallbackGroup()
-        for role, (param, _, kind) in ACTIONS.items():
-            self.action_clients[role] = DecActionClient(self, kind, params[param], callback_group=group)
+        for role, (logical, kind) in ACTIONS.items():
+            self.action_clients[role] = DecActionClient(self, kind, self.interface(logical), callback_group=group)
         nav_type = get_interface(params["navigate_action_type"])
         self.navigate_type = nav_type
-        self.action_clients["navigate"] = DecActionClient(self, nav_type, params["navigate_action"], callback_group=group)
-        for role, (param, _, kind) in SERVICES.items():
-            self.service_clients[role] = self.create_client(kind, params[param], callback_group=group)
+        self.action_clients["navigate"] = DecActionClient(self, nav_type, self.interface("navigate_action"),
+                                                          callback_group=group)
+        for role, (logical, kind) in SERVICES.items():
+            self.service_clients[role] = self.create_client(kind, self.interface(logical), callback_group=group)
 
     def _fill_blackboard(self, language: str) -> None:
         """Phrases of the culture knowledge base as entries the mission can speak ({phrase_greeting},
@@ -143,10 +135,11 @@ class BehaviorControllerNode(DecLifecycleNode):
             self.mission.blackboard.set(key, value)
 
     def start(self) -> None:
-        for role, (param, _, kind) in TOPICS.items():
+        for role, (logical, kind) in TOPICS.items():
             self.subs.append(self.create_subscription(
-                kind, self.params[param], lambda m, r=role: self.latest_msgs.__setitem__(r, (m, time.monotonic())),
-                RELIABLE_SENSOR_QOS))
+                kind, self.interface(logical),
+                lambda m, r=role: self.latest_msgs.__setitem__(r, (m, time.monotonic())),
+                self.interface_qos(logical)))
         self.outcome = None
         self._priority_tried = False
         self.event("info", "behavior_controller", "mission_started", f"mission '{self.mission.main_tree}' started")

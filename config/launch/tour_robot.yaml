@@ -11,4 +11,4 @@ overrides:
   overt_attention.faces_topic: /face_detection/data
   overt_attention.localization_topic: /localization
   gesture_execution.localization_topic: /localization
-  behavior_controller.faces_topic: /face_detection/data
+  behavior_controller.interface_overrides: []

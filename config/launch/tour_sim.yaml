@@ -47,5 +47,6 @@ nodes:
     executable: behavior_controller
     params_files: [behavior_controller_configuration.yaml]
     # until face_detection lands, the simulator's ground-truth faces tell the mission a visitor is there
-    parameters: {scenario_specification: first_tour, faces_topic: /sim/face_detection/data, exit_when_done: true}
+    parameters: {scenario_specification: first_tour, exit_when_done: true,
+                 interface_overrides: [faces=sim/face_detection/data]}
     ends_launch: true

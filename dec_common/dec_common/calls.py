@@ -84,9 +84,13 @@ class DecActionClient(ActionClient):
     caller's future never completes (a goal that hangs forever). Here sending-and-recording and handling a
     response hold one lock, so a response always finds its request."""
 
-    def __init__(self, *args: Any, **kwargs: Any):
-        super().__init__(*args, **kwargs)
+    def __init__(self, node: Any, action_type: Any, action_name: str, **kwargs: Any):
+        super().__init__(node, action_type, action_name, **kwargs)
         self._request_lock = threading.RLock()
+        try:  # the fully qualified name (namespace and remapping applied), for messages naming the server
+            self.full_name = node.resolve_topic_name(action_name)
+        except Exception:
+            self.full_name = action_name
 
     def send_goal_async(self, goal, feedback_callback=None, goal_uuid=None):
         with self._request_lock:
@@ -129,7 +133,7 @@ class ActionCall:
 
     @property
     def server_name(self) -> str:
-        return getattr(self.client, "_action_name", "?")
+        return getattr(self.client, "full_name", None) or getattr(self.client, "_action_name", "?")
 
     def _feedback(self, msg: Any) -> None:
         self.feedback = msg.feedback
