@@ -1,7 +1,7 @@
 """Pepper's joints: NAOqi names, limits, maximum velocities, groups and the rest pose (no rclpy).
 
 Figures from the Pepper URDF (ros-naoqi pepper_description) and the DEC modules; see
-../shared/reference/pepper-robot.md. Angles in radians; hands are an open fraction 0..1.
+docs/pepper_robot.md. Angles in radians; hands are an open fraction 0..1.
 """
 from __future__ import annotations
 

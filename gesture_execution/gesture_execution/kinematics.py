@@ -1,5 +1,5 @@
 """Pepper's arms as a pinocchio model built from a kinematic URDF written from the published figures
-(../shared/reference/pepper-robot.md), forward kinematics and pointing inverse kinematics (no rclpy)."""
+(docs/pepper_robot.md), forward kinematics and pointing inverse kinematics (no rclpy)."""
 from __future__ import annotations
 
 import math
