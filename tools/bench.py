@@ -3,7 +3,8 @@
 Each benchmark script prints one JSON list of results on its last stdout line:
   [{"name": ..., "value": float, "unit": "ms", "target": "< 20", "ok": bool}, ...]
 They run one at a time in their own process (and ROS domain), so they do not disturb each other.
-Results go to bench/results.json and a readable table to bench/results.md and stdout.
+Results go to bench/results.json and a readable table to bench/results.md and stdout; the "History" section
+of bench/results.md (measurement notes, committed) is kept below the new table.
 """
 from __future__ import annotations
 
@@ -38,6 +39,19 @@ def run_one(path: Path, domain: int, timeout: float) -> tuple[list[dict], str]:
     except (IndexError, json.JSONDecodeError):
         return [], f"exit {proc.returncode}: {(proc.stderr or proc.stdout)[-800:]}"
     return results, "" if proc.returncode == 0 else f"exit {proc.returncode}"
+
+
+HISTORY_HEADING = "## History"
+
+
+def kept_history(results_md: Path) -> str:
+    """The hand-kept history section of bench/results.md (how figures were found and changed), which a
+    new run keeps below its table."""
+    if not results_md.is_file():
+        return ""
+    text = results_md.read_text()
+    at = text.find(HISTORY_HEADING)
+    return "" if at < 0 else "\n" + text[at:]
 
 
 def main() -> int:
@@ -77,7 +91,7 @@ def main() -> int:
     text = f"# Benchmarks ({meta['date']}, {meta['cpus']} CPUs)\n\n" + "\n".join(table) + "\n"
     if failures:
         text += "\nFailed scripts:\n" + "\n".join(f"- {f}" for f in failures) + "\n"
-    (out_dir / "results.md").write_text(text)
+    (out_dir / "results.md").write_text(text + kept_history(out_dir / "results.md"))
     print()
     print(text)
     return 1 if failures else 0
