@@ -5,6 +5,8 @@ Python API for tests and tools:
 * ``BagRecorder(node, path, topics)`` records raw CDR bytes of chosen (or all) topics;
 * ``BagPlayer(node, path, ...)`` republishes the recorded bytes with the recorded timing;
 * ``replay_and_collect(path, collect)`` replays a bag and returns what the listed topics carried.
+
+The command line (``dec bag record|play|info``) is in dec_launch.verbs.bag.
 """
 from __future__ import annotations
 
@@ -430,55 +432,7 @@ def info_text(path: str | Path) -> str:
         reader.close()
 
 
-# ---------------------------------------------------------------------- CLI and test helpers
-def record_cli(args) -> int:
-    from .graph import CliNode
-    if not args.all and not args.topics:
-        raise BagError("name the topics to record, or pass --all")
-    output = Path(args.output or time.strftime("rosbag2_%Y_%m_%d-%H_%M_%S"))
-    with CliNode("dec_bag_record") as cli:
-        recorder = BagRecorder(cli.node, output, None if args.all else args.topics, args.storage)
-        print(f"[dec bag] recording to {output} ({args.storage}); Ctrl-C to stop", flush=True)
-        end = time.monotonic() + args.duration if args.duration else None
-        warned = time.monotonic() + args.max_wait
-        try:
-            while end is None or time.monotonic() < end:
-                time.sleep(0.05)
-                if warned and time.monotonic() > warned:
-                    warned = 0
-                    for topic in recorder.missing():
-                        print(f"[dec bag] waiting for topic {topic} (no publisher yet)", flush=True)
-        except KeyboardInterrupt:
-            pass
-        counts = recorder.close()
-    print(f"[dec bag] recorded {sum(counts.values())} messages on {len(counts)} topics to {output}")
-    return 0
-
-
-def play_cli(args) -> int:
-    from .graph import CliNode
-    with CliNode("dec_bag_play", spin=False) as cli:
-        player = BagPlayer(cli.node, args.bag_path, rate=args.rate, topics=args.topics,
-                           start_offset=args.start_offset, loop=args.loop, clock_hz=args.clock)
-        player.wait_for_subscribers(args.wait_for_subscribers)
-        stop = threading.Event()
-        try:
-            stats = player.play(stop)
-            if not player.wait_for_acknowledgements(2.0):
-                print("[dec bag] some subscribers did not acknowledge every message within 2 s", file=sys.stderr)
-        except KeyboardInterrupt:
-            stop.set()
-            return 130
-        finally:
-            player.close()
-    errors = sorted(stats.timing_errors)
-    if errors:
-        p95 = errors[int(0.95 * (len(errors) - 1))]
-        print(f"[dec bag] published {sum(stats.published.values())} messages; timing error p95 "
-              f"{p95 * 1000:.2f} ms")
-    return 0
-
-
+# ---------------------------------------------------------------------- test helpers
 def replay_and_collect(path: str | Path, collect: dict[str, Any], rate: float = 1.0,
                        settle: float = 0.5, linger: float = 0.5, harness=None) -> tuple[dict, PlayStats]:
     """Replay a bag and return {topic: [(receive time in s, message), ...]} for the topics in ``collect``

@@ -1,0 +1,29 @@
+"""dec launch PROFILE: start a launch profile's nodes and supervise them (dec_launch.launcher)."""
+from __future__ import annotations
+
+import argparse
+
+from ._common import CliError
+
+HELP = "start a launch profile (config/launch/<PROFILE>.yaml)"
+USAGE = "dec launch PROFILE [--set node.param=value]"
+OWN_SIGNALS = True  # the launcher turns Ctrl-C and SIGTERM into an orderly shutdown of its nodes
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("profile")
+    parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE")
+    parser.add_argument("--run-dir", default=None, help="folder for logs and outputs (default runs/<time>-<profile>)")
+    parser.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
+    parser.add_argument("--quiet", action="store_true", help="do not echo node output (it is still logged)")
+
+
+def main(args: argparse.Namespace) -> int:
+    from ..launcher import Launcher
+    from ..profile import ProfileError, load_profile, parse_set
+    try:
+        profile = load_profile(args.profile, parse_set(args.set))
+    except (ProfileError, FileNotFoundError) as exc:
+        raise CliError(str(exc)) from None
+    launcher = Launcher(profile, run_dir=args.run_dir, echo=not args.quiet)
+    return launcher.run(duration=args.duration)
