@@ -4,7 +4,8 @@ Python API for tests and tools:
 
 * ``BagRecorder(node, path, topics)`` records raw CDR bytes of chosen (or all) topics;
 * ``BagPlayer(node, path, ...)`` republishes the recorded bytes with the recorded timing;
-* ``replay_and_collect(path, collect)`` replays a bag and returns what the listed topics carried.
+* ``replay_and_collect(path, collect)`` replays a bag and returns what the listed topics carried;
+* ``read_info(path)`` reads a bag's metadata (``BagInfo``), ``info_text(path)`` formats it as ros2 bag info.
 
 The command line (``dec bag record|play|info``) is in dec_launch.verbs.bag.
 """
@@ -391,8 +392,46 @@ class BagPlayer:
 
 
 # ---------------------------------------------------------------------- info
-def _size(path: Path) -> str:
-    total = sum(p.stat().st_size for p in path.rglob("*") if p.is_file())
+@dataclass
+class TopicInfo:
+    """One topic of a bag."""
+    name: str
+    msgtype: str
+    count: int
+
+
+@dataclass
+class BagInfo:
+    """What a bag holds (its metadata): files, size, storage, time span (ns; 0 when empty), topics."""
+    path: Path
+    files: list[str]
+    size_bytes: int
+    storage: str
+    duration_ns: int
+    start_ns: int
+    end_ns: int
+    message_count: int
+    topics: list[TopicInfo]
+
+
+def read_info(path: str | Path) -> BagInfo:
+    """A bag's metadata as data (BagError when ``path`` is not a readable bag)."""
+    path = Path(path)
+    reader = open_reader(path)
+    try:
+        files = sorted(p.name for p in path.iterdir() if p.suffix in (".mcap", ".db3"))
+        empty = not reader.message_count
+        return BagInfo(
+            path=path, files=files, size_bytes=sum(p.stat().st_size for p in path.rglob("*") if p.is_file()),
+            storage="mcap" if any(f.endswith(".mcap") for f in files) else "sqlite3",
+            duration_ns=reader.duration, start_ns=0 if empty else reader.start_time,
+            end_ns=0 if empty else reader.end_time, message_count=reader.message_count,
+            topics=[TopicInfo(topic, info.msgtype, info.msgcount) for topic, info in sorted(reader.topics.items())])
+    finally:
+        reader.close()
+
+
+def _size(total: float) -> str:
     for unit in ("B", "KiB", "MiB", "GiB"):
         if total < 1024 or unit == "GiB":
             return f"{total:.1f} {unit}" if unit != "B" else f"{total} B"
@@ -401,35 +440,28 @@ def _size(path: Path) -> str:
 
 
 def _stamp(ns: int) -> str:
+    if not ns:
+        return "-"
     return f"{datetime.fromtimestamp(ns / 1e9).strftime('%b %d %Y %H:%M:%S.%f')[:-3]} ({ns / 1e9:.9f})"
 
 
 def info_text(path: str | Path) -> str:
     """What ros2 bag info prints: files, size, storage, duration, start, end, messages, topics."""
-    path = Path(path)
-    reader = open_reader(path)
-    try:
-        files = sorted(p.name for p in path.iterdir() if p.suffix in (".mcap", ".db3"))
-        storage = "mcap" if any(f.endswith(".mcap") for f in files) else "sqlite3"
-        lines = [f"Files:             {' '.join(files)}",
-                 f"Bag size:          {_size(path)}",
-                 f"Storage id:        {storage}",
-                 f"Duration:          {reader.duration / 1e9:.9f}s",
-                 f"Start:             {_stamp(reader.start_time) if reader.message_count else '-'}",
-                 f"End:               {_stamp(reader.end_time) if reader.message_count else '-'}",
-                 f"Messages:          {reader.message_count}"]
-        topics = sorted(reader.topics.items())
-        first = True
-        for topic, info in topics:
-            head = "Topic information: " if first else "                   "
-            first = False
-            lines.append(f"{head}Topic: {topic} | Type: {info.msgtype} | Count: {info.msgcount} | "
-                         f"Serialization Format: cdr")
-        if not topics:
-            lines.append("Topic information: ")
-        return "\n".join(lines)
-    finally:
-        reader.close()
+    info = read_info(path)
+    lines = [f"Files:             {' '.join(info.files)}",
+             f"Bag size:          {_size(info.size_bytes)}",
+             f"Storage id:        {info.storage}",
+             f"Duration:          {info.duration_ns / 1e9:.9f}s",
+             f"Start:             {_stamp(info.start_ns)}",
+             f"End:               {_stamp(info.end_ns)}",
+             f"Messages:          {info.message_count}"]
+    for i, topic in enumerate(info.topics):
+        head = "Topic information: " if i == 0 else "                   "
+        lines.append(f"{head}Topic: {topic.name} | Type: {topic.msgtype} | Count: {topic.count} | "
+                     f"Serialization Format: cdr")
+    if not info.topics:
+        lines.append("Topic information: ")
+    return "\n".join(lines)
 
 
 # ---------------------------------------------------------------------- test helpers
