@@ -161,3 +161,26 @@ def test_09_run_verb(capsys):
         assert "/runner" in out.split(), proc.output()
     code, _, err = run(capsys, "run", "dec_common", "nope")
     assert code == 1 and "has no executable 'nope'" in err
+
+
+def test_10_every_verb_module_is_registered_and_in_help(capsys):
+    """A verb module and its line in VERBS go together (./dec routes by the module file); --help lists each."""
+    verbs_dir = Path(cli.__file__).with_name("verbs")
+    modules = sorted(p.stem for p in verbs_dir.glob("*.py") if not p.stem.startswith("_"))
+    assert modules == sorted(cli.VERBS)
+    with pytest.raises(SystemExit) as exit_info:
+        cli.main(["--help"])
+    assert exit_info.value.code == 0
+    out = capsys.readouterr().out
+    for name, module in cli.verb_modules().items():
+        assert callable(module.add_arguments) and callable(module.main), name
+        assert f"    {name}" in out and module.HELP in out and module.USAGE in out, name
+    assert "  dec run PKG EXEC [args]            dec launch PROFILE [--set node.param=value]\n" in out
+
+
+def test_11_usage_errors_exit_2(capsys):
+    for argv in (["topic"], ["nosuchverb"], ["bag", "play"]):
+        with pytest.raises(SystemExit) as exit_info:
+            cli.main(argv)
+        assert exit_info.value.code == 2, argv
+    assert "invalid choice: 'nosuchverb'" in capsys.readouterr().err
