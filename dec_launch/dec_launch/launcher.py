@@ -115,6 +115,10 @@ class Launcher:
         stream.close()
 
     # ------------------------------------------------------------------ processes
+    def _log_path(self, node: NodeProcessState) -> Path:
+        """The node's output log in the run folder."""
+        return self.run_dir / f"{node.spec.name}.log"
+
     def _spawn(self, node: NodeProcessState) -> None:
         env = dict(os.environ)
         env.update(node.spec.env)
@@ -122,7 +126,7 @@ class Launcher:
         env.setdefault("PYTHONUNBUFFERED", "1")
         env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
         if node.log is None or node.log.closed:
-            node.log = open(self.run_dir / f"{node.spec.name}.log", "a")
+            node.log = open(self._log_path(node), "a")
         node.proc = subprocess.Popen(node.command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                      stdin=subprocess.DEVNULL, env=env, start_new_session=True)
         node.expected_exit = False
@@ -209,8 +213,7 @@ class Launcher:
         while time.monotonic() < deadline:
             if not node.alive:
                 raise LaunchError(f"node '{node.spec.name}' exited with code {node.proc.returncode} "
-                                  f"before its lifecycle services appeared (log: {self.run_dir}/"
-                                  f"{node.spec.name}.log)")
+                                  f"before its lifecycle services appeared (log: {self._log_path(node)})")
             if self.stop_event.is_set():
                 raise LaunchError("launch interrupted")
             if client._change.wait_for_service(timeout_sec=0.1) and client._get.wait_for_service(timeout_sec=0.1):
@@ -235,7 +238,7 @@ class Launcher:
     def _last_error_line(self, node: NodeProcessState) -> str:
         time.sleep(0.2)  # let the reader thread write the node's own error line
         try:
-            lines = (self.run_dir / f"{node.spec.name}.log").read_text(errors="replace").splitlines()
+            lines = self._log_path(node).read_text(errors="replace").splitlines()
         except OSError:
             return ""
         for line in reversed(lines[-40:]):
