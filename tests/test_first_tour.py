@@ -1,10 +1,12 @@
 """The first simulated tour end to end, through the same launch profile as `make tour` (tour_sim), with a
-two-exhibit environment knowledge base so it stays short: every node comes up, the mission greets,
-points at and describes each exhibit, says goodbye and ends the launch with exit 0; the run folder keeps
-the TourEvents, the transcript, the summary and the robot's audio."""
+two-exhibit environment knowledge base so it stays short: every node comes up, the running graph matches
+the interface registry (`dec graph check --profile tour_sim`), the mission greets, points at and describes
+each exhibit, says goodbye and ends the launch with exit 0; the run folder keeps the TourEvents, the
+transcript, the summary and the robot's audio."""
 import json
 import subprocess
 import sys
+import threading
 
 import pytest
 import yaml
@@ -34,12 +36,38 @@ def test_first_tour_runs_to_the_end(tmp_path):
     kb = tmp_path / "short_environment.yaml"
     kb.write_text(yaml.safe_dump(env))
     run_dir = tmp_path / "run"
-    proc = subprocess.run(
+    proc = subprocess.Popen(
         [sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir", str(run_dir),
          "--set", f"behavior_controller.environment_knowledge_base={kb}",
          "--set", "naoqi_bridge.camera_fps=10.0", "--duration", "240"],
-        capture_output=True, text=True, timeout=300, env=ros_env())
-    out = proc.stdout + proc.stderr
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=ros_env())
+    lines, up = [], threading.Event()
+
+    def read():
+        for line in proc.stdout:
+            lines.append(line)
+            if "nodes up" in line:
+                up.set()
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    try:
+        assert up.wait(150), "".join(lines)[-2500:]
+        graph = subprocess.run([sys.executable, "-m", "dec_launch.cli", "graph", "check", "--profile", "tour_sim"],
+                               capture_output=True, text=True, timeout=60, env=ros_env())
+        proc.wait(timeout=300)
+    finally:
+        if proc.poll() is None:   # the launcher shuts its nodes down on SIGTERM
+            proc.terminate()
+            try:
+                proc.wait(60)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait(10)
+    reader.join(10)
+    out = "".join(lines)
+    assert graph.returncode == 0, graph.stdout[-3000:] + graph.stderr[-1000:]
+    assert "present" in graph.stdout and " 0 mismatches" in graph.stdout
     assert proc.returncode == 0, out[-2500:] + _why(run_dir)
     assert "behavior_controller ends the launch" in out, out[-3000:]
     events = [json.loads(line) for line in (run_dir / "tour_events.jsonl").read_text().splitlines()]

@@ -15,6 +15,8 @@ behavior_controller:
     tick_thread_priority: 0          # SCHED_FIFO priority for the tick thread when permitted (0 = off)
     print_tree: false
     restart_when_done: false
+    exit_when_done: false            # end the process with the mission (exit 0 on success, 3 on failure)
+    output_dir: ""                   # run folder for events, transcript and summary (empty: $DEC_RUN_DIR)
     verbose_mode: false
     interfaces_file: ""
     interface_overrides: []

@@ -5,3 +5,5 @@ heartbeat:
     message: "alive"
     mode: "normal"
     verbose_mode: false
+    interfaces_file: ""
+    interface_overrides: []

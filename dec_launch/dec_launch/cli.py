@@ -39,6 +39,7 @@ VERBS = (
     "lifecycle",
     "param",
     "interface",
+    "graph",
     "bag",
 )
 
