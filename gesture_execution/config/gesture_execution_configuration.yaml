@@ -18,3 +18,5 @@ gesture_execution:
     head_speed: 0.2
     topic_map_file: ""
     topic_overrides: []
+    interfaces_file: ""
+    interface_overrides: []

@@ -36,3 +36,5 @@ naoqi_bridge:
     output_dir: ""
     robot_speech_events_topic: "/behavior_controller/events"
     verbose_mode: false
+    interfaces_file: ""
+    interface_overrides: []

@@ -1,6 +1,10 @@
 # Overt attention: one file for its three nodes (the deliverable's tables with their DEC defaults).
 /**:
   ros__parameters:
+    verbose_mode: false
+    interfaces_file: ""
+    interface_overrides: []
+    topic_map_file: ""
     use_compressed: false
     camera_type: "pepper"          # pepper | realsense
 saliency_node:
@@ -15,6 +19,7 @@ saliency_node:
     process_hz: 1.0
 overt_attention:
   ros__parameters:
+    head_speed: 0.2
     start_enabled: true
     start_mode: "scanning"
     move_to_default_on_disable: true

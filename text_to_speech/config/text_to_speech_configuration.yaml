@@ -51,3 +51,5 @@ text_to_speech:
     send_audio_service: "/naoqi_driver/send_audio_buffer"
     bridge_timeout: 5.0
     verbose_mode: false
+    interfaces_file: ""
+    interface_overrides: []
