@@ -2,21 +2,34 @@
 and shut everything down in reverse order. Like ros2 launch plus Nav2's lifecycle manager (autostart)."""
 from __future__ import annotations
 
+import ctypes
 import os
-import shutil
 import signal
 import subprocess
 import sys
 import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Optional, TextIO
 
 from .executables import find_executable, resolve_params_file, write_params_file
 from .profile import NodeSpec, Profile
+from .shared_memory import clean_shared_memory
 
 STOP_SIGNALS = ((signal.SIGINT, 5.0), (signal.SIGTERM, 3.0), (signal.SIGKILL, 2.0))
+PR_SET_PDEATHSIG = 1
+DISCOVERY_WAIT = 3.0   # s: how long start-up looks for nodes of the same names already running
+
+
+def _die_with_parent(parent: int) -> Callable[[], None]:
+    """preexec_fn of node processes: SIGTERM when the launcher dies, even by SIGKILL."""
+    def arm() -> None:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        if os.getppid() != parent:   # the launcher died before the signal was armed
+            os._exit(1)
+    return arm
 
 
 class LaunchError(RuntimeError):
@@ -77,8 +90,9 @@ class Launcher:
 
     def __init__(self, profile: Profile, run_dir: Optional[Path] = None, echo: bool = True,
                  # echo: print the nodes' output (always written to their log files)
-                 out: TextIO = sys.stdout, transition_timeout: float = 15.0):
+                 out: TextIO = sys.stdout, transition_timeout: float = 15.0, allow_duplicates: bool = False):
         self.profile = profile
+        self.allow_duplicates = allow_duplicates
         self.run_dir = Path(run_dir) if run_dir else default_run_dir(profile.name)
         self.echo = echo
         self.out = out
@@ -92,6 +106,11 @@ class Launcher:
         self._clients = {}
         self._launch_log: Optional[TextIO] = None
         self.ready = threading.Event()
+        # the parent-death signal follows the thread that forked: every node is forked from this one
+        # long-lived thread, never from a restart thread that ends
+        self._spawner = ThreadPoolExecutor(max_workers=1, thread_name_prefix="dec_launch_spawner")
+        self._reaper: Optional[subprocess.Popen] = None
+        self._reaper_pipe: Optional[int] = None
 
     # ------------------------------------------------------------------ output
     def say(self, message: str) -> None:
@@ -127,8 +146,11 @@ class Launcher:
         env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
         if node.log is None or node.log.closed:
             node.log = open(self._log_path(node), "a")
-        node.proc = subprocess.Popen(node.command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                     stdin=subprocess.DEVNULL, env=env, start_new_session=True)
+        node.proc = self._spawner.submit(
+            subprocess.Popen, node.command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL, env=env, start_new_session=True,
+            preexec_fn=_die_with_parent(os.getpid())).result()
+        self._tell_reaper(f"pgid {node.proc.pid}")
         node.expected_exit = False
         node.lifecycle = "starting"
         node.reader = threading.Thread(target=self._pump, args=(node, node.proc.stdout), daemon=True)
@@ -156,6 +178,50 @@ class Launcher:
                 pass
         if node.reader is not None:
             node.reader.join(timeout=2.0)
+
+    def _start_reaper(self) -> None:
+        """The process that cleans up after a launcher killed without warning (dec_launch.reaper)."""
+        read_fd, write_fd = os.pipe()
+        self._reaper = subprocess.Popen([sys.executable, "-m", "dec_launch.reaper", str(read_fd)],
+                                        pass_fds=(read_fd,), start_new_session=True, stdin=subprocess.DEVNULL)
+        os.close(read_fd)
+        self._reaper_pipe = write_fd
+
+    def _tell_reaper(self, line: str) -> None:
+        if self._reaper_pipe is not None:
+            try:
+                os.write(self._reaper_pipe, (line + "\n").encode())
+            except OSError:
+                pass
+
+    def _stop_reaper(self) -> None:
+        if self._reaper_pipe is None:
+            return
+        self._tell_reaper("done")
+        os.close(self._reaper_pipe)
+        self._reaper_pipe = None
+        try:
+            self._reaper.wait(timeout=5.0)
+        except subprocess.TimeoutExpired:
+            self._reaper.kill()
+
+    def _refuse_duplicates(self) -> None:
+        """Fail start-up when nodes of this profile's names already run in this ROS domain."""
+        wanted = {spec.fqn for spec in self.profile.nodes}
+        found: set[str] = set()
+        deadline = time.monotonic() + DISCOVERY_WAIT
+        while time.monotonic() < deadline and found != wanted:
+            names = {(ns.rstrip("/") + "/" + n) for n, ns in self._ros_node.get_node_names_and_namespaces()}
+            if wanted & names and not found:
+                deadline = min(deadline, time.monotonic() + 1.0)   # the rest are announced close behind
+            found = wanted & names
+            time.sleep(0.1)
+        if found:
+            domain = os.environ.get("ROS_DOMAIN_ID", "0")
+            raise LaunchError(
+                f"nodes with the names {', '.join(sorted(found))} already run in ROS domain {domain}: another "
+                f"launch of this system is probably running. Stop it, use another ROS_DOMAIN_ID or a "
+                f"namespace, or pass --allow-duplicates to start anyway")
 
     # ------------------------------------------------------------------ lifecycle
     def _start_ros(self) -> None:
@@ -282,6 +348,9 @@ class Launcher:
                 raise LaunchError(f"node '{spec.name}': {exc}") from exc
             self.nodes.append(NodeProcessState(spec=spec, command=command))
         self._start_ros()
+        if not self.allow_duplicates:
+            self._refuse_duplicates()
+        self._start_reaper()
         t0 = time.monotonic()
         for node in self.nodes:
             self._spawn(node)
@@ -390,6 +459,8 @@ class Launcher:
             if node.log is not None:
                 node.log.close()
         clean_shared_memory()
+        self._stop_reaper()
+        self._spawner.shutdown(wait=False)
         self.say("shut down")
         if self._launch_log is not None:
             self._launch_log.close()
@@ -414,11 +485,3 @@ class Launcher:
         finally:
             self.shutdown()
         return code
-
-
-def clean_shared_memory() -> None:
-    """Remove Fast DDS shared-memory files of dead processes (fastdds shm clean), if the tool is there."""
-    tool = shutil.which("fastdds")
-    if tool:
-        subprocess.run([tool, "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                       timeout=20, check=False)

@@ -100,3 +100,62 @@ nodes:
         out = proc.output()
     assert proc.proc.returncode == 1, out
     assert "node 'crashy' kept crashing: 1 restart(s) allowed" in out
+
+
+def shm_files() -> set:
+    """Fast DDS segments and their locks. Bare port files (fastrtps_port<N> without a lock) are left out:
+    Fast DDS keeps them after a clean exit too and reuses them for the next participant on that port."""
+    return {p.name for p in Path("/dev/shm").glob("fastrtps_*")
+            if not (p.name.startswith("fastrtps_port") and p.name[len("fastrtps_port"):].isdigit())}
+
+
+def held(lock_name: str) -> bool:
+    """Whether a live process holds a Fast DDS segment's lock file (a segment of a dead process has none)."""
+    import fcntl
+    try:
+        fd = os.open(f"/dev/shm/{lock_name}", os.O_RDWR)
+    except OSError:
+        return True   # gone meanwhile: nothing left behind
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)   # Fast DDS holds an flock while the segment lives
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        return False
+    except OSError:
+        return True
+    finally:
+        os.close(fd)
+
+
+def reapers(domain: str) -> list:
+    """pids of launcher reapers started in this test's ROS domain."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        try:
+            if entry.name.isdigit() and b"dec_launch.reaper" in (entry / "cmdline").read_bytes() and \
+                    f"ROS_DOMAIN_ID={domain}".encode() in (entry / "environ").read_bytes().split(b"\0"):
+                found.append(int(entry.name))
+        except OSError:
+            continue
+    return found
+
+
+@pytest.mark.process
+def test_duplicate_launch_is_refused_and_a_killed_launcher_leaves_nothing(tmp_path):
+    before = shm_files()
+    with launch("heartbeat_trio", tmp_path / "first") as first:
+        assert wait_for(lambda: "all 3 nodes up" in first.output(), 40.0), first.output()
+        ours = shm_files() - before
+        duplicate = subprocess.run([sys.executable, "-m", "dec_launch.cli", "launch", "heartbeat_trio", "--quiet",
+                                    "--run-dir", str(tmp_path / "second"), "--duration", "5"],
+                                   capture_output=True, text=True, timeout=90)
+        assert duplicate.returncode == 1, duplicate.stdout
+        assert "already run in ROS domain" in duplicate.stdout and "/beat_a" in duplicate.stdout \
+            and "/robot/beat_c" in duplicate.stdout, duplicate.stdout
+        assert "started beat_a" not in duplicate.stdout     # refused before anything started
+        pids = pids_of(tmp_path / "first")
+        assert len(reapers(os.environ["ROS_DOMAIN_ID"])) == 1
+        os.kill(first.pid, signal.SIGKILL)                    # no chance to shut down
+        assert wait_for(lambda: not any(alive(p) for p in pids.values()), 20.0), "nodes outlived the launcher"
+        assert wait_for(lambda: not reapers(os.environ["ROS_DOMAIN_ID"]), 30.0), "the reaper did not finish"
+        left = sorted(name for name in ours & shm_files() if name.endswith("_el") and not held(name))
+        assert not left, f"shared-memory files of dead processes left behind: {left}"

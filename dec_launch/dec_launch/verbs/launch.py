@@ -16,6 +16,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--run-dir", default=None, help="folder for logs and outputs (default runs/<time>-<profile>)")
     parser.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
     parser.add_argument("--quiet", action="store_true", help="do not echo node output (it is still logged)")
+    parser.add_argument("--allow-duplicates", action="store_true",
+                        help="start even when nodes of the same names already run in this ROS domain")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -25,5 +27,5 @@ def main(args: argparse.Namespace) -> int:
         profile = load_profile(args.profile, parse_set(args.set))
     except (ProfileError, FileNotFoundError) as exc:
         raise CliError(str(exc)) from None
-    launcher = Launcher(profile, run_dir=args.run_dir, echo=not args.quiet)
+    launcher = Launcher(profile, run_dir=args.run_dir, echo=not args.quiet, allow_duplicates=args.allow_duplicates)
     return launcher.run(duration=args.duration)
