@@ -201,9 +201,8 @@ class BehaviorControllerNode(DecLifecycleNode):
                 return
             started = time.monotonic()
             self.tick_times.append(started)
-            self.mission.root.tick_once()
+            status = self.mission.tick_once()        # re-ticks at once while a node asked for a wake-up
             self.tick_durations.append(time.monotonic() - started)
-            status = self.mission.root.status
             if self._changed and (self.params["print_tree"] or self.verbose):
                 self.get_logger().info("\n" + render_ascii(self.mission.root))
             self._changed = False

@@ -1,5 +1,6 @@
-"""BehaviorTree.CPP-style blackboards: one scope per tree instance, SubTree port remapping, _autoremap,
-and typed reads of `{key}` references and literals (no ROS)."""
+"""BehaviorTree.CPP-style blackboards: one scope per tree instance, SubTree port remapping, _autoremap
+(keys beginning with `_` stay private), `@key` for the root blackboard, and typed reads of `{key}`
+references and literals (no ROS)."""
 from __future__ import annotations
 
 import re
@@ -23,10 +24,13 @@ def reference(raw: Any) -> Optional[str]:
     return None
 
 
-def convert(value: Any, kind: type, what: str) -> Any:
-    """Convert a literal or blackboard value to the port's type (BT.CPP's string conversions)."""
+def convert(value: Any, kind: type, what: str, enums: Optional[dict[str, int]] = None) -> Any:
+    """Convert a literal or blackboard value to the port's type (BT.CPP's string conversions; a
+    registered scripting enum name reads as its number)."""
     if kind is object or value is None:
         return value
+    if enums and isinstance(value, str) and kind in (int, float) and value.strip() in enums:
+        return kind(enums[value.strip()])
     if kind is bool:
         if isinstance(value, bool):
             return value
@@ -61,7 +65,8 @@ def convert(value: Any, kind: type, what: str) -> Any:
 
 class Blackboard:
     """Entries of one tree scope. A SubTree's scope maps its keys to the parent's through ``remap``
-    (internal key -> "{parent_key}" or a literal) and, with ``autoremap``, shares every other key."""
+    (internal key -> "{parent_key}") and, with ``autoremap``, shares every other key that does not begin
+    with `_`. A key `@name` is `name` on the root blackboard, from any scope."""
 
     def __init__(self, parent: Optional["Blackboard"] = None, remap: Optional[dict[str, str]] = None,
                  autoremap: bool = False):
@@ -69,15 +74,19 @@ class Blackboard:
         self.remap = dict(remap or {})
         self.autoremap = autoremap
         self._entries: dict[str, Any] = {}
+        self.root = parent.root if parent is not None else self
 
     def get(self, key: str, default: Any = _MISSING) -> Any:
-        if key in self._entries:
-            return self._entries[key]
+        entries = self._entries
+        if key in entries:
+            return entries[key]
+        if key[:1] == "@":
+            return self.root.get(key[1:], default) if self.root is not self else self.get(key[1:], default)
         if self.parent is not None:
             if key in self.remap:
                 ref = reference(self.remap[key])
                 return self.parent.get(ref, default) if ref is not None else self.remap[key]
-            if self.autoremap:
+            if self.autoremap and key[:1] != "_":
                 return self.parent.get(key, default)
         if default is _MISSING:
             raise KeyError(key)
@@ -87,13 +96,16 @@ class Blackboard:
         return self.get(key, _ABSENT) is not _ABSENT
 
     def set(self, key: str, value: Any) -> None:
-        if self.parent is not None:
+        if key[:1] == "@":
+            self.root.set(key[1:], value) if self.root is not self else self.set(key[1:], value)
+            return
+        if self.parent is not None and key not in self._entries:
             if key in self.remap:
                 ref = reference(self.remap[key])
                 if ref is not None:
                     self.parent.set(ref, value)
                     return
-            elif self.autoremap:
+            elif self.autoremap and key[:1] != "_":
                 self.parent.set(key, value)
                 return
         self._entries[key] = value

@@ -381,11 +381,12 @@ class IsListWithExhibit(Condition):
 
 class SelectExhibit(BtNode):
     """The first exhibit of the list: its speech (in the language entry if set), goal pose and target."""
+    # the outputs default to the entry of the same name ("{=}"), where the missions read them
     PORTS = {"exhibit_list": in_port(list, None), "language": in_port(str, "english"),
-             "exhibit_speech": out_port(str), "exhibit_name": out_port(str), "exhibit_goal_x": out_port(float),
-             "exhibit_goal_y": out_port(float), "exhibit_goal_theta": out_port(float),
-             "exhibit_location_x": out_port(float), "exhibit_location_y": out_port(float),
-             "exhibit_location_z": out_port(float)}
+             **{name: out_port(kind, default="{=}") for name, kind in (
+                 ("exhibit_speech", str), ("exhibit_name", str), ("exhibit_goal_x", float),
+                 ("exhibit_goal_y", float), ("exhibit_goal_theta", float), ("exhibit_location_x", float),
+                 ("exhibit_location_y", float), ("exhibit_location_z", float))}}
 
     def update(self):
         items = self.get_input("exhibit_list")

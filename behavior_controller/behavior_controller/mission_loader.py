@@ -3,20 +3,26 @@ BehaviorTrees, SubTree with port remapping and _autoremap, include, TreeNodesMod
 `<Condition ID=..>` and bare-tag leaves. Every error names the file, the line and the node path."""
 from __future__ import annotations
 
+import re
 import xml.sax
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
+from py_trees.common import Status
+
 from .blackboard import Blackboard, PortError, convert, reference
-from .bt_node import BtNode, ControlNode, Port, TreeContext
-from .controls import CONTROLS
+from .bt_node import POSTCONDITIONS, PRECONDITIONS, BtNode, ControlNode, Port, TreeContext
+from .controls import CONTROLS, Parallel, ParallelAll, threshold
 from .decorators import BUILTIN_LEAVES, DECORATORS
+from .scripting import ScriptError, parse
 
 WRAPPER_TAGS = {"Action", "Condition", "Control", "Decorator"}
 RESERVED_ATTRIBUTES = {"ID", "name", "_autoremap", "_description", "_uid", "_fullpath"}
-PRECONDITIONS = {"_skipIf", "_failureIf", "_successIf", "_while", "_onSuccess", "_onFailure", "_onHalted",
-                 "_post"}
+CONDITION_ATTRIBUTES = set(PRECONDITIONS) | set(POSTCONDITIONS)
+MAX_WAKE_UPS = 1000          # re-ticks in one tick_once (BT.CPP: unbounded)
+_INT = re.compile(r"^[-+]?\d+$")
+_REAL = re.compile(r"^[-+]?(\d+\.\d*|\.\d+|\d+)([eE][-+]?\d+)?$")
 
 
 class MissionError(ValueError):
@@ -84,6 +90,7 @@ class Registry:
 
     def __init__(self, library: Optional[dict[str, type]] = None):
         self.specs: dict[str, NodeSpec] = {}
+        self.enums: dict[str, int] = {}
         for table in (CONTROLS, DECORATORS, BUILTIN_LEAVES):
             for name, cls in table.items():
                 self.register(name, cls)
@@ -92,6 +99,16 @@ class Registry:
 
     def register(self, name: str, cls: type, ports: Optional[dict[str, Port]] = None) -> None:
         self.specs[name] = NodeSpec(name, cls, cls.CATEGORY, dict(ports if ports is not None else cls.PORTS))
+
+    def register_enum(self, name: str, value: int) -> None:
+        """A scripting enum (BT.CPP's registerScriptingEnum): ``name`` reads as ``value`` in scripts,
+        Switch cases and numeric ports."""
+        self.enums[name] = int(value)
+
+    def register_enums(self, enum_type) -> None:
+        """Every member of a Python Enum / IntEnum (BT.CPP's registerScriptingEnums<T>)."""
+        for member in enum_type:
+            self.register_enum(member.name, int(member.value))
 
 
 @dataclass
@@ -107,6 +124,46 @@ class Mission:
     def nodes(self):
         return list(self.root.iterate())
 
+    # ------------------------------------------------------------------ BT.CPP's Tree
+    def tick_exactly_once(self) -> Status:
+        """One tick of the root, no wake-up re-tick (BT.CPP's tickExactlyOnce)."""
+        context = self.root.context
+        context.wake_up = False
+        status = self.root.execute_tick()
+        if status is Status.SUCCESS or status is Status.FAILURE:
+            self.root.reset_status()
+        return status
+
+    def tick_once(self) -> Status:
+        """BT.CPP's tickOnce: the root is ticked again at once while it is RUNNING and a node asked for a
+        wake-up (a Retry over a failing child, an AsyncSequence...), at most MAX_WAKE_UPS times; a root
+        that completed is reset to IDLE."""
+        context = self.root.context
+        context.wake_up = False
+        status = self.root.execute_tick()
+        again = 0
+        while status is Status.RUNNING and context.wake_up and again < MAX_WAKE_UPS:
+            context.wake_up = False
+            status = self.root.execute_tick()
+            again += 1
+        if status is Status.SUCCESS or status is Status.FAILURE:
+            self.root.reset_status()
+        return status
+
+    def tick_while_running(self, max_ticks: int = 100_000, between=None) -> Status:
+        """BT.CPP's tickWhileRunning (``between()`` runs between ticks instead of sleeping)."""
+        status = self.tick_once()
+        ticks = 1
+        while status is Status.RUNNING and ticks < max_ticks:
+            if between is not None:
+                between()
+            status = self.tick_once()
+            ticks += 1
+        return status
+
+    def halt_tree(self) -> None:
+        self.root.halt()
+
 
 def _model_ports(el: Element, kinds: dict[str, type]) -> dict[str, Port]:
     ports = {}
@@ -114,7 +171,8 @@ def _model_ports(el: Element, kinds: dict[str, type]) -> dict[str, Port]:
         if p.tag not in ("input_port", "output_port", "inout_port"):
             continue
         direction = p.tag.split("_")[0]
-        kind = kinds.get(p.attrs.get("type", ""), str) if direction == "input" else object
+        declared = p.attrs.get("type", "")
+        kind = (kinds.get(declared, str) if declared else object) if direction == "input" else object
         default = p.attrs.get("default")
         ports[p.attrs.get("name", "")] = Port(direction, kind, default, p.attrs.get("description", ""))
     return ports
@@ -137,7 +195,12 @@ class MissionLoader:
         trees: dict[str, Element] = {}
         model: dict[str, dict[str, Port]] = {}
         files: list[Path] = []
+        self._unnamed = 0
         main = self._read(path, trees, model, files, set())
+        for tree_id, el in trees.items():
+            if tree_id in self.registry.specs:
+                raise MissionError(f"{el.where}: BehaviorTree ID '{tree_id}' is the ID of a registered node; "
+                                   f"a tree needs a name of its own")
         main = main_tree or main
         if not main:
             if len(trees) == 1:
@@ -150,6 +213,7 @@ class MissionLoader:
                                f"(trees: {', '.join(sorted(trees)) or 'none'})")
         self._model = model
         self._trees = trees
+        self.context.enums = dict(self.registry.enums)
         blackboard = Blackboard()
         root = self._build_tree(main, blackboard, main, [main])
         return Mission(root, blackboard, main, trees, model, files)
@@ -178,8 +242,9 @@ class MissionLoader:
                 self._read(target, trees, model, files, seen)
             elif el.tag == "BehaviorTree":
                 tree_id = el.attrs.get("ID")
-                if not tree_id:
-                    raise MissionError(f"{el.where}: <BehaviorTree> needs an ID")
+                if not tree_id:                    # BT.CPP names it
+                    tree_id = f"BehaviorTree_{self._unnamed}"
+                    self._unnamed += 1
                 if tree_id in trees:
                     raise MissionError(f"{el.where}: BehaviorTree '{tree_id}' is defined twice "
                                        f"(also at {trees[tree_id].where})")
@@ -215,20 +280,20 @@ class MissionLoader:
             ports[name] = Port(port.direction, base.kind if base else port.kind,
                                port.default if port.default is not None else (base.default if base else None),
                                port.description or (base.description if base else ""))
-        attrs = {k: v for k, v in el.attrs.items() if k not in RESERVED_ATTRIBUTES}
+        attrs, conditions = self._split_attributes(el, path)
         for key in attrs:
-            if key in PRECONDITIONS:
-                raise MissionError(f"{el.where}: {path}: the {key} pre/post-condition is not supported")
             if key not in ports:
                 raise MissionError(f"{el.where}: {path}: '{node_id}' has no port '{key}' "
                                    f"(ports: {', '.join(sorted(ports)) or 'none'})")
+            if attrs[key].strip() in ("{=}", "="):             # BT.CPP: the entry named like the port
+                attrs[key] = "{" + key + "}"
         for name, port in ports.items():
             if port.required and name not in attrs:
                 raise MissionError(f"{el.where}: {path}: required port '{name}' of '{node_id}' is missing")
             raw = attrs.get(name)
             if raw is not None and port.direction == "input" and reference(raw) is None:
                 try:
-                    convert(raw, port.kind, name)
+                    convert(raw, port.kind, name, self.registry.enums)
                 except PortError as exc:
                     raise MissionError(f"{el.where}: {path}: bad value for port {exc}") from None
             if raw is not None and port.direction == "output" and reference(raw) is None:
@@ -241,6 +306,8 @@ class MissionLoader:
             if not lo <= len(el.children) <= hi:
                 count = f"exactly {lo}" if lo == hi else f"{lo} to {hi}" if hi < 10_000 else f"at least {lo}"
                 raise MissionError(f"{el.where}: {path}: '{node_id}' needs {count} children, has {len(el.children)}")
+        if issubclass(spec.cls, (Parallel, ParallelAll)):
+            self._check_thresholds(el, path, attrs, ports, len(el.children))
         try:
             node = spec.cls(label, attributes=attrs, blackboard=blackboard, context=self.context, ports=ports,
                             path=path)
@@ -248,9 +315,36 @@ class MissionLoader:
             raise MissionError(f"{el.where}: {path}: {exc}") from None
         node.line = el.line
         node.node_id = node_id
+        node.conditions = conditions
         for child in el.children:
             node.add_child(self._build(child, blackboard, path, stack))
         return node
+
+    def _split_attributes(self, el: Element, path: str) -> tuple[dict[str, str], dict]:
+        """Port attributes, and the pre/post-condition scripts compiled once."""
+        attrs, conditions = {}, {}
+        for key, value in el.attrs.items():
+            if key in RESERVED_ATTRIBUTES:
+                continue
+            if key in CONDITION_ATTRIBUTES:
+                try:
+                    conditions[key] = parse(value, self.registry.enums)
+                except ScriptError as exc:
+                    raise MissionError(f"{el.where}: {path}: {key}: {exc}") from None
+            elif key.startswith("_"):
+                raise MissionError(f"{el.where}: {path}: the attribute {key} is not supported")
+            else:
+                attrs[key] = value
+        return attrs, conditions
+
+    @staticmethod
+    def _check_thresholds(el: Element, path: str, attrs: dict, ports: dict, n: int) -> None:
+        for name in ("success_count", "failure_count", "max_failures"):
+            if name not in ports:
+                continue
+            raw = attrs.get(name, ports[name].default)
+            if reference(raw) is None and threshold(int(float(raw)), n) > n:
+                raise MissionError(f"{el.where}: {path}: {name}={raw} needs more than its {n} children")
 
     def _build_subtree(self, el: Element, blackboard: Blackboard, path: str, stack: list[str]) -> BtNode:
         tree_id = el.attrs.get("ID")
@@ -262,13 +356,41 @@ class MissionLoader:
         if tree_id in stack:
             raise MissionError(f"{el.where}: {path}: SubTree '{tree_id}' includes itself ({' -> '.join(stack)})")
         autoremap = convert(el.attrs.get("_autoremap", "false"), bool, "_autoremap")
-        remap = {k: v for k, v in el.attrs.items() if k not in RESERVED_ATTRIBUTES}
-        scope = Blackboard(blackboard, remap, autoremap)
+        remap, conditions = self._split_attributes(el, path)
+        model = self._model.get(tree_id, {})
+        for name, port in model.items():                  # the model's defaults for ports not given
+            if name not in remap and port.default is not None:
+                remap[name] = port.default
+        scope = Blackboard(blackboard, {}, autoremap)
+        for name, raw in remap.items():
+            if raw.strip() in ("{=}", "="):
+                raw = remap[name] = "{" + name + "}"
+            if reference(raw) is not None:
+                scope.remap[name] = raw
+            else:                                          # a literal: an entry of the SubTree's own
+                scope._entries[name] = self._literal(raw, model.get(name), el, path, name)
         node = SubTreeNode(el.attrs.get("name") or tree_id, attributes=remap, blackboard=scope,
                            context=self.context, ports={}, path=path)
         node.line, node.node_id, node.tree_id = el.line, "SubTree", tree_id
+        node.conditions = conditions
+        node.condition_blackboard = blackboard             # its scripts run on the parent's blackboard
         node.add_child(self._build_tree(tree_id, scope, path, stack + [tree_id]))
         return node
+
+    def _literal(self, raw: str, port: Optional[Port], el: Element, path: str, name: str):
+        """A SubTree literal keeps its type: the model's port type, else a number where it reads as one."""
+        if port is not None and port.kind is not str and port.direction == "input":
+            try:
+                return convert(raw, port.kind, name, self.registry.enums)
+            except PortError as exc:
+                raise MissionError(f"{el.where}: {path}: bad value for port {exc}") from None
+        text = raw.strip()
+        if port is None or port.kind is not str:
+            if _INT.match(text):
+                return int(text)
+            if _REAL.match(text):
+                return float(text)
+        return raw
 
 
 class SubTreeNode(ControlNode):
@@ -277,4 +399,7 @@ class SubTreeNode(ControlNode):
     MIN_CHILDREN = MAX_CHILDREN = 1
 
     def update(self):
-        return self.tick_child(self.children[0])
+        status = self.children[0].execute_tick()
+        if status is Status.SUCCESS or status is Status.FAILURE:
+            self.children[0].reset_status()
+        return status

@@ -83,7 +83,7 @@ def test_parallel_thresholds_and_halting():
     assert tick(par) == S and c.halts == 1 and a.ticks == 1          # finished children are not re-ticked
     x, y = Scripted("x", [F]), Scripted("y", [R])
     par = Parallel("p", children=[x, y])                              # defaults: all must succeed, 1 failure
-    assert tick(par) == F and y.halts == 1
+    assert tick(par) == F and y.ticks == 0          # BT.CPP decides after each child: y is never started
     u, v, w = Scripted("u", [F]), Scripted("v", [F]), Scripted("w", [R])
     par = Parallel("p", attributes={"success_count": "1", "failure_count": "-1"}, children=[u, v, w])
     assert tick(par) == R                                              # -1 = all three must fail
