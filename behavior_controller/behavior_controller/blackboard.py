@@ -93,7 +93,15 @@ class Blackboard:
         return default
 
     def has(self, key: str) -> bool:
-        return self.get(key, _ABSENT) is not _ABSENT
+        """An entry with a value (a declared entry without one, None, does not count)."""
+        value = self.get(key, _ABSENT)
+        return value is not _ABSENT and value is not None
+
+    def declare(self, key: str) -> None:
+        """Create an empty entry (None) where a port maps ``{key}``, as BT.CPP does when it builds a tree,
+        so that a script may assign it with ``=``; an entry that exists is left alone."""
+        if self.get(key, _ABSENT) is _ABSENT:
+            self.set(key, None)
 
     def set(self, key: str, value: Any) -> None:
         if key[:1] == "@":

@@ -76,6 +76,15 @@ def parse_xml(path: Path) -> Element:
     return builder.root
 
 
+def parse_xml_text(text: str, name: Path) -> Element:
+    builder = _Builder(name)
+    try:
+        xml.sax.parseString(text.encode(), builder)
+    except xml.sax.SAXParseException as exc:
+        raise MissionError(f"{name}:{exc.getLineNumber()}: not well-formed XML: {exc.getMessage()}") from None
+    return builder.root
+
+
 @dataclass
 class NodeSpec:
     """A node type the loader can build: its class, category and ports."""
@@ -190,6 +199,14 @@ class MissionLoader:
         self.registry = registry
         self.context = context or TreeContext()
 
+    def load_text(self, text: str, main_tree: str = "", name: str = "<text>") -> Mission:
+        """A mission from a string (BT.CPP's createTreeFromText); includes are relative to the cwd."""
+        self._text = text
+        try:
+            return self.load(Path(name), main_tree)
+        finally:
+            self._text = None
+
     def load(self, path: str | Path, main_tree: str = "") -> Mission:
         path = Path(path)
         trees: dict[str, Element] = {}
@@ -225,7 +242,11 @@ class MissionLoader:
             raise MissionError(f"{path}: included twice (an include cycle?)")
         seen.add(resolved)
         files.append(path)
-        root = parse_xml(path)
+        text = getattr(self, "_text", None)
+        if text is not None and not files[:-1]:
+            root = parse_xml_text(text, path)
+        else:
+            root = parse_xml(path)
         if root.tag != "root":
             raise MissionError(f"{root.where}: the document element must be <root>, got <{root.tag}>")
         fmt = root.attrs.get("BTCPP_format", "4")
@@ -316,7 +337,17 @@ class MissionLoader:
         node.line = el.line
         node.node_id = node_id
         node.conditions = conditions
+        for raw in attrs.values():
+            key = reference(raw)
+            if key is not None:
+                blackboard.declare(key)
+        names = set()
         for child in el.children:
+            if child.tag == "SubTree" and child.attrs.get("name"):
+                if child.attrs["name"] in names:
+                    raise MissionError(f"{child.where}: {path}: two SubTrees named '{child.attrs['name']}' "
+                                       f"under the same parent")
+                names.add(child.attrs["name"])
             node.add_child(self._build(child, blackboard, path, stack))
         return node
 
@@ -367,6 +398,7 @@ class MissionLoader:
                 raw = remap[name] = "{" + name + "}"
             if reference(raw) is not None:
                 scope.remap[name] = raw
+                blackboard.declare(reference(raw))
             else:                                          # a literal: an entry of the SubTree's own
                 scope._entries[name] = self._literal(raw, model.get(name), el, path, name)
         node = SubTreeNode(el.attrs.get("name") or tree_id, attributes=remap, blackboard=scope,
