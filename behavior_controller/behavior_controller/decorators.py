@@ -228,7 +228,7 @@ class Precondition(_Scripted, DecoratorNode):
         if not self.child_running:
             return STATUS_NAMES[otherwise]
         status = self.child.execute_tick()
-        if status is S or status is F:
+        if status is not R:                      # completed or SKIPPED: the condition is checked again
             self.child.reset_status()
             self.child_running = False
         return status
