@@ -362,8 +362,8 @@ class MissionLoader:
                     conditions[key] = parse(value, self.registry.enums)
                 except ScriptError as exc:
                     raise MissionError(f"{el.where}: {path}: {key}: {exc}") from None
-            elif key.startswith("_"):
-                raise MissionError(f"{el.where}: {path}: the attribute {key} is not supported")
+            elif key.startswith("_"):          # BT.CPP keeps other _attributes for the user, unread
+                continue
             else:
                 attrs[key] = value
         return attrs, conditions

@@ -375,29 +375,52 @@ def test_skipping_logic_skip_all():
 
 def test_skipping_logic_skip_subtree():
     # ports gtest_skipping.cpp: SkippingLogic.SkipSubtree
-    m, c = tree('''<BehaviorTree ID="main"><Sequence>
-        <Script code="data := true"/>
-        <SubTree ID="sub" _skipIf="data"/>
-        <TestA/></Sequence></BehaviorTree>
-      <BehaviorTree ID="sub"><TestB/></BehaviorTree>''', 2, "main")
-    assert m.tick_while_running() is S and c == [1, 0]
+    m, c = tree("""<BehaviorTree ID="main"><Sequence>
+        <TestA/><Script code=" data:=true "/><SubTree ID="sub" _skipIf="data"/></Sequence></BehaviorTree>
+      <BehaviorTree ID="sub"><TestB/></BehaviorTree>""", 3, "main")
+    m.blackboard.set("A", 1)
+    assert m.tick_while_running() is S and c[:2] == [1, 0]
 
 
 def test_skipping_logic_reactive_single_child():
     # ports gtest_skipping.cpp: SkippingLogic.ReactiveSingleChild
-    m, c = tree('''<BehaviorTree ID="Untitled"><ReactiveSequence>
-        <AlwaysSuccess _skipIf="flag"/></ReactiveSequence></BehaviorTree>''')
+    m, _ = tree('<BehaviorTree ID="Untitled"><ReactiveSequence><AlwaysSuccess _skipIf="flag"/>'
+                '</ReactiveSequence></BehaviorTree>')
     m.blackboard.set("flag", True)
     assert m.tick_while_running() is SKIPPED
 
 
+def test_skipping_logic_skipping_reactive_sequence():
+    # ports gtest_skipping.cpp: SkippingLogic.SkippingReactiveSequence
+    from behavior_controller.bt_testing import AsyncActionTest
+    reg, counters = registry(2)
+    reg.register("AsyncActionTest", AsyncActionTest)
+    expected_a = 0
+    for letter, value in (("A", 50), ("B", 10)):
+        context = TreeContext(clock=FakeClock())
+        m = load_text(f"""<root BTCPP_format="4"><BehaviorTree><ReactiveSequence>
+            <Script code=" value:={value} "/><Test{letter} _skipIf="value &lt; 25"/><AsyncActionTest/>
+          </ReactiveSequence></BehaviorTree></root>""", reg, context)
+        for _ in range(3):
+            status = None
+            while status not in (S, F):
+                status = m.tick_once()
+                if letter == "A":
+                    expected_a += 1
+                context.clock.sleep(15)
+            assert status is S
+    assert counters == [expected_a, 0]
+
+
 def test_skipping_logic_while_skip():
     # ports gtest_skipping.cpp: SkippingLogic.WhileSkip
-    m, c = tree('''<BehaviorTree ID="main"><Sequence>
-        <Script code="doit := true"/>
-        <Sequence><TestA _while="doit"/><TestB/><TestC _while="!doit"/></Sequence>
-      </Sequence></BehaviorTree>''', 3, "main")
-    assert m.tick_while_running() is S and c == [1, 1, 0]
+    reg, counters = registry(2)
+    for letter, doit in (("A", "true"), ("B", "false")):
+        m = load_text(f"""<root BTCPP_format="4"><BehaviorTree><Sequence>
+            <Script code=" doit:={doit} "/><Sequence><Test{letter} _while="doit"/></Sequence>
+          </Sequence></BehaviorTree></root>""", reg)
+        assert m.tick_while_running() is S
+    assert counters[:2] == [1, 0]
 
 
 # ---------------------------------------------------------------------- errors (deliberate differences)

@@ -414,7 +414,7 @@ def test_reactive_sequence_re_evaluates_on_every_tick():
 
 def test_reactive_sequence_skipped_children_and_all_skipped():
     # ports reactive_sequence.cpp: a SKIPPED child is reset so that it can be skipped again; all skipped
-    # is SKIPPED (gtest_skipping.cpp: SkippingLogic.ReactiveSingleChild)
+    # is SKIPPED
     m = load_text('<root BTCPP_format="4"><BehaviorTree><ReactiveSequence><AlwaysSuccess _skipIf="skip"/>'
                   '</ReactiveSequence></BehaviorTree></root>')
     m.blackboard.set("skip", True)
@@ -748,50 +748,130 @@ def test_switch_from_xml_with_enums():
 
 
 # ---------------------------------------------------------------------- gtest_if_then_else.cpp / while_do_else
-def test_if_then_else_condition_true_and_false(ctx):
-    # ports gtest_if_then_else.cpp: IfThenElseTest.ConditionTrue and IfThenElseTest.ConditionFalse
-    for condition_result, ran in ((S, 1), (F, 2)):
-        cond = ConditionTest("c", condition_result, context=ctx)
-        then, other = SyncActionTest("then", context=ctx), SyncActionTest("else", F, context=ctx)
-        root = IfThenElse("ite", context=ctx, children=[cond, then, other])
-        assert root.execute_tick() is (S if ran == 1 else F)
-        assert (then.tick_count, other.tick_count) == ((1, 0) if ran == 1 else (0, 1))
-        assert statuses(cond, then, other) == (IDLE, IDLE, IDLE)
+class RunningThenSuccess(ConditionTest):
+    """Returns RUNNING on its first tick, then SUCCESS."""
+
+    def update(self):
+        self.tick_count += 1
+        return R if self.tick_count == 1 else S
+
+
+class Toggle(ConditionTest):
+    """FAILURE on its first tick, then SUCCESS (or the other way round with first=S)."""
+    FIRST = F
+
+    def update(self):
+        self.tick_count += 1
+        return self.FIRST if self.tick_count == 1 else (S if self.FIRST is F else F)
+
+
+def two_branch_tree(control, condition, then="<TestA/>", other="<TestB/>", extra=""):
+    registry, counters = registry_with_counters(4)
+    registry.register("RunningThenSuccess", RunningThenSuccess)
+    registry.register("ToggleCondition", Toggle)
+    registry.register("ToggleCondition2", type("Toggle2", (Toggle,), {"FIRST": S}))
+    m = load_text(f'<root BTCPP_format="4"><BehaviorTree><{control}>{condition}{then}{other}{extra}</{control}>'
+                  '</BehaviorTree></root>', registry)
+    return m, counters
+
+
+@pytest.mark.parametrize("control", ["IfThenElse", "WhileDoElse"])
+def test_condition_true_then_branch(control):
+    # ports gtest_if_then_else.cpp: IfThenElseTest.ConditionTrue_ThenBranch and
+    # gtest_while_do_else.cpp: WhileDoElseTest.ConditionTrue_DoBranch
+    m, c = two_branch_tree(control, "<AlwaysSuccess/>")
+    assert m.tick_while_running() is S and c[:2] == [1, 0]
+
+
+@pytest.mark.parametrize("control", ["IfThenElse", "WhileDoElse"])
+def test_condition_false_else_branch(control):
+    # ports gtest_if_then_else.cpp: IfThenElseTest.ConditionFalse_ElseBranch and
+    # gtest_while_do_else.cpp: WhileDoElseTest.ConditionFalse_ElseBranch
+    m, c = two_branch_tree(control, "<AlwaysFailure/>")
+    assert m.tick_while_running() is S and c[:2] == [0, 1]
+
+
+@pytest.mark.parametrize("control", ["IfThenElse", "WhileDoElse"])
+def test_condition_false_two_children_returns_failure(control):
+    # ports gtest_if_then_else.cpp: IfThenElseTest.ConditionFalse_TwoChildren_ReturnsFailure and
+    # gtest_while_do_else.cpp: WhileDoElseTest.ConditionFalse_TwoChildren_ReturnsFailure
+    m, c = two_branch_tree(control, "<AlwaysFailure/>", other="")
+    assert m.tick_while_running() is F and c[0] == 0
+
+
+@pytest.mark.parametrize("control", ["IfThenElse", "WhileDoElse"])
+def test_then_branch_fails(control):
+    # ports gtest_if_then_else.cpp: IfThenElseTest.ThenBranchFails and
+    # gtest_while_do_else.cpp: WhileDoElseTest.DoBranchFails
+    m, c = two_branch_tree(control, "<AlwaysSuccess/>", then="<AlwaysFailure/>", other="<TestA/>")
+    assert m.tick_while_running() is F and c[0] == 0
+
+
+@pytest.mark.parametrize("control", ["IfThenElse", "WhileDoElse"])
+def test_else_branch_fails(control):
+    # ports gtest_if_then_else.cpp: IfThenElseTest.ElseBranchFails and
+    # gtest_while_do_else.cpp: WhileDoElseTest.ElseBranchFails
+    m, c = two_branch_tree(control, "<AlwaysFailure/>", then="<TestA/>", other="<AlwaysFailure/>")
+    assert m.tick_while_running() is F and c[0] == 0
+
+
+@pytest.mark.parametrize("control", ["IfThenElse", "WhileDoElse"])
+def test_condition_running(control):
+    # ports gtest_if_then_else.cpp: IfThenElseTest.ConditionRunning and
+    # gtest_while_do_else.cpp: WhileDoElseTest.ConditionRunning
+    m, c = two_branch_tree(control, "<RunningThenSuccess/>")
+    assert m.tick_once() is R and c[:2] == [0, 0]
+    assert m.tick_while_running() is S and c[0] == 1
+
+
+@pytest.mark.parametrize("control", ["IfThenElse", "WhileDoElse"])
+def test_halt_behavior(control):
+    # ports gtest_if_then_else.cpp: IfThenElseTest.HaltBehavior and
+    # gtest_while_do_else.cpp: WhileDoElseTest.HaltBehavior
+    m, c = two_branch_tree(control, "<AlwaysSuccess/>")
+    assert m.tick_while_running() is S and c[0] == 1
+    m.halt_tree()
+    assert m.tick_while_running() is S and c[0] == 2
+
+
+@pytest.mark.parametrize("control", ["IfThenElse", "WhileDoElse"])
+@pytest.mark.parametrize("children", ["<AlwaysSuccess/>", "<AlwaysSuccess/><TestA/><TestB/><TestC/>"])
+def test_invalid_child_count(control, children):
+    # ports gtest_if_then_else.cpp: IfThenElseTest.InvalidChildCount_One / _Four and
+    # gtest_while_do_else.cpp: WhileDoElseTest.InvalidChildCount_One / _Four (BT.CPP throws at the first
+    # tick; refused at load here)
+    registry, _ = registry_with_counters(4)
+    with pytest.raises(MissionError, match=f"'{control}' needs 2 to 3 children"):
+        load_text(f'<root BTCPP_format="4"><BehaviorTree><{control}>{children}</{control}></BehaviorTree></root>',
+                  registry)
+
+
+@pytest.mark.parametrize("condition, ran", [("<ToggleCondition/>", [0, 1]), ("<ToggleCondition2/>", [1, 0])])
+def test_while_do_else_condition_changes(condition, ran):
+    # ports gtest_while_do_else.cpp: WhileDoElseTest.ConditionChanges_HaltsElse and ConditionChanges_HaltsDo
+    m, c = two_branch_tree("WhileDoElse", condition)
+    assert m.tick_while_running() is S and c[:2] == ran
 
 
 def test_if_then_else_condition_not_reevaluated_while_running(ctx):
-    # ports gtest_if_then_else.cpp: IfThenElseTest.ConditionChangeWhileRunning
+    # ports if_then_else_node.cpp: the condition is not ticked again while a branch runs
     cond = ConditionTest("c", S, context=ctx)
     then = AsyncActionTest("then", 100, context=ctx)
     root = IfThenElse("ite", context=ctx, children=[cond, then, SyncActionTest("else", context=ctx)])
     assert root.execute_tick() is R
     cond.result = F
     assert root.execute_tick() is R and cond.tick_count == 1
-    sleep(ctx, 150)
+    ctx.clock.sleep(150)
     assert root.execute_tick() is S
 
 
-def test_if_then_else_two_children_fails_without_else(ctx):
-    # ports gtest_if_then_else.cpp: IfThenElseTest.ConditionFalseNoElse
-    root = IfThenElse("ite", context=ctx, children=[ConditionTest("c", F, context=ctx),
-                                                    SyncActionTest("then", context=ctx)])
-    assert root.execute_tick() is F
-
-
 def test_while_do_else_condition_change_halts_the_running_branch(ctx):
-    # ports gtest_while_do_else.cpp: WhileDoElseTest.ConditionChangeWhileRunning
+    # ports while_do_else_node.cpp: a condition that flips halts the running branch (haltChild)
     cond = ConditionTest("c", S, context=ctx)
     do, other = AsyncActionTest("do", 100, context=ctx), AsyncActionTest("else", 100, context=ctx)
     root = WhileDoElse("wde", context=ctx, children=[cond, do, other])
     assert root.execute_tick() is R and do.status is R
     cond.result = F
     assert root.execute_tick() is R and do.status is IDLE and do.halt_count == 1 and other.status is R
-    sleep(ctx, 150)
+    ctx.clock.sleep(150)
     assert root.execute_tick() is S and statuses(cond, do, other) == (IDLE, IDLE, IDLE)
-
-
-def test_while_do_else_two_children(ctx):
-    # ports gtest_while_do_else.cpp: WhileDoElseTest.ConditionFalse_TwoChildren
-    root = WhileDoElse("wde", context=ctx, children=[ConditionTest("c", F, context=ctx),
-                                                     SyncActionTest("do", context=ctx)])
-    assert root.execute_tick() is F

@@ -5,7 +5,7 @@ import pytest
 from py_trees.common import Status
 
 from behavior_controller.bt_node import IDLE, SKIPPED, TreeContext
-from behavior_controller.bt_testing import (AsyncActionTest, FakeClock, KeepRunning, Observer, SyncActionTest,
+from behavior_controller.bt_testing import (AsyncActionTest, FakeClock, Observer, SyncActionTest,
                                             load_text, register_test_tick)
 from behavior_controller.decorators import Inverter, Repeat, RetryUntilSuccessful, Timeout
 from behavior_controller.library import DEC_LIBRARY
@@ -232,7 +232,7 @@ def test_inverter_and_force_reset_their_child(ctx):
 
 
 def test_delay_from_xml():
-    # ports gtest_decorator.cpp: SimpleDecoratorTest.DelayWithXML
+    # ports delay_node.cpp: RUNNING until delay_msec passed, then the child's status
     context = TreeContext(clock=FakeClock())
     registry, counters = counting_registry(1)
     m = load_text('<root BTCPP_format="4"><BehaviorTree><Delay delay_msec="100"><TestA/></Delay>'
@@ -255,7 +255,7 @@ def test_keep_running_until_failure_resets_child():
 
 
 def test_observer_sees_a_repeat_child_succeed_each_cycle():
-    # ports gtest_decorator.cpp: RepeatTest counters through a TreeObserver (one SUCCESS per cycle)
+    # ports repeat_node.cpp: the child is reset after each cycle, so an observer sees one SUCCESS per cycle
     observer = Observer()
     context = TreeContext(observer=observer)
     m = load_text('<root BTCPP_format="4"><BehaviorTree><Repeat num_cycles="3"><AlwaysSuccess name="ok"/>'
@@ -268,7 +268,6 @@ def test_unknown_decorator_is_refused_with_file_line():
     with pytest.raises(MissionError, match=r"<text>:3: unknown node ID 'LoopInt'"):
         load_text('<root BTCPP_format="4">\n<BehaviorTree>\n<LoopInt queue="1;2"><AlwaysSuccess/></LoopInt>'
                   '</BehaviorTree></root>')
-    with pytest.raises(MissionError, match=r"<text>:2: .*the attribute _frobnicate is not supported"):
-        load_text('<root BTCPP_format="4"><BehaviorTree>\n<AlwaysSuccess _frobnicate="x"/></BehaviorTree></root>')
-    k = KeepRunning()
-    assert k.execute_tick() is R
+    with pytest.raises(MissionError, match=r"<text>:2: unknown node ID 'TryCatch'"):
+        load_text('<root BTCPP_format="4"><BehaviorTree>\n<TryCatch><AlwaysSuccess/><AlwaysSuccess/></TryCatch>'
+                  '</BehaviorTree></root>')

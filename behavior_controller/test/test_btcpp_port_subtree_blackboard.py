@@ -430,7 +430,7 @@ def test_ports_default_input():
 
 
 def test_ports_missing_required_port_is_refused():
-    # ports gtest_ports.cpp: PortTest.MissingPort
+    # ports gtest_ports.cpp: PortTest.MissingPort (BT.CPP throws at the tick; refused at load here)
     registry = Registry(DEC_LIBRARY)
     registry.register("NodeWithPorts", NodeWithPorts)
     with pytest.raises(MissionError, match="required port 'in_port_B' of 'NodeWithPorts' is missing"):
@@ -438,7 +438,7 @@ def test_ports_missing_required_port_is_refused():
 
 
 def test_ports_wrong_remap_literal_is_refused():
-    # ports gtest_ports.cpp: PortTest.WrongNodeConfig / a literal that does not convert (refused at load)
+    # ports xml_parsing.cpp: a literal that does not convert to the port's type is refused at load
     registry = Registry(DEC_LIBRARY)
     registry.register("NodeWithPorts", NodeWithPorts)
     with pytest.raises(MissionError, match="bad value for port in_port_B: 'sixty' is not a number"):
@@ -446,7 +446,7 @@ def test_ports_wrong_remap_literal_is_refused():
 
 
 def test_ports_same_name_remapping():
-    # ports gtest_ports.cpp: PortTest.DefaultInputPoint2D / "{=}" remapping: the entry named like the port
+    # ports tree_node.cpp: getRemappedKey, "{=}" is the entry named like the port
     registry = Registry(DEC_LIBRARY)
     registry.register("NodeWithPorts", NodeWithPorts)
     m = load('<BehaviorTree><NodeWithPorts in_port_B="{=}"/></BehaviorTree>', registry)
@@ -456,7 +456,7 @@ def test_ports_same_name_remapping():
 
 
 def test_ports_enums_as_numbers():
-    # ports gtest_enums.cpp: EnumsTest.StrintToEnum (a registered enum name read by a numeric port)
+    # ports basic_types.cpp: a registered scripting enum name converts to its number in a numeric port
     registry = Registry(DEC_LIBRARY)
     registry.register("NodeWithPorts", NodeWithPorts)
     registry.register_enum("SIXTY_SIX", 66)
@@ -468,3 +468,94 @@ def test_ports_output_without_mapping_is_not_written(reg):
     # ports tree_node.h: setOutput fails for a port neither in the XML nor defaulted (the issue's difference)
     m = load('<BehaviorTree><CopyPorts in="x"/></BehaviorTree>', reg)
     assert m.tick_once() is F and not m.blackboard.has("out")
+
+
+class NodeWithDefaultStrings(BtNode):
+    PORTS = {"input": in_port(str, None), "msgA": in_port(str, "hello"), "msgB": in_port(str, "{msg}"),
+             "msgC": in_port(str, "{=}")}
+
+    def update(self):
+        got = [self.get_input(p) for p in ("input", "msgA", "msgB", "msgC")]
+        return S if got == ["from XML", "hello", "ciao", "hola"] else F
+
+
+def test_ports_default_input_strings():
+    # ports gtest_ports.cpp: PortTest.DefaultInputStrings (defaults that are literals, {key} and {=})
+    registry = Registry(DEC_LIBRARY)
+    registry.register("NodeWithDefaultStrings", NodeWithDefaultStrings)
+    m = load('<BehaviorTree><NodeWithDefaultStrings input="from XML"/></BehaviorTree>', registry)
+    m.blackboard.set("msg", "ciao")
+    m.blackboard.set("msgC", "hola")
+    assert m.tick_once() is S
+
+
+def test_ports_wrong_port():
+    # ports gtest_ports.cpp: PortTest.WrongPort
+    registry = Registry(DEC_LIBRARY)
+    registry.register("NodeWithPorts", NodeWithPorts)
+    with pytest.raises(MissionError, match="'NodeWithPorts' has no port 'da_port'"):
+        load('<BehaviorTree ID="MainTree"><NodeWithPorts da_port="66" /></BehaviorTree>', registry)
+
+
+def test_ports_descriptions():
+    # ports gtest_ports.cpp: PortTest.Descriptions (_description is accepted everywhere)
+    registry = Registry(DEC_LIBRARY)
+    registry.register("NodeWithPorts", NodeWithPorts)
+    m = load("""<BehaviorTree ID="MainTree" _description="this is my tree"><Sequence>
+        <NodeWithPorts name="first"  in_port_B="66" _description="this is my action" />
+        <SubTree ID="mySubTree" name="second" _description="this is a subtree"/>
+      </Sequence></BehaviorTree>
+      <BehaviorTree ID="mySubTree" _description="this is a subtree"><NodeWithPorts name="third" in_port_B="99" />
+      </BehaviorTree>""", registry, "MainTree")
+    assert m.tick_while_running() is F                  # in_port_B="99"
+
+
+def test_ports_non_ports():
+    # ports gtest_ports.cpp: PortsTest.NonPorts (other _attributes are accepted and are not ports)
+    registry = Registry(DEC_LIBRARY)
+    registry.register("NodeWithPorts", NodeWithPorts)
+    m = load('<BehaviorTree ID="MainTree"><Action ID="NodeWithPorts" name="NodeWithPortsName" in_port_B="66" '
+             '_not_da_port="whateva" _skipIf="true" /></BehaviorTree>', registry)
+    assert m.root.node_id == "NodeWithPorts" and "_not_da_port" not in m.root.attributes
+    assert set(m.root.conditions) == {"_skipIf"}
+
+
+class NodeInPorts(BtNode):
+    PORTS = {"int_port": in_port(int, None), "any_port": in_port(object, None)}
+
+    def update(self):
+        self.get_input("int_port")
+        self.get_input("any_port")
+        return S
+
+
+class NodeOutPorts(BtNode):
+    PORTS = {"int_port": out_port(int), "any_port": out_port(object)}
+
+
+def test_ports_empty_port():
+    # ports gtest_ports.cpp: PortTest.EmptyPort (an entry that was never written fails the reader)
+    registry = Registry(DEC_LIBRARY)
+    registry.register("NodeInPorts", NodeInPorts)
+    registry.register("NodeOutPorts", NodeOutPorts)
+    m = load('<BehaviorTree ID="MainTree"><Sequence><NodeInPorts int_port="{ip}" any_port="{ap}" />'
+             '<NodeOutPorts int_port="{ip}" any_port="{ap}" /></Sequence></BehaviorTree>', registry)
+    assert m.tick_while_running() is F
+
+
+class ActionVectorStringIn(BtNode):
+    PORTS = {"states": in_port(list, None)}
+    got = None
+
+    def update(self):
+        ActionVectorStringIn.got = self.get_input("states")
+        return S
+
+
+def test_ports_subtree_string_input_string_vector():
+    # ports gtest_ports.cpp: PortTest.SubtreeStringInput_StringVector
+    registry = Registry(DEC_LIBRARY)
+    registry.register("ActionVectorStringIn", ActionVectorStringIn)
+    m = load('<BehaviorTree ID="Main"><ActionVectorStringIn states="hello;world;with spaces"/></BehaviorTree>',
+             registry)
+    assert m.tick_while_running() is S and ActionVectorStringIn.got == ["hello", "world", "with spaces"]
