@@ -6,7 +6,7 @@ Supported: statements separated by ``;`` (or newlines); literals (integers, hex 
 exponent, ``'strings'``, ``true`` / ``false``); variables (blackboard keys, ``@key`` for the root
 blackboard, registered enums); ``:=`` (create or assign), ``=`` (assign an existing entry), ``+= -= *= /=``;
 ``+ - * /``, ``..`` (string concatenation; ``+`` joins two strings too), ``& | ^ ~``, ``== != < > <= >=``
-(chained like BT.CPP: ``a < b < c``), ``&& || !``, ``cond ? a : b``, parentheses. Numbers compare with a
+(chained like BT.CPP: ``a < b < c``), ``&& || !`` (``&&`` binds tighter), ``cond ? a : b``, parentheses. Numbers compare with a
 tolerance; a string compared with a number is read as a number (``'true'`` / ``'false'`` as 1 / 0)."""
 from __future__ import annotations
 
@@ -266,16 +266,18 @@ class _Parser:
         return cond
 
     def logical(self) -> Script:
+        left = self.logical_and()
+        while self.accept("||"):
+            right = self.logical_and()
+            left = (lambda a, b: lambda env: to_bool(a(env)) or to_bool(b(env)))(left, right)
+        return left
+
+    def logical_and(self) -> Script:
         left = self.comparison()
-        while True:
-            if self.accept("&&"):
-                right = self.comparison()
-                left = (lambda a, b: lambda env: to_bool(a(env)) and to_bool(b(env)))(left, right)
-            elif self.accept("||"):
-                right = self.comparison()
-                left = (lambda a, b: lambda env: to_bool(a(env)) or to_bool(b(env)))(left, right)
-            else:
-                return left
+        while self.accept("&&"):
+            right = self.comparison()
+            left = (lambda a, b: lambda env: to_bool(a(env)) and to_bool(b(env)))(left, right)
+        return left
 
     def comparison(self) -> Script:
         first = self.bit_or()

@@ -169,18 +169,81 @@ def test_parser_new_line():
     assert m.tick_while_running() is S and (m.blackboard.get("A"), m.blackboard.get("B")) == (5, 6)
 
 
-def test_parser_operators_associativity():
-    # ports script_parser_test.cpp: ParserTest.OperatorAssociativity_Issue1029 (left to right)
+def test_parser_operator_associativity_issue_1029():
+    # ports script_parser_test.cpp: ParserTest.OperatorAssociativity_Issue1029
     bb = Blackboard()
-    assert run("5 - 2 - 1", bb) == 2 and run("8 / 2 / 2", bb) == 2 and run("2 * 3 + 4", bb) == 10
-    assert run("A:='a'; B:='b'; C:='c'; A .. B .. C", bb) == "abc"
+    for text, expected in (("5 - 2 + 1", 4), ("10 - 3 - 2", 5), ("2 + 3 - 1", 4), ("12 / 3 / 2", 2),
+                           ("12 / 3 * 2", 8), ("2 + 3 * 4 - 1", 13)):
+        assert run(text, bb) == expected
+    assert run("A:='hello'; B:=' world'; A .. B", bb) == "hello world"
+    assert run("A .. ' ' .. B", bb) == "hello  world"
 
 
-def test_parser_compare_with_negative_number():
+def test_parser_validate_script_large_error_issue_923():
+    # ports script_parser_test.cpp: ParserTest.ValidateScriptLargeError_Issue923 (a clean error, no crash)
+    script = ("+6e66>6666.6+66\r6>6;6e62=6+6e66>66666'; en';o';o'; en'; \x7fn\x7fr;6.6+66.H>6+6\x806\x1e;@e66") * 10
+    with pytest.raises(ScriptError):
+        parse(script)
+
+
+def test_parser_compare_with_negative_number_issue_832():
     # ports script_parser_test.cpp: ParserTest.CompareWithNegativeNumber_Issue832
     bb = Blackboard()
-    bb.set("A", -1)
-    assert run("A == -1", bb) and run("A < 0", bb) and not run("A > -1", bb)
+    for text, expected in (("A:=0; A!=-1", 1), ("A:=-1; A!=-1", 0), ("A:=0; A==-1", 0), ("A:=0; A>-1", 1),
+                           ("A:=0; A<-1", 0)):
+        assert run(text, bb) == expected
+    m = load_text('<root BTCPP_format="4"><BehaviorTree><Sequence><Script code=" A:=0 " />'
+                  '<AlwaysSuccess _failureIf="A!=-1"/></Sequence></BehaviorTree></root>')
+    assert m.tick_while_running() is F
+
+
+def test_parser_tokenizer_edge_cases():
+    # ports script_parser_test.cpp: ParserTest.TokenizerEdgeCases
+    for text in ("'hello", "0x", "0xG", "3e", "3e+", "", "   ", "\t\n\r"):
+        with pytest.raises(ScriptError):
+            parse(text)
+    assert run("A:='65'; B:='66'; A..B", Blackboard()) == "6566"
+
+
+def test_parser_chained_comparisons():
+    # ports script_parser_test.cpp: ParserTest.ChainedComparisons
+    bb = Blackboard()
+    for text, expected in (("1 < 2 < 3", 1), ("3 > 2 > 1", 1), ("1 < 2 > 3", 0), ("5 == 5 == 5", 1),
+                           ("5 == 5 != 3", 1), ("1 <= 2 <= 3", 1), ("3 >= 2 >= 1", 1)):
+        assert run(text, bb) == expected
+
+
+def test_parser_operator_precedence():
+    # ports script_parser_test.cpp: ParserTest.OperatorPrecedence
+    bb = Blackboard()
+    for text, expected in (("6 | 3 & 5", 7), ("true && (6 | 0)", 1), ("false || true && true", 1),
+                           ("false && true || true", 1), ("(2 + 3) * 4", 20), ("2 * (3 + 4)", 14)):
+        assert run(text, bb) == expected
+
+
+def test_parser_unary_operators():
+    # ports script_parser_test.cpp: ParserTest.UnaryOperators
+    bb = Blackboard()
+    for text, expected in (("!true", 0), ("!false", 1), ("!!true", 1), ("~0", -1), ("-(3 + 2)", -5),
+                           ("10 + -3", 7)):
+        assert run(text, bb) == expected
+
+
+def test_parser_ternary_expressions():
+    # ports script_parser_test.cpp: ParserTest.TernaryExpressions
+    bb = Blackboard()
+    for text, expected in (("true ? 1 : 2", 1), ("false ? 1 : 2", 2), ("true ? 2 + 3 : 10", 5),
+                           ("false ? 10 : 2 + 3", 5), ("3 > 2 ? 'yes' : 'no'", "yes"),
+                           ("3 < 2 ? 'yes' : 'no'", "no")):
+        assert run(text, bb) == expected
+
+
+def test_parser_multiple_statements():
+    # ports script_parser_test.cpp: ParserTest.MultipleStatements
+    bb = Blackboard()
+    run("a:=1;;; b:=2;;", bb)
+    assert (bb.get("a"), bb.get("b")) == (1, 2)
+    assert run("a:=10; b:=20; a+b", bb) == 30
 
 
 def test_parser_chained_comparison_and_ternary_precedence():
