@@ -38,10 +38,6 @@ PRECONDITIONS = ("_failureIf", "_successIf", "_skipIf", "_onlyIf", "_while")
 POSTCONDITIONS = ("_onSuccess", "_onFailure", "_post", "_onHalted", "_onStart")
 
 
-def completed(status: Any) -> bool:
-    return status is S or status is F
-
-
 @dataclass(frozen=True)
 class Port:
     direction: str = "input"          # input | output | inout

@@ -8,7 +8,7 @@ from py_trees.common import Status
 
 from .blackboard import PortError, reference
 from .bt_node import IDLE, SKIPPED, STATUS_NAMES, BtNode, DecoratorNode, StatefulAction, in_port
-from .scripting import ScriptError, parse, truthy
+from .scripting import parse, truthy
 
 S, F, R = Status.SUCCESS, Status.FAILURE, Status.RUNNING
 
@@ -301,5 +301,3 @@ BUILTIN_LEAVES = {cls.__name__: cls for cls in (AlwaysSuccess, AlwaysFailure, Sc
                                                 SetBlackboard)}
 for _cls in (AlwaysSuccess, AlwaysFailure, Script, Sleep, SetBlackboard):
     _cls.CATEGORY = "action"
-SCRIPT_NODES = (Script, ScriptCondition, Precondition)
-__all__ = ["ScriptError"]

@@ -4,7 +4,7 @@ import pytest
 from py_trees.common import Status
 
 from behavior_controller.blackboard import Blackboard
-from behavior_controller.bt_node import BtNode, TreeContext, in_port, out_port
+from behavior_controller.bt_node import BtNode, in_port, out_port
 from behavior_controller.bt_testing import load_text, register_test_tick
 from behavior_controller.library import DEC_LIBRARY
 from behavior_controller.mission_loader import MissionError, Registry
