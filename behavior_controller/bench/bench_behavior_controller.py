@@ -36,6 +36,31 @@ def load_times(n: int = 20) -> list[float]:
     return times
 
 
+SCRIPTED_MISSION = """<root BTCPP_format="4"><BehaviorTree><ReactiveSequence>
+  <ScriptCondition code="battery &gt; 20 &amp;&amp; mode != 'docked'"/>
+  <Script code="ticks += 1" _skipIf="paused"/>
+  <Parallel success_count="-1">
+    <Sleep msec="100000" _while="ticks &lt; 1000000" _onHalted="halted := true"/>
+    <Switch2 variable="{mode}" case_1="touring" case_2="idle">
+      <Sleep msec="100000"/><AlwaysSuccess/><AlwaysFailure/>
+    </Switch2>
+  </Parallel>
+</ReactiveSequence></BehaviorTree></root>"""
+
+
+def scripted_tick_us(n: int = 20000) -> float:
+    """Mean cost of one tick_once of a reactive tree with scripts, pre-conditions and a Switch (scripts are
+    compiled at load, so a tick only evaluates them), microseconds."""
+    from behavior_controller.bt_testing import load_text
+    mission = load_text(SCRIPTED_MISSION)
+    for key, value in (("battery", 80), ("mode", "touring"), ("ticks", 0), ("paused", False)):
+        mission.blackboard.set(key, value)
+    t0 = time.perf_counter()
+    for _ in range(n):
+        mission.tick_once()
+    return (time.perf_counter() - t0) / n * 1e6
+
+
 def empty_loop_ticks(wait: Callable[[], object]) -> list[float]:
     """Tick times (CLOCK_MONOTONIC, the same in every process) of an empty 50 Hz loop on the tree's
     fixed-rate thread, ticking while ``wait()`` blocks."""
@@ -88,6 +113,7 @@ def tour_ticks() -> tuple[dict, dict]:
 
 def main() -> None:
     loads = load_times()
+    scripted = scripted_tick_us()
     floor = bare_loop_p99()
     ticks, reference = tour_ticks()
     print(f"mission load: median {statistics.median(loads):.1f} ms; ticks: {ticks}; empty loop during the "
@@ -95,6 +121,8 @@ def main() -> None:
     print(json.dumps([
         {"name": "load + validate dec_tour.xml (median of 20)", "value": statistics.median(loads), "unit": "ms",
          "target": "< 200", "ok": bool(statistics.median(loads) < 200)},
+        {"name": "tick of a reactive tree with scripts and pre-conditions (mean of 20000)", "value": scripted,
+         "unit": "us", "target": "< 1000", "ok": bool(scripted < 1000)},
         {"name": "tree tick period p50 during the simulated tour", "value": ticks["p50_ms"], "unit": "ms",
          "target": "20", "ok": True},
         {"name": "tree tick period p99 during the simulated tour", "value": ticks["p99_ms"], "unit": "ms",
