@@ -131,7 +131,7 @@ class Timeout(DecoratorNode):
     def update(self) -> Status:
         msec = self.get_input("msec")
         now = self.context.clock()
-        if self.started is None:
+        if self.started is None or self.status is not R:       # a new run: the timer starts now
             self.started = now
         elif msec > 0 and (now - self.started) * 1000.0 >= msec and self.child.status is R:
             self.child.halt()
@@ -152,7 +152,7 @@ class Delay(DecoratorNode):
         self.started = None
 
     def update(self) -> Status:
-        if self.started is None:
+        if self.started is None or self.status is not R:       # a new run: the delay starts now
             self.started = self.context.clock()
         if (self.context.clock() - self.started) * 1000.0 < self.get_input("delay_msec"):
             return R
