@@ -5,7 +5,7 @@ AsyncActionTest is an action that runs for a time on that clock."""
 import pytest
 from py_trees.common import Status
 
-from behavior_controller.bt_node import IDLE, SKIPPED, TreeContext
+from behavior_controller.bt_node import IDLE, SKIPPED, ControlNode, StatefulAction, TreeContext
 from behavior_controller.bt_testing import (AsyncActionTest, ConditionTest, FakeClock, KeepRunning, Observer,
                                             SyncActionTest, load_text, register_test_tick)
 from behavior_controller.controls import (SWITCHES, Fallback, IfThenElse, Parallel, ReactiveFallback,
@@ -875,3 +875,73 @@ def test_while_do_else_condition_change_halts_the_running_branch(ctx):
     assert root.execute_tick() is R and do.status is IDLE and do.halt_count == 1 and other.status is R
     ctx.clock.sleep(150)
     assert root.execute_tick() is S and statuses(cond, do, other) == (IDLE, IDLE, IDLE)
+
+
+# ---------------------------------------------------------------------- gtest_reactive.cpp: running siblings
+class LoggedAction(StatefulAction):
+    """Logs on_start and on_halted; on_start returns START, then RUNNING."""
+    START = R
+    log: list = []
+
+    def on_start(self):
+        LoggedAction.log.append(f"{self.name}:start")
+        return self.START
+
+    def on_running(self):
+        return R
+
+    def on_halted(self):
+        LoggedAction.log.append(f"{self.name}:halted")
+
+
+class TickAllChildren(ControlNode):
+    """Keeps every child running at once (like nav2's PipelineSequence): restarts the ones that completed."""
+
+    def update(self):
+        for i, child in enumerate(self.children):
+            if child.execute_tick() in (S, F):
+                self.halt_child(i)
+        return R
+
+
+@pytest.fixture
+def logged():
+    LoggedAction.log = []
+    registry = Registry(DEC_LIBRARY)
+    registry.register("QuickSuccess", type("QuickSuccess", (LoggedAction,), {"START": S}))
+    registry.register("QuickFailure", type("QuickFailure", (LoggedAction,), {"START": F}))
+    registry.register("LongAction", LoggedAction)
+    registry.register("CoroCheck", type("CoroCheck", (LoggedAction,), {"START": S}))
+    registry.register("TickAllChildren", TickAllChildren)
+    return registry, LoggedAction.log
+
+
+def test_reactive_sequence_completed_siblings_do_not_restart_running_child(logged):
+    # ports gtest_reactive.cpp: Reactive.ReactiveSequence_CompletedSiblingsDoNotRestartRunningChild
+    registry, log = logged
+    m = load_text('<root BTCPP_format="4"><BehaviorTree><ReactiveSequence><QuickSuccess name="Check"/>'
+                  '<CoroCheck name="CoroCheck"/><LongAction name="Long"/></ReactiveSequence></BehaviorTree></root>',
+                  registry)
+    assert [m.tick_once() for _ in range(5)] == [R] * 5
+    assert (log.count("Check:start"), log.count("CoroCheck:start")) == (5, 5)
+    assert (log.count("Long:start"), log.count("Long:halted")) == (1, 0)
+
+
+def test_reactive_fallback_completed_siblings_do_not_restart_running_child(logged):
+    # ports gtest_reactive.cpp: Reactive.ReactiveFallback_CompletedSiblingsDoNotRestartRunningChild
+    registry, log = logged
+    m = load_text('<root BTCPP_format="4"><BehaviorTree><ReactiveFallback><QuickFailure name="Check"/>'
+                  '<LongAction name="Long"/></ReactiveFallback></BehaviorTree></root>', registry)
+    assert [m.tick_once() for _ in range(5)] == [R] * 5
+    assert log.count("Check:start") == 5 and (log.count("Long:start"), log.count("Long:halted")) == (1, 0)
+
+
+def test_reactive_concurrent_children_of_custom_control_are_not_halted(logged):
+    # ports gtest_reactive.cpp: Reactive.ConcurrentChildrenOfCustomControlAreNotHalted
+    registry, log = logged
+    m = load_text('''<root BTCPP_format="4"><BehaviorTree><ReactiveSequence><QuickSuccess name="Guard"/>
+      <TickAllChildren><QuickSuccess name="Replan"/><LongAction name="Follow"/></TickAllChildren>
+      </ReactiveSequence></BehaviorTree></root>''', registry)
+    assert [m.tick_once() for _ in range(5)] == [R] * 5
+    assert log.count("Replan:start") == 5
+    assert (log.count("Follow:start"), log.count("Follow:halted")) == (1, 0)
