@@ -212,8 +212,8 @@ class Launcher:
         deadline = time.monotonic() + DISCOVERY_WAIT
         while time.monotonic() < deadline and found != wanted:
             names = {(ns.rstrip("/") + "/" + n) for n, ns in self._ros_node.get_node_names_and_namespaces()}
-            if wanted & names and not found:
-                deadline = min(deadline, time.monotonic() + 1.0)   # the rest are announced close behind
+            if wanted & names and not found:   # the others follow within one announcement period (3 s)
+                deadline = time.monotonic() + DISCOVERY_WAIT
             found = wanted & names
             time.sleep(0.1)
         if found:
