@@ -8,7 +8,6 @@ from __future__ import annotations
 import array
 import importlib
 import re
-import time
 from typing import Any, Optional
 
 _KINDS = ("msg", "srv", "action")
@@ -113,10 +112,12 @@ def fill_message(msg: Any, values: Any, path: str = "") -> Any:
     fields = msg.get_fields_and_field_types()
     prefix = f"{path}." if path else ""
     if isinstance(values, str) and type_name(msg) == "std_msgs/msg/Header" and values == "auto":
-        msg.stamp = _now()
+        from .time_stamps import now_stamp
+        msg.stamp = now_stamp()
         return msg
     if isinstance(values, str) and type_name(msg) == "builtin_interfaces/msg/Time" and values == "now":
-        stamp = _now()
+        from .time_stamps import now_stamp
+        stamp = now_stamp()
         msg.sec, msg.nanosec = stamp.sec, stamp.nanosec
         return msg
     if not isinstance(values, dict):
@@ -150,12 +151,6 @@ def fill_message(msg: Any, values: Any, path: str = "") -> Any:
             except (AssertionError, ValueError, TypeError) as exc:
                 raise MessageError(f"field '{fpath}': {exc}") from exc
     return msg
-
-
-def _now():
-    from builtin_interfaces.msg import Time
-    t = time.time_ns()
-    return Time(sec=t // 1_000_000_000, nanosec=t % 1_000_000_000)
 
 
 def message_to_dict(msg: Any) -> Any:

@@ -299,13 +299,14 @@ class BagPlayer:
                    for pub in self.publishers.values())
 
     def _clock_loop(self, stop: threading.Event) -> None:
-        from builtin_interfaces.msg import Time
         from rosgraph_msgs.msg import Clock
+
+        from dec_common.time_stamps import stamp_from_ns
         period = 1.0 / self.clock_hz
         while not stop.wait(period):
             ns = self._bag_now_ns
             if ns:
-                self._clock_pub.publish(Clock(clock=Time(sec=ns // 10**9, nanosec=ns % 10**9)))
+                self._clock_pub.publish(Clock(clock=stamp_from_ns(ns)))
 
     def play(self, stop: Optional[threading.Event] = None) -> PlayStats:
         """Play once (or until stopped when looping); returns timing statistics."""

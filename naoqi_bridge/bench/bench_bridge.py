@@ -8,6 +8,7 @@ import numpy as np
 
 from dec_common.paths import config_dir
 from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
+from dec_common.time_stamps import stamp_seconds
 
 
 def joint_states_rate() -> list:
@@ -17,7 +18,7 @@ def joint_states_rate() -> list:
         node = harness.make_node("bench_probe")
         stamps = []
         node.create_subscription(JointState, "/joint_states", lambda m: stamps.append(
-            m.header.stamp.sec + m.header.stamp.nanosec * 1e-9), 100)
+            stamp_seconds(m.header.stamp)), 100)
         client = LifecycleClient(node, "/naoqi_bridge")
         client.wait_for_services(30.0)
         client.change_state("configure", timeout=30.0)

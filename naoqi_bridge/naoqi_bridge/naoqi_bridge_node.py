@@ -15,7 +15,6 @@ from typing import Any, Optional
 import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, Twist
 from nav_msgs.msg import Odometry
@@ -33,6 +32,7 @@ from dec_common.periodic import PeriodicThread
 from dec_common.paths import resolve_config_path
 from dec_common.pepper import check_command
 from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS, SENSOR_QOS
+from dec_common.time_stamps import to_stamp
 from dec_common.topic_map import TopicMap
 from dec_interfaces.msg import Face, FaceDetection, Person, PersonDetection, TourEvent
 from naoqi_bridge_msgs.action import PlayAudio, RunLed, SpeechWithFeedback
@@ -42,10 +42,6 @@ from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer, UnloadAudioFil
 from .backend import BackendError, RobotBackend
 from .commands import CommandError, joint_trajectory, pan_gains
 from .leds import LedError, resolve_leds
-
-
-def _stamp(t: float) -> Time:
-    return Time(sec=int(t), nanosec=int((t % 1.0) * 1e9))
 
 
 class NaoqiBridgeNode(DecLifecycleNode):
@@ -374,7 +370,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
 
     # ================================================================== publishers
     def _header(self, frame: str, stamp: Optional[float] = None) -> Header:
-        return Header(stamp=_stamp(stamp if stamp is not None else time.time()), frame_id=frame)
+        return Header(stamp=to_stamp(stamp if stamp is not None else time.time()), frame_id=frame)
 
     def _publish_joint_states(self) -> None:
         state = self._poll(self.backend.joint_states, "joint_states")

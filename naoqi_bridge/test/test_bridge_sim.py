@@ -16,6 +16,7 @@ from dec_common.calls import ActionCall, CallState, DecActionClient, ServiceCall
 from dec_common.pepper import JOINTS
 from dec_common.qos import SENSOR_QOS
 from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
+from dec_common.time_stamps import stamp_seconds
 from naoqi_bridge_msgs.action import PlayAudio, RunLed, SpeechWithFeedback
 from naoqi_bridge_msgs.msg import AudioBuffer, JointAnglesTrajectory, JointAnglesWithSpeed
 from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer
@@ -127,7 +128,7 @@ def test_04_trajectory_takes_its_keyframe_times(bridge):
     history = []
     sub = probe.node.create_subscription(
         JointState, "/joint_states",
-        lambda m: history.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9,
+        lambda m: history.append((stamp_seconds(m.header.stamp),
                                   m.position[list(m.name).index("RElbowRoll")])), 100)
     time.sleep(0.3)
     msg = JointAnglesTrajectory(joint_names=["RElbowRoll"], joint_angles=[1.2, 0.3], times=[1.0, 2.0],
