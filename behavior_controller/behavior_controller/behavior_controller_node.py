@@ -18,6 +18,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from dec_common.calls import ActionCall, DecActionClient, ServiceCall
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
+from dec_common.log_levels import LEVELS, log_at
 from dec_common.messages import get_interface
 from dec_common.parameters import ParamSpec
 from dec_common.paths import resolve_config_path
@@ -54,7 +55,6 @@ TOPICS = {
     "persons": ("persons_topic", "/person_detection/data", PersonDetection),
     "speech_text": ("speech_text_topic", "/speech_event/text", String),
 }
-LEVELS = ("debug", "info", "warn", "error")
 TICKS_KEPT = 20000          # tick statistics cover the last 400 s at 50 Hz
 
 
@@ -240,13 +240,7 @@ class BehaviorControllerNode(DecLifecycleNode):
         if line is None and (level != "debug" or self.verbose):
             line = f"[{event}] {source}: {message}"
         if line is not None:
-            # one call site per severity: rclpy refuses a severity change at the same call site
-            if level == "error":
-                self.get_logger().error(line)
-            elif level == "warn":
-                self.get_logger().warning(line)
-            else:
-                self.get_logger().info(line)
+            log_at(self.get_logger(), "info" if level == "debug" else level, line)   # debug shows as info
         if self.events_pub is None:
             return
         msg = TourEvent(level=level, source=source, event=event, message=message,

@@ -21,6 +21,7 @@ from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.parameter import Parameter
 
+from .log_levels import log_at
 from .parameters import ParameterError, ParamSpec, validate_all, with_common
 
 _TRANSITION_IDS = {
@@ -106,7 +107,7 @@ class DecLifecycleNode(LifecycleNode):
 
     def debug(self, message: str) -> None:
         """Log at info level in verbose mode, else at debug level."""
-        (self.get_logger().info if self.verbose else self.get_logger().debug)(message)
+        log_at(self.get_logger(), "info" if self.verbose else "debug", message)
 
     # ------------------------------------------------------------------ hooks for subclasses
     def acquire(self, params: dict[str, Any]) -> None:

@@ -27,6 +27,7 @@ from dec_common.audio import AudioError, read_wav
 from dec_common.callback_gate import CallbackGate
 from dec_common.geometry import yaw_quaternion
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
+from dec_common.log_levels import log_at
 from dec_common.parameters import ParamSpec
 from dec_common.periodic import PeriodicThread
 from dec_common.paths import resolve_config_path
@@ -201,13 +202,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
                           speaker_echo_gain=params["speaker_echo_gain"], render_scale=params["render_scale"])
 
     def _log(self, level: str, text: str) -> None:
-        # one call site per severity: rclpy refuses a call site whose severity changes
-        if level == "warn":
-            self.get_logger().warning(text)
-        elif level == "error":
-            self.get_logger().error(text)
-        else:
-            self.get_logger().info(text)
+        log_at(self.get_logger(), "info" if level == "debug" else level, text)
 
     def start(self) -> None:
         p = self.params
