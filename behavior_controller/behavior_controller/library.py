@@ -4,11 +4,12 @@ tree's host (the behaviour controller's ROS facade, or a fake in tests): ``host.
 a topic with its arrival time; ``host.event(...)`` reports a TourEvent. Leaves never block."""
 from __future__ import annotations
 
-import math
 import re
 from typing import Any, Optional
 
 from py_trees.common import Status
+
+from dec_common.geometry import yaw_quaternion
 
 from .bt_node import BtNode, StatefulAction, in_port, out_port
 
@@ -224,7 +225,8 @@ class Navigate(ActionLeaf):
         pose.header.frame_id = self.get_input("frame_id")
         pose.pose.position.x, pose.pose.position.y = self.get_input("goal_x"), self.get_input("goal_y")
         theta = self.get_input("goal_theta")
-        pose.pose.orientation.z, pose.pose.orientation.w = math.sin(theta / 2), math.cos(theta / 2)
+        o = pose.pose.orientation
+        o.x, o.y, o.z, o.w = yaw_quaternion(theta)
         return goal
 
     def on_feedback(self, feedback):
