@@ -17,12 +17,15 @@ from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.periodic import PeriodicThread
 from dec_common.qos import COMMAND_QOS, LATCHED_QOS, RELIABLE_SENSOR_QOS, SENSOR_QOS
+from dec_common.time_stamps import stamp_seconds
 from dec_common.topic_map import TopicMap
 from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks, SalientPoint
 from dec_interfaces.srv import SetAttentionMode
 from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 
 from .attention import AttentionController, Candidate, HeadHistory, Settings, pixel_to_head
+from .location import location_angles, location_error
+from .seeking import Seeking
 
 MODES = ("social", "scanning", "seeking", "location", "disabled")
 
@@ -99,10 +102,7 @@ class OvertAttentionNode(DecLifecycleNode):
         self.controller = AttentionController(s, params["default_yaw"], params["default_pitch"])
         self.mode = params["start_mode"] if params["start_enabled"] else "disabled"
         self.location = (0.0, 0.0, 0.0)
-        self.seek_started = 0.0
-        self.gaze_since: Optional[float] = None
-        self.gaze_established = False
-        self.seeking_status = "searching"
+        self.seeking = Seeking(params["seeking_timeout"], params["seeking_gaze_duration"])
 
     def start(self) -> None:
         self.subs = [
@@ -115,7 +115,7 @@ class OvertAttentionNode(DecLifecycleNode):
             self.create_subscription(Odometry, self.params["localization_topic"], lambda m: setattr(self, "pose", m),
                                      RELIABLE_SENSOR_QOS),
         ]
-        self.seek_started, self.seeking_status = time.monotonic(), "searching"
+        self.seeking.resume(time.monotonic())
         self.loop = PeriodicThread(self.params["control_rate"], self._tick, "overt_attention",
                                    on_error=lambda e: self.get_logger().error(f"attention tick: {e}")).start()
 
@@ -142,11 +142,11 @@ class OvertAttentionNode(DecLifecycleNode):
     def _on_joints(self, msg: JointState) -> None:
         pos = dict(zip(msg.name, msg.position))
         if "HeadYaw" in pos and "HeadPitch" in pos:
-            self.head_history.add(_seconds(msg.header.stamp), pos["HeadYaw"], pos["HeadPitch"])
+            self.head_history.add(stamp_seconds(msg.header.stamp), pos["HeadYaw"], pos["HeadPitch"])
 
     def _head_at(self, stamp) -> tuple[float, float]:
         """The head angles when the image with this stamp was taken (the default pose before any joints)."""
-        t = _seconds(stamp)
+        t = stamp_seconds(stamp)
         head = self.head_history.at(t) if t > 0 else self.head_history.latest()
         return head if head is not None else (self.params["default_yaw"], self.params["default_pitch"])
 
@@ -198,8 +198,8 @@ class OvertAttentionNode(DecLifecycleNode):
             elif mode == "seeking":
                 self._seek(None, now)
         state.yaw, state.pitch = float(self.controller.command[0]), float(self.controller.command[1])
-        state.gaze_established = self.gaze_established
-        state.seeking_status = self.seeking_status if mode == "seeking" else ""
+        state.gaze_established = self.seeking.gaze_established
+        state.seeking_status = self.seeking.status if mode == "seeking" else ""
         for entry in self.controller.ior.entries:
             state.inhibited.append(SalientPoint(x=float(entry.yaw), y=float(entry.pitch),
                                                 score=float(self.controller.ior.weight(entry, now)), depth=math.nan))
@@ -207,34 +207,15 @@ class OvertAttentionNode(DecLifecycleNode):
             self.state_pub.publish(state)
 
     def _seek(self, chosen: Optional[Candidate], now: float) -> None:
-        """Seeking: mutual gaze held for seeking_gaze_duration succeeds; none by seeking_timeout fails.
-        The result stays in the state until the mode is set again."""
-        if self.seeking_status != "searching":
-            return
-        if chosen is not None and chosen.kind == "face" and chosen.mutual_gaze:
-            self.gaze_since = self.gaze_since or now
-            if now - self.gaze_since >= self.params["seeking_gaze_duration"]:
-                self.gaze_established = True
-                self.seeking_status = "succeeded"
-                self.get_logger().info(f"seeking: mutual gaze with face {chosen.id} "
-                                       f"after {now - self.seek_started:.1f} s")
-                return
-        else:
-            self.gaze_since = None
-        if now - self.seek_started > self.params["seeking_timeout"]:
-            self.seeking_status = "failed"
-            self.get_logger().info(f"seeking: no mutual gaze within {self.params['seeking_timeout']:.1f} s")
+        line = self.seeking.update(chosen, now)
+        if line is not None:
+            self.get_logger().info(line)
 
-    def _location_angles(self):
+    def _location_angles(self) -> Optional[tuple[float, float]]:
         if self.pose is None:
             return None
-        from math import atan2, hypot
         p = self.pose.pose.pose
-        theta = yaw_of(p.orientation)
-        dx, dy = self.location[0] - p.position.x, self.location[1] - p.position.y
-        yaw = math.remainder(atan2(dy, dx) - theta, 2 * math.pi)
-        pitch = -atan2(self.location[2] - 1.15, hypot(dx, dy))   # camera about 1.15 m above the floor
-        return yaw, pitch
+        return location_angles(self.location, p.position.x, p.position.y, yaw_of(p.orientation))
 
     def _send(self, command, confidence: float) -> None:
         if command is None or self.head_pub is None:
@@ -271,22 +252,18 @@ class OvertAttentionNode(DecLifecycleNode):
             response.success, response.message = False, f"unknown mode '{request.mode}' (modes: {', '.join(MODES)})"
             return response
         location = (request.location_x, request.location_y, request.location_z)
-        if mode == "location" and not all(math.isfinite(v) for v in location):
-            response.success, response.message = False, f"location {location} must be finite numbers"
+        reason = location_error(location) if mode == "location" else None
+        if reason is not None:
+            response.success, response.message = False, reason
             return response
         with self._lock:
             self.mode = mode
             self.location = location
-            self.seek_started, self.gaze_since, self.gaze_established = time.monotonic(), None, False
-            self.seeking_status = "searching"
+            self.seeking.restart(time.monotonic())
         if mode == "disabled":
             self._go_default()
         response.success, response.message = True, f"mode {mode}"
         return response
-
-
-def _seconds(stamp) -> float:
-    return stamp.sec + stamp.nanosec * 1e-9
 
 
 def main(args: Optional[list[str]] = None) -> None:
