@@ -6,7 +6,6 @@ import math
 import time
 from typing import Any, Optional
 
-import numpy as np
 from geometry_msgs.msg import Point, Twist
 from nav_msgs.msg import Odometry
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -27,6 +26,7 @@ from naoqi_bridge_msgs.msg import JointAnglesTrajectory, JointAnglesWithSpeed
 
 from .gestures import load_gestures
 from .kinematics import arms, head_angles, world_to_torso
+from .pointing import BaseTurns, arm_name, azimuth_of, hold_keyframes, torso_to_world
 from .trajectory import TrajectoryError, plan, sample, validate
 
 TYPES = ("iconic", "symbolic", "deictic", "point", "bow", "nod")
@@ -83,6 +83,8 @@ class GestureExecutionNode(DecLifecycleNode):
             self.get_logger().error(problem)
         self.get_logger().info(f"{len(self.gestures)} gestures: {', '.join(sorted(self.gestures))}")
         self.arms = arms()
+        self.turns = BaseTurns(math.radians(params["max_arm_azimuth_deg"]), math.radians(params["turn_to_azimuth_deg"]),
+                               params["base_turn_speed"], math.radians(params["base_turn_tolerance_deg"]))
         topics = TopicMap.load(params["topic_map_file"] or None).with_overrides(params["topic_overrides"])
         self.topics = {n: topics.resolve(n) for n in ("joint_angles", "joint_angles_trajectory", "cmd_vel",
                                                       "joint_states")}
@@ -210,18 +212,14 @@ class GestureExecutionNode(DecLifecycleNode):
 
     def _turn_to(self, ctx, heading: float) -> bool:
         """Closed-loop base turn on the localization heading; False on timeout or cancel."""
-        tolerance = math.radians(self.params["base_turn_tolerance_deg"])
         end = time.monotonic() + self.params["base_turn_timeout"]
         try:
             while time.monotonic() < end and not ctx.stop_requested:
                 error = wrap_angle(heading - _yaw(self.pose))
-                if abs(error) < tolerance:
+                if self.turns.arrived(error):
                     return True
-                speed = max(-self.params["base_turn_speed"], min(self.params["base_turn_speed"], 1.5 * error))
-                if abs(speed) < 0.08:
-                    speed = math.copysign(0.08, error)
                 twist = Twist()
-                twist.angular.z = float(speed)
+                twist.angular.z = self.turns.speed(error)
                 self.cmd_pub.publish(twist)
                 time.sleep(0.05)
             return False
@@ -238,14 +236,11 @@ class GestureExecutionNode(DecLifecycleNode):
         t_start = time.monotonic()
         start_heading = _yaw(pose)
         local = world_to_torso(target, pose.pose.pose.position.x, pose.pose.pose.position.y, start_heading)
-        azimuth = math.atan2(local[1], local[0])
+        azimuth = azimuth_of(local)
         solution = self.arms.solve_pointing(local)
         turned = False
-        if abs(azimuth) > math.radians(self.params["max_arm_azimuth_deg"]) or not solution.reachable:
-            # behind, too far to the side, or too straight ahead for a straight arm: turn so the target is
-            # turn_to_azimuth_deg off the front on the side it is on (the left when it is dead ahead)
-            offset = math.copysign(math.radians(self.params["turn_to_azimuth_deg"]), azimuth or 1.0)
-            heading = wrap_angle(start_heading + azimuth - offset)
+        heading = self.turns.heading_for(start_heading, azimuth, solution.reachable)
+        if heading is not None:
             self.get_logger().info(f"target at {math.degrees(azimuth):.0f} deg: turning the base first")
             if not self._turn_to(ctx, heading):
                 self._turn_to(ctx, start_heading)
@@ -262,12 +257,10 @@ class GestureExecutionNode(DecLifecycleNode):
         yaw, pitch = head_angles(local)
         self.head_pub.publish(JointAnglesWithSpeed(joint_names=["HeadYaw", "HeadPitch"], joint_angles=[yaw, pitch],
                                                    speed=float(self.params["head_speed"])))
-        joints = list(solution.joints)
-        keys = [[solution.joints[j], solution.joints[j]] for j in joints]
-        times = [[duration * 0.35, duration * 0.85]] * len(joints)
-        trajectory = plan(joints, keys, times, self.current, None, self.params["return_to_rest_time"])
-        ok, message, extra = self._run(ctx, trajectory, f"pointed with the {'left' if solution.side == 'L' else 'right'}"
-                                                       f" arm ({solution.error_deg:.2f} deg) done")
+        trajectory = plan(*hold_keyframes(solution.joints, duration), self.current, None,
+                          self.params["return_to_rest_time"])
+        ok, message, extra = self._run(ctx, trajectory, f"pointed with the {arm_name(solution.side)} arm "
+                                                       f"({solution.error_deg:.2f} deg) done")
         self.head_pub.publish(JointAnglesWithSpeed(joint_names=list(DEFAULT_HEAD), joint_angles=list(DEFAULT_HEAD.values()),
                                                    speed=float(self.params["head_speed"])))
         if turned:
@@ -277,10 +270,9 @@ class GestureExecutionNode(DecLifecycleNode):
 
     def _markers(self, target, solution, pose) -> None:
         """RViz markers in the map frame: target, shoulder, pointing ray."""
-        x, y, th = pose.pose.pose.position.x, pose.pose.pose.position.y, _yaw(pose)
-        shoulder = self.arms.shoulder(solution.side) + np.array([0.0, 0.0, 0.82])
-        c, s = math.cos(th), math.sin(th)
-        sw = Point(x=x + c * shoulder[0] - s * shoulder[1], y=y + s * shoulder[0] + c * shoulder[1], z=shoulder[2])
+        sx, sy, sz = torso_to_world(self.arms.shoulder(solution.side), pose.pose.pose.position.x,
+                                    pose.pose.pose.position.y, _yaw(pose))
+        sw = Point(x=sx, y=sy, z=sz)
         tw = Point(x=float(target[0]), y=float(target[1]), z=float(target[2]))
         stamp = self.get_clock().now().to_msg()
         for mid, mtype, points, color, scale in (
