@@ -8,8 +8,9 @@ import pytest
 
 from dec_common.audio import read_wav
 from text_to_speech.engine import EngineError, SpeechEngine
+from text_to_speech.pepper_sinks import PEPPER_RATE, PepperStreamSink
 from text_to_speech.pipeline import Hooks, RobotSpeech, SpeechQueue, Utterance, speak
-from text_to_speech.sinks import PEPPER_RATE, PepperStreamSink, WavSink
+from text_to_speech.sinks import WavSink
 
 RATE = 16000
 

@@ -1,5 +1,5 @@
-"""Where synthesised audio goes (ROS-free): the computer's sound card (aplay), WAV files when there is no
-sound card, or Pepper's speakers through callables the node wires to the bridge (file or stream).
+"""Where synthesised audio goes on this computer (ROS-free): the sound card (aplay), or WAV files when there
+is no sound card. Pepper's speakers (through the bridge) are in pepper_sinks.py, on the same AudioSink.
 
 Every sink paces itself to real time and records when its audio starts and ends (monotonic seconds), so
 the pipeline knows exactly when the last sample has played."""
@@ -16,10 +16,9 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from dec_common.audio import resample, to_int16, wav_bytes, write_wav
+from dec_common.audio import resample, to_int16, write_wav
 
 StopFlag = Callable[[], bool]
-PEPPER_RATE = 48000
 
 
 class SinkError(RuntimeError):
@@ -220,51 +219,3 @@ class AplaySink(AudioSink):
 
     def close(self) -> None:
         self.end_utterance(stopped=True)
-
-
-class PepperStreamSink(AudioSink):
-    """Pepper's speakers by streaming: 48 kHz stereo int16 chunks through ``send`` (the bridge's
-    send_audio_buffer), the amplitude scaled by ``volume`` with clipping."""
-
-    name = "pepper_stream"
-
-    def __init__(self, send: Callable[[np.ndarray], None], volume: float = 2.0, chunk_frames: int = 4800,
-                 lead: float = 0.25):
-        super().__init__(lead)
-        self.send = send
-        self.volume = volume
-        self.chunk_frames = chunk_frames
-
-    def play(self, samples: np.ndarray, rate: int, should_stop: StopFlag) -> bool:
-        mono = resample(samples.astype(np.float32), rate, PEPPER_RATE) * self.volume
-        stereo = to_int16(np.repeat(mono[:, None], 2, axis=1))          # clips at full scale
-
-        def send(start: int, end: int) -> None:
-            self.send(np.ascontiguousarray(stereo[start:end]).reshape(-1))
-
-        return self._paced(len(stereo), PEPPER_RATE, should_stop, send, self.chunk_frames)
-
-
-class PepperFileSink(AudioSink):
-    """Pepper's speakers by file: each sentence as a WAV loaded on the robot (load_audio_file), played
-    (play_audio, cancelled on stop) and unloaded."""
-
-    name = "pepper_file"
-
-    def __init__(self, load: Callable[[bytes], str], play: Callable[[str, StopFlag], float],
-                 unload: Callable[[str], None], volume: float = 1.0):
-        super().__init__(0.0)
-        self.load, self._play, self.unload = load, play, unload
-        self.volume = volume
-
-    def play(self, samples: np.ndarray, rate: int, should_stop: StopFlag) -> bool:
-        data = wav_bytes(np.clip(samples * self.volume, -1.0, 1.0), rate)
-        file_id = self.load(data)
-        try:
-            start = time.monotonic()
-            played = self._play(file_id, should_stop)
-            self.playhead = time.monotonic()
-            self.spans.append((start, start + played))
-        finally:
-            self.unload(file_id)
-        return not should_stop()

@@ -2,10 +2,8 @@
 configured engine on the computer or on Pepper; speaking flag, microphone muting and barge-in."""
 from __future__ import annotations
 
-import array
 import os
 import tempfile
-import time
 from pathlib import Path
 from typing import Any, Optional
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -13,7 +11,7 @@ from std_msgs.msg import Bool, String
 from std_srvs.srv import SetBool
 
 from dec_common.action_server import DecActionServer
-from dec_common.calls import ActionCall, CallState, DecActionClient, ServiceCall
+from dec_common.calls import CallState, DecActionClient, ServiceCall
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.qos import COMMAND_QOS, LATCHED_QOS
@@ -26,7 +24,8 @@ from .engine import EngineError
 from .espeak_engine import EspeakEngine
 from .kokoro_engine import KokoroEngine
 from .pipeline import Hooks, RobotSpeech, SpeechQueue, Utterance, speak
-from .sinks import (AplaySink, PepperFileSink, PepperStreamSink, SinkError, WavSink, sound_card_available)
+from .bridge_audio import BridgeFiles, BridgeStream
+from .sinks import AplaySink, WavSink, sound_card_available
 
 ENGINES = ("naoqi_ros", "espeak_local", "espeak_pepper", "kokoro_local", "kokoro_pepper", "elevenlabs_local",
            "elevenlabs_pepper")
@@ -148,53 +147,16 @@ class TextToSpeechNode(DecLifecycleNode):
                                       if os.environ.get("DEC_RUN_DIR") else tempfile.mkdtemp(prefix="tts_audio_"))
             self.get_logger().warning(f"no sound card found (aplay -l): writing speech as WAV files to {out}")
             return WavSink(Path(out))
-        timeout = p["bridge_timeout"]
         if p["playback_method"] == "stream":
             send = self.create_client(SendAudioBuffer, p["send_audio_service"], callback_group=group)
             self.bridge_clients["send"] = send
-
-            def stream(pcm) -> None:
-                sent = time.monotonic()
-                call = ServiceCall(send, SendAudioBuffer.Request(audio_data=array.array("h", pcm.tobytes())),
-                                   server_timeout=timeout, response_timeout=timeout)
-                state = call.wait()
-                took = time.monotonic() - sent
-                if took > 1.0:    # the robot's speakers ran dry meanwhile
-                    self.get_logger().warning(f"send_audio_buffer answered after {took:.1f} s",
-                                              throttle_duration_sec=10.0)
-                if state is not CallState.SUCCEEDED or not call.response.success:
-                    raise SinkError(f"send_audio_buffer: {call.error or call.response.message}")
-
-            return PepperStreamSink(stream, p["stream_volume"], p["stream_chunk_frames"])
+            return BridgeStream(send, p["bridge_timeout"], self.get_logger()).sink(p["stream_volume"],
+                                                                                p["stream_chunk_frames"])
         load = self.create_client(LoadAudioFile, p["load_audio_service"], callback_group=group)
         unload = self.create_client(UnloadAudioFile, p["unload_audio_service"], callback_group=group)
         player = DecActionClient(self, PlayAudio, p["play_audio_action"], callback_group=group)
         self.bridge_clients.update(load=load, unload=unload, play=player)
-
-        def load_file(data: bytes) -> str:
-            call = ServiceCall(load, LoadAudioFile.Request(audio_data=array.array("B", data)),
-                               server_timeout=timeout, response_timeout=timeout)
-            if call.wait() is not CallState.SUCCEEDED or not call.response.success:
-                raise SinkError(f"load_audio_file: {call.error or call.response.message}")
-            return call.response.file_id
-
-        def play_file(file_id: str, should_stop) -> float:
-            call = ActionCall(player, PlayAudio.Goal(file_id=file_id, volume=float(p["file_volume"]), pan=0.0),
-                              server_timeout=timeout)
-            while not call.poll().done:
-                if should_stop():
-                    call.cancel()
-                    call.wait()
-                    break
-                time.sleep(0.005)
-            if call.state is CallState.FAILED:
-                raise SinkError(f"play_audio: {call.error}")
-            return float(call.result.played_secs) if call.result is not None else 0.0
-
-        def unload_file(file_id: str) -> None:
-            ServiceCall(unload, UnloadAudioFile.Request(file_id=file_id), server_timeout=timeout).wait()
-
-        return PepperFileSink(load_file, play_file, unload_file, p["file_volume"])
+        return BridgeFiles(load, player, unload, p["bridge_timeout"], p["file_volume"]).sink()
 
     def start(self) -> None:
         self.queue = SpeechQueue(self._speak)
