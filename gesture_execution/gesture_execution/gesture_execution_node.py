@@ -18,18 +18,18 @@ from dec_common.geometry import wrap_angle, yaw_of
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
-from dec_common.pepper import JOINTS, REST_POSE
+from dec_common.pepper import REST_POSE
 from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS
 from dec_common.topic_map import TopicMap
 from dec_interfaces.action import Gesture
 from naoqi_bridge_msgs.msg import JointAnglesTrajectory, JointAnglesWithSpeed
 
 from .gestures import load_gestures
+from .goals import bow_nod_plan, goal_error, goal_kind
 from .kinematics import arms, head_angles, world_to_torso
 from .pointing import BaseTurns, arm_name, azimuth_of, hold_keyframes, torso_to_world
 from .trajectory import TrajectoryError, plan, sample, validate
 
-TYPES = ("iconic", "symbolic", "deictic", "point", "bow", "nod")
 DEFAULT_HEAD = {"HeadYaw": 0.0, "HeadPitch": -0.2}
 
 
@@ -119,43 +119,11 @@ class GestureExecutionNode(DecLifecycleNode):
         self.traj_pub = self.head_pub = self.cmd_pub = self.marker_pub = self.server = None
 
     # ------------------------------------------------------------------ goals
-    def _kind(self, goal) -> tuple[str, str]:
-        """(kind, gesture name): a gesture_type that names a gesture (welcome, goodbye) is iconic."""
-        gtype = goal.gesture_type.strip().lower()
-        name = goal.gesture_name.strip().lower()
-        if gtype in ("iconic", "symbolic"):
-            return "named", name
-        if gtype in ("deictic", "point"):
-            return "deictic", ""
-        if gtype in ("bow", "nod"):
-            return gtype, ""
-        if gtype in self.gestures:
-            return "named", gtype
-        return "unknown", gtype
-
     def _validate(self, goal) -> Optional[str]:
-        kind, name = self._kind(goal)
-        if kind == "unknown":
-            return (f"unknown gesture_type '{goal.gesture_type}' (types: {', '.join(TYPES)}, or a gesture name: "
-                    f"{', '.join(sorted(self.gestures))})")
-        if kind == "named" and name not in self.gestures:
-            return f"unknown gesture_name '{goal.gesture_name}' (known: {', '.join(sorted(self.gestures))})"
-        if goal.gesture_duration != 0 and not 1000 <= goal.gesture_duration <= 10000:
-            return f"gesture_duration {goal.gesture_duration} ms must be 0 (default) or in 1000..10000"
-        if kind == "deictic":
-            loc = (goal.location_x, goal.location_y, goal.location_z)
-            if not all(math.isfinite(v) for v in loc):
-                return f"location {loc} must be finite numbers (map frame, metres)"
-            if not 0.0 <= goal.location_z <= 3.0:
-                return f"location_z {goal.location_z} m must be a height between 0 and 3 m"
-        if kind == "bow" and goal.bow_nod_angle != 0 and not 5 <= goal.bow_nod_angle <= 45:
-            return f"bow_nod_angle {goal.bow_nod_angle} deg must be 0 (default) or in 5..45 for a bow"
-        if kind == "nod" and goal.bow_nod_angle != 0 and not 5 <= goal.bow_nod_angle <= 30:
-            return f"bow_nod_angle {goal.bow_nod_angle} deg must be 0 (default) or in 5..30 for a nod"
-        return None
+        return goal_error(goal, self.gestures)
 
     def _execute(self, ctx):
-        kind, name = self._kind(ctx.goal)
+        kind, name = goal_kind(ctx.goal, self.gestures)
         duration = ctx.goal.gesture_duration / 1000.0 if ctx.goal.gesture_duration else None
         try:
             if kind == "named":
@@ -170,16 +138,9 @@ class GestureExecutionNode(DecLifecycleNode):
             return False, f"unsafe trajectory refused, nothing moved: {exc}", {}
 
     def _bow_nod(self, kind: str, goal, duration: float):
-        joint = "HipPitch" if kind == "bow" else "HeadPitch"
         angle = goal.bow_nod_angle or self.params["default_bow_angle_deg" if kind == "bow" else
                                                   "default_nod_angle_deg"]
-        start = self.current.get(joint, REST_POSE[joint])
-        down = start + math.radians(angle)
-        if not JOINTS[joint].within(down):
-            raise TrajectoryError(f"a {kind} of {angle} deg from {start:.3f} would take {joint} to {down:.3f}, "
-                                  f"outside its limits")
-        return plan([joint], [[down, down, start]], [[duration * 0.4, duration * 0.6, duration]], self.current,
-                    None, 0.0)
+        return bow_nod_plan(kind, angle, self.current, duration)
 
     def _run(self, ctx, trajectory, message: str):
         """Validate the sampled curve, send it, report elapsed time; cancel returns to rest."""
