@@ -6,7 +6,7 @@ import bisect
 import math
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Optional
+from typing import Any, Iterable, Optional
 
 from dec_common.pepper import JOINTS
 
@@ -58,6 +58,29 @@ def pixel_to_head(u: float, v: float, fx: float, fy: float, cx: float, cy: float
     """Absolute head yaw/pitch that bring pixel (u, v) to the image centre, from the intrinsics and the
     current head angles (small-angle composition; exact for a camera on the head's rotation axes)."""
     return head_yaw - math.atan2(u - cx, fx), head_pitch + math.atan2(v - cy, fy)
+
+
+Intrinsics = tuple[float, float, float, float]     # fx, fy, cx, cy (pixels)
+
+
+def face_candidates(faces: Iterable[Any], intrinsics: Intrinsics, head: tuple[float, float]) -> list[Candidate]:
+    """Candidates of dec_interfaces/Face entries (centroid in pixels, z the depth) seen with the head at
+    ``head``; a confidence of 0 (not given) counts as 1."""
+    out = []
+    for f in faces:
+        yaw, pitch = pixel_to_head(f.centroid.x, f.centroid.y, *intrinsics, *head)
+        out.append(Candidate("face", f.label_id, yaw, pitch, float(f.confidence) or 1.0, f.mutual_gaze,
+                             float(f.centroid.z)))
+    return out
+
+
+def peak_candidates(peaks: Iterable[Any], intrinsics: Intrinsics, head: tuple[float, float]) -> list[Candidate]:
+    """Candidates of dec_interfaces/SalientPoint entries (pixels, score, depth), ids by rank."""
+    out = []
+    for i, p in enumerate(peaks):
+        yaw, pitch = pixel_to_head(p.x, p.y, *intrinsics, *head)
+        out.append(Candidate("saliency", str(i), yaw, pitch, float(p.score), depth=float(p.depth)))
+    return out
 
 
 class HeadHistory:

@@ -23,7 +23,8 @@ from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks, Sal
 from dec_interfaces.srv import SetAttentionMode
 from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 
-from .attention import AttentionController, Candidate, HeadHistory, Settings, pixel_to_head
+from .attention import (AttentionController, Candidate, HeadHistory, Settings, face_candidates,
+                        peak_candidates)
 from .location import location_angles, location_error
 from .seeking import Seeking
 
@@ -160,19 +161,11 @@ class OvertAttentionNode(DecLifecycleNode):
         intr = self._intrinsics()
         if intr is None:
             return []
-        fx, fy, cx, cy = intr
         out = []
         if self.faces is not None and now - self.faces_t < self.params["face_timeout"]:
-            head = self._head_at(self.faces.header.stamp)
-            for f in self.faces.faces:
-                yaw, pitch = pixel_to_head(f.centroid.x, f.centroid.y, fx, fy, cx, cy, *head)
-                out.append(Candidate("face", f.label_id, yaw, pitch, float(f.confidence) or 1.0, f.mutual_gaze,
-                                     float(f.centroid.z)))
+            out += face_candidates(self.faces.faces, intr, self._head_at(self.faces.header.stamp))
         if self.peaks is not None and self.mode == "scanning":
-            head = self._head_at(self.peaks.header.stamp)
-            for i, p in enumerate(self.peaks.peaks):
-                yaw, pitch = pixel_to_head(p.x, p.y, fx, fy, cx, cy, *head)
-                out.append(Candidate("saliency", str(i), yaw, pitch, float(p.score), depth=float(p.depth)))
+            out += peak_candidates(self.peaks.peaks, intr, self._head_at(self.peaks.header.stamp))
         return out
 
     # ------------------------------------------------------------------ loop
