@@ -26,6 +26,7 @@ from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackRet
 from rclpy.parameter import Parameter
 
 from .interfaces import InterfaceError, InterfaceRegistry
+from .log_levels import log_at
 from .parameters import ParameterError, ParamSpec, validate_all, with_common
 from .qos import profile as qos_profile
 
@@ -131,7 +132,7 @@ class DecLifecycleNode(LifecycleNode):
 
     def debug(self, message: str) -> None:
         """Log at info level in verbose mode, else at debug level."""
-        (self.get_logger().info if self.verbose else self.get_logger().debug)(message)
+        log_at(self.get_logger(), "info" if self.verbose else "debug", message)
 
     # ------------------------------------------------------------------ hooks for subclasses
     def acquire(self, params: dict[str, Any]) -> None:

@@ -15,7 +15,6 @@ from typing import Any, Optional
 import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, Twist
 from nav_msgs.msg import Odometry
@@ -28,11 +27,13 @@ from dec_common.audio import AudioError, read_wav
 from dec_common.callback_gate import CallbackGate
 from dec_common.geometry import yaw_quaternion
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
+from dec_common.log_levels import log_at
 from dec_common.parameters import ParamSpec
 from dec_common.periodic import PeriodicThread
 from dec_common.paths import resolve_config_path
 from dec_common.pepper import check_command
 from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS, SENSOR_QOS
+from dec_common.time_stamps import to_stamp
 from dec_common.topic_map import TopicMap
 from dec_interfaces.msg import Face, FaceDetection, Person, PersonDetection, TourEvent
 from naoqi_bridge_msgs.action import PlayAudio, RunLed, SpeechWithFeedback
@@ -42,10 +43,6 @@ from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer, UnloadAudioFil
 from .backend import BackendError, RobotBackend
 from .commands import CommandError, joint_trajectory, pan_gains
 from .leds import LedError, resolve_leds
-
-
-def _stamp(t: float) -> Time:
-    return Time(sec=int(t), nanosec=int((t % 1.0) * 1e9))
 
 
 class NaoqiBridgeNode(DecLifecycleNode):
@@ -205,13 +202,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
                           speaker_echo_gain=params["speaker_echo_gain"], render_scale=params["render_scale"])
 
     def _log(self, level: str, text: str) -> None:
-        # one call site per severity: rclpy refuses a call site whose severity changes
-        if level == "warn":
-            self.get_logger().warning(text)
-        elif level == "error":
-            self.get_logger().error(text)
-        else:
-            self.get_logger().info(text)
+        log_at(self.get_logger(), "info" if level == "debug" else level, text)
 
     def start(self) -> None:
         p = self.params
@@ -374,7 +365,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
 
     # ================================================================== publishers
     def _header(self, frame: str, stamp: Optional[float] = None) -> Header:
-        return Header(stamp=_stamp(stamp if stamp is not None else time.time()), frame_id=frame)
+        return Header(stamp=to_stamp(stamp if stamp is not None else time.time()), frame_id=frame)
 
     def _publish_joint_states(self) -> None:
         state = self._poll(self.backend.joint_states, "joint_states")
