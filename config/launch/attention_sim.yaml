@@ -12,18 +12,18 @@ nodes:
     executable: saliency_node
     params_files: [overt_attention_configuration.yaml]
     parameters: {process_hz: 4.0}
-    parameters: {faces_topic: /sim/face_detection/data}
+    parameters: {interface_overrides: [faces=sim/face_detection/data]}
     managed: false
     respawn: true
   - name: overt_attention
     package: overt_attention
     executable: overt_attention
     params_files: [overt_attention_configuration.yaml]
-    parameters: {localization_topic: /sim/robot_pose, faces_topic: /sim/face_detection/data}
+    parameters: {interface_overrides: [localization=sim/robot_pose, faces=sim/face_detection/data]}
     respawn: true
   - name: attention_visualization
     package: overt_attention
     executable: attention_visualization
     params_files: [overt_attention_configuration.yaml]
-    parameters: {faces_topic: /sim/face_detection/data}
+    parameters: {interface_overrides: [faces=sim/face_detection/data]}
     managed: false

@@ -8,7 +8,6 @@ description: >
 include: [tour_sim]
 overrides:
   naoqi_bridge.backend: naoqi
-  overt_attention.faces_topic: /face_detection/data
-  overt_attention.localization_topic: /localization
-  gesture_execution.localization_topic: /localization
+  overt_attention.interface_overrides: []
+  gesture_execution.interface_overrides: []
   behavior_controller.interface_overrides: []

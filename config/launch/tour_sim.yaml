@@ -21,7 +21,7 @@ nodes:
     executable: gesture_execution
     params_files: [gesture_execution_configuration.yaml]
     # until the localization module lands, the simulator's ground truth is the pose
-    parameters: {localization_topic: /sim/robot_pose}
+    parameters: {interface_overrides: [localization=sim/robot_pose]}
     respawn: true
   - name: saliency_node
     package: overt_attention
@@ -35,7 +35,7 @@ nodes:
     executable: overt_attention
     params_files: [overt_attention_configuration.yaml]
     # until face_detection and localization land, the simulator's ground truth stands in
-    parameters: {localization_topic: /sim/robot_pose, faces_topic: /sim/face_detection/data}
+    parameters: {interface_overrides: [localization=sim/robot_pose, faces=sim/face_detection/data]}
     respawn: true
   - name: text_to_speech
     package: text_to_speech

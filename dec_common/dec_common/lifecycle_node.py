@@ -86,7 +86,7 @@ class DecLifecycleNode(LifecycleNode):
             declare_typed(self, spec)
         self.params: dict[str, Any] = {}
         self.verbose = False
-        self.interfaces: Optional[InterfaceRegistry] = None
+        self.interfaces: Optional[NodeInterfaces] = None
         self._configured = False
         self._guard_change_state()
         self.add_on_set_parameters_callback(self._check_parameter_update)
@@ -121,14 +121,13 @@ class DecLifecycleNode(LifecycleNode):
         """The ROS name of a registry entry for this node (relative names follow its namespace)."""
         if self.interfaces is None:
             raise RuntimeError("interface() is available from configure on")
-        return self.interfaces.resolve(logical, self.params.get("camera_type", "pepper"), compressed)
+        return self.interfaces.name(logical, compressed)
 
     def interface_qos(self, logical: str):
         """The QoS profile the registry gives a topic."""
-        entry = self.interfaces.get(logical) if self.interfaces is not None else None
-        if entry is None or entry.qos is None:
-            raise InterfaceError(f"'{logical}' is not a topic of the interface registry")
-        return qos_profile(entry.qos, entry.depth)
+        if self.interfaces is None:
+            raise RuntimeError("interface_qos() is available from configure on")
+        return self.interfaces.qos(logical)
 
     def debug(self, message: str) -> None:
         """Log at info level in verbose mode, else at debug level."""
@@ -152,7 +151,7 @@ class DecLifecycleNode(LifecycleNode):
         """SUCCESS when parameters are valid and resources were made; FAILURE (resources freed) otherwise."""
         try:
             self.params = self.read_parameters()
-            self.interfaces = load_registry(self.params)
+            self.interfaces = NodeInterfaces.from_params(self.params)
         except (ParameterError, InterfaceError) as exc:
             self.get_logger().error(f"configure failed: {exc}")
             return TransitionCallbackReturn.FAILURE
@@ -250,9 +249,27 @@ class DecLifecycleNode(LifecycleNode):
         return self._state_machine.current_state[1]
 
 
-def load_registry(params: dict[str, Any]) -> InterfaceRegistry:
-    """The interface registry named by a node's common parameters, with its overrides applied."""
-    return InterfaceRegistry.load(params["interfaces_file"] or None).with_overrides(params["interface_overrides"])
+class NodeInterfaces:
+    """The registry as one node sees it: its overrides applied, camera topics for its camera_type."""
+
+    def __init__(self, registry: InterfaceRegistry, camera_type: str = "pepper"):
+        self.registry = registry
+        self.camera_type = camera_type
+
+    @classmethod
+    def from_params(cls, params: dict[str, Any]) -> "NodeInterfaces":
+        """From a node's common parameters (interfaces_file, interface_overrides) and its camera_type."""
+        registry = InterfaceRegistry.load(params["interfaces_file"] or None)
+        return cls(registry.with_overrides(params["interface_overrides"]), params.get("camera_type", "pepper"))
+
+    def name(self, logical: str, compressed: bool = False) -> str:
+        return self.registry.resolve(logical, self.camera_type, compressed)
+
+    def qos(self, logical: str):
+        entry = self.registry.get(logical)
+        if entry.qos is None:
+            raise InterfaceError(f"'{logical}' is a {entry.kind}, not a topic: it has no QoS profile")
+        return qos_profile(entry.qos, entry.depth)
 
 
 def declare_parameter_table(node, specs: Sequence[ParamSpec]) -> dict[str, Any]:

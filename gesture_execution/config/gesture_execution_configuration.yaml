@@ -4,7 +4,6 @@ gesture_execution:
   ros__parameters:
     verbose_mode: false
     gestures_file: ""                 # empty: the package's data/gesture.yaml
-    localization_topic: "/localization"
     pose_timeout: 2.0
     return_to_rest_time: 1.0
     default_deictic_duration_ms: 3000
@@ -16,7 +15,5 @@ gesture_execution:
     base_turn_tolerance_deg: 2.0
     base_turn_timeout: 15.0
     head_speed: 0.2
-    topic_map_file: ""
-    topic_overrides: []
     interfaces_file: ""
     interface_overrides: []

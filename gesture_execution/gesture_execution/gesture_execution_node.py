@@ -19,8 +19,6 @@ from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
 from dec_common.pepper import REST_POSE
-from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS
-from dec_common.topic_map import TopicMap
 from dec_interfaces.action import Gesture
 from naoqi_bridge_msgs.msg import JointAnglesTrajectory, JointAnglesWithSpeed
 
@@ -46,7 +44,6 @@ class GestureExecutionNode(DecLifecycleNode):
 
     PARAMETERS = (
         ParamSpec("gestures_file", "", "Gesture definitions (empty: the package's data/gesture.yaml)."),
-        ParamSpec("localization_topic", "/localization", "Robot pose in the map frame (nav_msgs/Odometry)."),
         ParamSpec("pose_timeout", 2.0, "Longest wait for a pose before a deictic goal fails (s).",
                   minimum=0.1, maximum=30.0),
         ParamSpec("return_to_rest_time", 1.0, "Time to bring the arms back to rest after a gesture (s).",
@@ -64,8 +61,6 @@ class GestureExecutionNode(DecLifecycleNode):
                   minimum=0.2, maximum=10.0),
         ParamSpec("base_turn_timeout", 15.0, "Longest base turn (s).", minimum=1.0, maximum=60.0),
         ParamSpec("head_speed", 0.2, "Speed of the head turning to the target.", minimum=0.01, maximum=1.0),
-        ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
-        ParamSpec("topic_overrides", [], "Topic map entries to override (logical=/ros/name).", list_of=str),
     )
 
     def __init__(self, **kwargs: Any):
@@ -85,23 +80,23 @@ class GestureExecutionNode(DecLifecycleNode):
         self.arms = arms()
         self.turns = BaseTurns(math.radians(params["max_arm_azimuth_deg"]), math.radians(params["turn_to_azimuth_deg"]),
                                params["base_turn_speed"], math.radians(params["base_turn_tolerance_deg"]))
-        topics = TopicMap.load(params["topic_map_file"] or None).with_overrides(params["topic_overrides"])
-        self.topics = {n: topics.resolve(n) for n in ("joint_angles", "joint_angles_trajectory", "cmd_vel",
-                                                      "joint_states")}
-        self.traj_pub = self.create_lifecycle_publisher(JointAnglesTrajectory, self.topics["joint_angles_trajectory"],
-                                                        COMMAND_QOS)
-        self.head_pub = self.create_lifecycle_publisher(JointAnglesWithSpeed, self.topics["joint_angles"], COMMAND_QOS)
-        self.cmd_pub = self.create_lifecycle_publisher(Twist, self.topics["cmd_vel"], COMMAND_QOS)
-        self.marker_pub = self.create_lifecycle_publisher(Marker, "/gesture_execution/visualization", COMMAND_QOS)
-        self.server = DecActionServer(self, Gesture, "/gesture_execution", self._execute, validate=self._validate,
-                                      preempt=True, feedback_period=0.1, callback_group=ReentrantCallbackGroup())
+        publisher = self.create_lifecycle_publisher
+        self.traj_pub = publisher(JointAnglesTrajectory, self.interface("joint_angles_trajectory"),
+                                  self.interface_qos("joint_angles_trajectory"))
+        self.head_pub = publisher(JointAnglesWithSpeed, self.interface("joint_angles"), self.interface_qos("joint_angles"))
+        self.cmd_pub = publisher(Twist, self.interface("cmd_vel"), self.interface_qos("cmd_vel"))
+        self.marker_pub = publisher(Marker, self.interface("gesture_marker"), self.interface_qos("gesture_marker"))
+        self.server = DecActionServer(self, Gesture, self.interface("gesture_action"), self._execute,
+                                      validate=self._validate, preempt=True, feedback_period=0.1,
+                                      callback_group=ReentrantCallbackGroup())
 
     def start(self) -> None:
         self.subs = [
-            self.create_subscription(JointState, self.topics["joint_states"],
-                                     lambda m: self.current.update(zip(m.name, m.position)), RELIABLE_SENSOR_QOS),
-            self.create_subscription(Odometry, self.params["localization_topic"],
-                                     lambda m: setattr(self, "pose", m), RELIABLE_SENSOR_QOS),
+            self.create_subscription(JointState, self.interface("joint_states"),
+                                     lambda m: self.current.update(zip(m.name, m.position)),
+                                     self.interface_qos("joint_states")),
+            self.create_subscription(Odometry, self.interface("localization"),
+                                     lambda m: setattr(self, "pose", m), self.interface_qos("localization")),
         ]
 
     def stop(self) -> None:
@@ -191,7 +186,7 @@ class GestureExecutionNode(DecLifecycleNode):
         goal = ctx.goal
         pose = self._wait_pose(ctx)
         if pose is None:
-            return False, f"no robot pose on {self.params['localization_topic']} within " \
+            return False, f"no robot pose on {self.interface('localization')} within " \
                           f"{self.params['pose_timeout']:.1f} s", {}
         target = (goal.location_x, goal.location_y, goal.location_z)
         t_start = time.monotonic()

@@ -21,7 +21,8 @@ ARM_JOINTS = [f"{s}{j}" for s in "LR" for j in ("ShoulderPitch", "ShoulderRoll",
 
 def test_gestures_in_the_simulator(tmp_path):
     bridge_args = ["-p", "camera_fps:=0.0", "-p", "laser_rate:=0.0", "-p", f"output_dir:={tmp_path}"]
-    gesture_args = ["-p", "localization_topic:=/sim/robot_pose"]   # ground truth stands in for localization
+    # ground truth stands in for localization
+    gesture_args = ["-p", "interface_overrides:=[localization=sim/robot_pose]"]
     with NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=bridge_args) as bridge, \
             NodeProcess.module("gesture_execution.gesture_execution_node", ros_args=gesture_args) as gestures, \
             RosHarness() as harness:

@@ -17,7 +17,7 @@ def centring_trial(out: str) -> tuple[float, float]:
     """(seconds to centre the visitor, controller state rate in Hz) for one fresh bridge + controller."""
     bridge = ["-p", "scenario:=off_centre_visitor", "-p", "camera_fps:=15.0", "-p", "laser_rate:=0.0",
               "-p", f"output_dir:={out}"]
-    attention = ["-p", "start_mode:=social", "-p", "faces_topic:=/sim/face_detection/data"]
+    attention = ["-p", "start_mode:=social", "-p", "interface_overrides:=[faces=sim/face_detection/data]"]
     with NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=bridge, env=ros_env()), \
             NodeProcess.module("overt_attention.overt_attention_node", ros_args=attention, env=ros_env()), \
             RosHarness() as harness:

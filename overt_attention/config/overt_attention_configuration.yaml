@@ -4,7 +4,6 @@
     verbose_mode: false
     interfaces_file: ""
     interface_overrides: []
-    topic_map_file: ""
     use_compressed: false
     camera_type: "pepper"          # pepper | realsense
 saliency_node:
@@ -48,10 +47,7 @@ overt_attention:
     control_rate: 25.0
     seeking_timeout: 10.0
     seeking_gaze_duration: 0.5
-    localization_topic: "/localization"
-    faces_topic: "/face_detection/data"   # the sim profiles use /sim/face_detection/data until face_detection lands
 attention_visualization:
   ros__parameters:
     show_face_ids: true
     show_depth: true
-    faces_topic: "/face_detection/data"

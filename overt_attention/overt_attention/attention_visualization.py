@@ -10,10 +10,8 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo, Image
 
-from dec_common.lifecycle_node import declare_parameter_table, spin_node
+from dec_common.lifecycle_node import NodeInterfaces, declare_parameter_table, spin_node
 from dec_common.parameters import ParamSpec
-from dec_common.qos import LATCHED_QOS, RELIABLE_SENSOR_QOS, SENSOR_QOS
-from dec_common.topic_map import TopicMap
 from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks
 
 from .saliency_node import image_to_rgb
@@ -64,26 +62,22 @@ class AttentionVisualization(Node):
         ParamSpec("camera_type", "pepper", "Camera topics of the topic map.", choices=("pepper", "realsense")),
         ParamSpec("show_face_ids", True, "Draw each face's track id."),
         ParamSpec("show_depth", True, "Draw each face's depth."),
-        ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
-        ParamSpec("faces_topic", "/face_detection/data", "Face detections (dec_interfaces/FaceDetection)."),
     )
 
     def __init__(self, **kwargs: Any):
         super().__init__("attention_visualization", **kwargs)
         self.params = declare_parameter_table(self, self.PARAMETERS)
-        topics = TopicMap.load(self.params["topic_map_file"] or None)
-        cam = self.params["camera_type"]
+        names = NodeInterfaces.from_params(self.params)
         self.faces = self.peaks = self.state = self.info = None
         self.head = (0.0, -0.2)
-        self.create_subscription(FaceDetection, self.params["faces_topic"], lambda m: setattr(self, "faces", m),
-                                 RELIABLE_SENSOR_QOS)
-        self.create_subscription(SaliencyPeaks, "/overt_attention/saliency_peak", lambda m: setattr(self, "peaks", m),
-                                 10)
-        self.create_subscription(AttentionState, "/overt_attention/state", self._on_state, LATCHED_QOS)
-        self.create_subscription(CameraInfo, topics.resolve("color_info", cam), lambda m: setattr(self, "info", m),
-                                 SENSOR_QOS)
-        self.create_subscription(Image, topics.resolve("color_image", cam), self._on_image, SENSOR_QOS)
-        self.pub = self.create_publisher(Image, "/overt_attention/visualization", SENSOR_QOS)
+        for kind, logical, callback in (
+                (FaceDetection, "faces", lambda m: setattr(self, "faces", m)),
+                (SaliencyPeaks, "saliency_peaks", lambda m: setattr(self, "peaks", m)),
+                (AttentionState, "attention_state", self._on_state),
+                (CameraInfo, "color_info", lambda m: setattr(self, "info", m)),
+                (Image, "color_image", self._on_image)):
+            self.create_subscription(kind, names.name(logical), callback, names.qos(logical))
+        self.pub = self.create_publisher(Image, names.name("attention_overlay"), names.qos("attention_overlay"))
 
     def _on_state(self, msg: AttentionState) -> None:
         self.state = msg

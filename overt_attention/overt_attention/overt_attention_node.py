@@ -16,9 +16,7 @@ from dec_common.geometry import yaw_of
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.periodic import PeriodicThread
-from dec_common.qos import COMMAND_QOS, LATCHED_QOS, RELIABLE_SENSOR_QOS, SENSOR_QOS
 from dec_common.time_stamps import stamp_seconds
-from dec_common.topic_map import TopicMap
 from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks, SalientPoint
 from dec_interfaces.srv import SetAttentionMode
 from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
@@ -67,9 +65,6 @@ class OvertAttentionNode(DecLifecycleNode):
         ParamSpec("seeking_timeout", 10.0, "Seeking mode gives up after this long (s).", minimum=0.5, maximum=120.0),
         ParamSpec("seeking_gaze_duration", 0.5, "Mutual gaze needed for seeking success (s).", minimum=0.0,
                   maximum=10.0),
-        ParamSpec("localization_topic", "/localization", "Robot pose for location mode (nav_msgs/Odometry)."),
-        ParamSpec("faces_topic", "/face_detection/data", "Face detections (dec_interfaces/FaceDetection)."),
-        ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
     )
 
     def __init__(self, **kwargs: Any):
@@ -88,16 +83,14 @@ class OvertAttentionNode(DecLifecycleNode):
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
-        topics = TopicMap.load(params["topic_map_file"] or None)
-        self.topics = {"joint_angles": topics.resolve("joint_angles"), "joint_states": topics.resolve("joint_states"),
-                       "color_info": topics.resolve("color_info", params["camera_type"])}
-        self.head_pub = self.create_lifecycle_publisher(JointAnglesWithSpeed, self.topics["joint_angles"], COMMAND_QOS)
-        self.target_pub = self.create_lifecycle_publisher(Vector3, "/overt_attention/target_angles", COMMAND_QOS)
-        self.state_pub = self.create_lifecycle_publisher(AttentionState, "/overt_attention/state", LATCHED_QOS)
+        publisher = self.create_lifecycle_publisher
+        self.head_pub = publisher(JointAnglesWithSpeed, self.interface("joint_angles"), self.interface_qos("joint_angles"))
+        self.target_pub = publisher(Vector3, self.interface("attention_target"), self.interface_qos("attention_target"))
+        self.state_pub = publisher(AttentionState, self.interface("attention_state"), self.interface_qos("attention_state"))
         group = ReentrantCallbackGroup()
-        self.srvs = [self.create_service(SetBool, "/overt_attention/set_enabled", self._set_enabled,
+        self.srvs = [self.create_service(SetBool, self.interface("attention_set_enabled"), self._set_enabled,
                                          callback_group=group),
-                     self.create_service(SetAttentionMode, "/overt_attention/set_mode", self._set_mode,
+                     self.create_service(SetAttentionMode, self.interface("attention_set_mode"), self._set_mode,
                                          callback_group=group)]
         s = Settings(**{k: params[k] for k in Settings.__dataclass_fields__})
         self.controller = AttentionController(s, params["default_yaw"], params["default_pitch"])
@@ -107,18 +100,18 @@ class OvertAttentionNode(DecLifecycleNode):
 
     def start(self) -> None:
         self.subs = [
-            self.create_subscription(FaceDetection, self.params["faces_topic"], self._on_faces, RELIABLE_SENSOR_QOS),
-            self.create_subscription(SaliencyPeaks, "/overt_attention/saliency_peak",
-                                     lambda m: setattr(self, "peaks", m), 10),
-            self.create_subscription(CameraInfo, self.topics["color_info"], lambda m: setattr(self, "info", m),
-                                     SENSOR_QOS),
-            self.create_subscription(JointState, self.topics["joint_states"], self._on_joints, RELIABLE_SENSOR_QOS),
-            self.create_subscription(Odometry, self.params["localization_topic"], lambda m: setattr(self, "pose", m),
-                                     RELIABLE_SENSOR_QOS),
+            self._subscribe(FaceDetection, "faces", self._on_faces),
+            self._subscribe(SaliencyPeaks, "saliency_peaks", lambda m: setattr(self, "peaks", m)),
+            self._subscribe(CameraInfo, "color_info", lambda m: setattr(self, "info", m)),
+            self._subscribe(JointState, "joint_states", self._on_joints),
+            self._subscribe(Odometry, "localization", lambda m: setattr(self, "pose", m)),
         ]
         self.seeking.resume(time.monotonic())
         self.loop = PeriodicThread(self.params["control_rate"], self._tick, "overt_attention",
                                    on_error=lambda e: self.get_logger().error(f"attention tick: {e}")).start()
+
+    def _subscribe(self, kind, logical: str, callback):
+        return self.create_subscription(kind, self.interface(logical), callback, self.interface_qos(logical))
 
     def stop(self) -> None:
         if self.loop is not None:

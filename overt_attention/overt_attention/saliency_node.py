@@ -11,10 +11,8 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image
 
-from dec_common.lifecycle_node import declare_parameter_table, spin_node
+from dec_common.lifecycle_node import NodeInterfaces, declare_parameter_table, spin_node
 from dec_common.parameters import ParameterError, ParamSpec
-from dec_common.qos import SENSOR_QOS
-from dec_common.topic_map import TopicMap
 from dec_interfaces.msg import SaliencyPeaks, SalientPoint
 
 from .bms import depth_weights, find_peaks, saliency_map
@@ -55,7 +53,6 @@ class SaliencyNode(Node):
         ParamSpec("min_peak", 0.5, "Smallest reported peak score.", minimum=0.0, maximum=1.0),
         ParamSpec("num_peaks", 5, "Most peaks per frame.", minimum=1, maximum=50),
         ParamSpec("process_hz", 1.0, "Saliency computations per second.", minimum=0.1, maximum=30.0),
-        ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
     )
 
     def __init__(self, **kwargs: Any):
@@ -68,19 +65,20 @@ class SaliencyNode(Node):
         p = self.params
         # compile (or load from cache) the numba kernels before the first frame
         saliency_map(np.random.default_rng(0).integers(0, 255, (12, 16, 3), dtype=np.uint8))
-        topics = TopicMap.load(p["topic_map_file"] or None)
-        color = topics.resolve("color_image", p["camera_type"], compressed=p["use_compressed"])
+        names = NodeInterfaces.from_params(p)
+        color = names.name("color_image", compressed=p["use_compressed"])
         self._latest: dict[str, Any] = {}
         self._lock = threading.Lock()
         if p["use_compressed"]:
-            self.create_subscription(CompressedImage, color, lambda m: self._store("color", m), SENSOR_QOS)
+            self.create_subscription(CompressedImage, color, lambda m: self._store("color", m),
+                                     names.qos("color_image"))
         else:
-            self.create_subscription(Image, color, lambda m: self._store("color", m), SENSOR_QOS)
+            self.create_subscription(Image, color, lambda m: self._store("color", m), names.qos("color_image"))
         if p["use_depth_weighting"]:
-            self.create_subscription(Image, topics.resolve("depth_image", p["camera_type"]),
-                                     lambda m: self._store("depth", m), SENSOR_QOS)
-        self.peaks_pub = self.create_publisher(SaliencyPeaks, "/overt_attention/saliency_peak", 10)
-        self.map_pub = self.create_publisher(CompressedImage, "/overt_attention/saliency_map/compressed", 10) \
+            self.create_subscription(Image, names.name("depth_image"), lambda m: self._store("depth", m),
+                                     names.qos("depth_image"))
+        self.peaks_pub = self.create_publisher(SaliencyPeaks, names.name("saliency_peaks"), names.qos("saliency_peaks"))
+        self.map_pub = self.create_publisher(CompressedImage, names.name("saliency_map"), names.qos("saliency_map")) \
             if p["publish_map"] else None
         self.create_timer(1.0 / p["process_hz"], self._process)
         self.get_logger().info(f"saliency of {color} at {p['process_hz']} Hz")

@@ -24,8 +24,8 @@ def bridge_args(scenario: str, out: Path) -> list[str]:
 
 
 def attention_args(mode: str, *extra: str) -> list[str]:
-    args = ["-p", f"start_mode:={mode}", "-p", "faces_topic:=/sim/face_detection/data",
-            "-p", "localization_topic:=/sim/robot_pose"]
+    args = ["-p", f"start_mode:={mode}",
+            "-p", "interface_overrides:=[faces=sim/face_detection/data, localization=sim/robot_pose]"]
     for e in extra:
         args += ["-p", e]
     return args

@@ -5,7 +5,6 @@ text_to_speech:
   ros__parameters:
     engine: "espeak_pepper"        # naoqi_ros | espeak_local | espeak_pepper | kokoro_local | kokoro_pepper | elevenlabs_local | elevenlabs_pepper
     playback_method: "stream"      # stream (send_audio_buffer) | file (load_audio_file + play_audio)
-    naoqi_speech_topic: "/speech"
     chars_per_second: 12.0
     speech_padding_s: 0.5
     voice: "af_bella"              # Kokoro voice (the shipped int8 model's voices are jf_alpha, jf_gongitsune, jf_nezumi, jf_tebukuro, jm_kumo)
@@ -35,20 +34,11 @@ text_to_speech:
     max_text_length: 2000
     goal_preempts_topic_queue: false
     barge_in: true
-    voice_activity_topic: "/speech_event/voice_activity"
     mute_microphone: true
-    mute_service: "/speech_event/set_enabled"
     mute_timeout: 0.5
-    input_topic: "/text_to_speech/input"
-    speaking_topic: "/text_to_speech/speaking"
-    action_name: "/text_to_speech"
     output_dir: ""
     file_volume: 1.0
     stream_chunk_frames: 4800
-    load_audio_service: "/naoqi_driver/load_audio_file"
-    unload_audio_service: "/naoqi_driver/unload_audio_file"
-    play_audio_action: "/naoqi_driver/play_audio"
-    send_audio_service: "/naoqi_driver/send_audio_buffer"
     bridge_timeout: 5.0
     verbose_mode: false
     interfaces_file: ""

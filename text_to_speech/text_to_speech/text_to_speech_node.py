@@ -14,7 +14,6 @@ from dec_common.action_server import DecActionServer
 from dec_common.calls import CallState, DecActionClient, ServiceCall
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
-from dec_common.qos import COMMAND_QOS, LATCHED_QOS
 from dec_interfaces.action import TTS
 from naoqi_bridge_msgs.action import PlayAudio
 from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer, UnloadAudioFile
@@ -37,7 +36,6 @@ class TextToSpeechNode(DecLifecycleNode):
         ParamSpec("engine", "espeak_pepper", "Synthesis engine and where it plays (*_local: this computer, "
                   "*_pepper: the robot's speakers through the bridge).", choices=ENGINES),
         ParamSpec("playback_method", "stream", "How *_pepper engines deliver audio.", choices=("stream", "file")),
-        ParamSpec("naoqi_speech_topic", "/speech", "Text topic of Pepper's own synthesiser (naoqi_ros)."),
         ParamSpec("chars_per_second", 12.0, "Speaking rate assumed for naoqi_ros durations.", minimum=1.0,
                   maximum=60.0),
         ParamSpec("speech_padding_s", 0.5, "Added to each naoqi_ros duration estimate (s).", minimum=0.0,
@@ -72,23 +70,14 @@ class TextToSpeechNode(DecLifecycleNode):
         ParamSpec("max_text_length", 2000, "Longer text is refused (characters).", minimum=1, maximum=100000),
         ParamSpec("goal_preempts_topic_queue", False, "An action goal drops topic text still queued."),
         ParamSpec("barge_in", True, "Visitor speech during playback drops the remaining sentences."),
-        ParamSpec("voice_activity_topic", "/speech_event/voice_activity", "Bool: true while the visitor speaks."),
         ParamSpec("mute_microphone", True, "Mute speech recognition while audio plays."),
-        ParamSpec("mute_service", "/speech_event/set_enabled", "SetBool service that mutes the microphone."),
         ParamSpec("mute_timeout", 0.5, "Longest wait for the mute service's answer (s).", minimum=0.05,
                   maximum=5.0),
-        ParamSpec("input_topic", "/text_to_speech/input", "Text to speak (std_msgs/String)."),
-        ParamSpec("speaking_topic", "/text_to_speech/speaking", "Bool: true exactly while audio plays."),
-        ParamSpec("action_name", "/text_to_speech", "The TTS action."),
         ParamSpec("output_dir", "", "WAV files of *_local speech when there is no sound card (empty: "
                   "$DEC_RUN_DIR/tts_audio, else a temporary folder)."),
         ParamSpec("file_volume", 1.0, "Volume of file playback on Pepper.", minimum=0.0, maximum=1.0),
         ParamSpec("stream_chunk_frames", 4800, "Frames per send_audio_buffer call (48 kHz).", minimum=480,
                   maximum=16384),
-        ParamSpec("load_audio_service", "/naoqi_driver/load_audio_file", "Bridge service (file method)."),
-        ParamSpec("unload_audio_service", "/naoqi_driver/unload_audio_file", "Bridge service (file method)."),
-        ParamSpec("play_audio_action", "/naoqi_driver/play_audio", "Bridge action (file method)."),
-        ParamSpec("send_audio_service", "/naoqi_driver/send_audio_buffer", "Bridge service (stream method)."),
         ParamSpec("bridge_timeout", 5.0, "Longest wait for a bridge server (s).", minimum=0.1, maximum=60.0),
     )
 
@@ -108,9 +97,11 @@ class TextToSpeechNode(DecLifecycleNode):
     def acquire(self, params: dict[str, Any]) -> None:
         kind, where = params["engine"].split("_")[0], params["engine"].split("_")[-1]
         group = ReentrantCallbackGroup()
-        self.speaking_pub = self.create_lifecycle_publisher(Bool, params["speaking_topic"], LATCHED_QOS)
+        self.speaking_pub = self.create_lifecycle_publisher(Bool, self.interface("tts_speaking"),
+                                                            self.interface_qos("tts_speaking"))
         if kind == "naoqi":
-            self.speech_pub = self.create_lifecycle_publisher(String, params["naoqi_speech_topic"], COMMAND_QOS)
+            self.speech_pub = self.create_lifecycle_publisher(String, self.interface("speech"),
+                                                              self.interface_qos("speech"))
             self.engine = RobotSpeech(lambda text: self.speech_pub.publish(String(data=text)),
                                       params["chars_per_second"], params["speech_padding_s"])
         else:
@@ -121,8 +112,9 @@ class TextToSpeechNode(DecLifecycleNode):
                 raise RuntimeError(f"engine {params['engine']}: {exc}") from exc
             self.sink = self._make_sink(where, params, group)
             self.sink.open()
-        self.bridge_clients["mute"] = self.create_client(SetBool, params["mute_service"], callback_group=group)
-        self.server = DecActionServer(self, TTS, params["action_name"], self._execute, validate=self._validate,
+        self.bridge_clients["mute"] = self.create_client(SetBool, self.interface("speech_set_enabled"),
+                                                       callback_group=group)
+        self.server = DecActionServer(self, TTS, self.interface("tts_action"), self._execute, validate=self._validate,
                                       concurrent=True, callback_group=group)
         self.get_logger().info(f"engine {params['engine']}"
                                + (f" -> {self.sink.name}" if self.sink is not None else " -> robot speech")
@@ -148,21 +140,22 @@ class TextToSpeechNode(DecLifecycleNode):
             self.get_logger().warning(f"no sound card found (aplay -l): writing speech as WAV files to {out}")
             return WavSink(Path(out))
         if p["playback_method"] == "stream":
-            send = self.create_client(SendAudioBuffer, p["send_audio_service"], callback_group=group)
+            send = self.create_client(SendAudioBuffer, self.interface("send_audio_buffer"), callback_group=group)
             self.bridge_clients["send"] = send
             return BridgeStream(send, p["bridge_timeout"], self.get_logger()).sink(p["stream_volume"],
                                                                                 p["stream_chunk_frames"])
-        load = self.create_client(LoadAudioFile, p["load_audio_service"], callback_group=group)
-        unload = self.create_client(UnloadAudioFile, p["unload_audio_service"], callback_group=group)
-        player = DecActionClient(self, PlayAudio, p["play_audio_action"], callback_group=group)
+        load = self.create_client(LoadAudioFile, self.interface("load_audio_file"), callback_group=group)
+        unload = self.create_client(UnloadAudioFile, self.interface("unload_audio_file"), callback_group=group)
+        player = DecActionClient(self, PlayAudio, self.interface("play_audio"), callback_group=group)
         self.bridge_clients.update(load=load, unload=unload, play=player)
         return BridgeFiles(load, player, unload, p["bridge_timeout"], p["file_volume"]).sink()
 
     def start(self) -> None:
         self.queue = SpeechQueue(self._speak)
         self.subs = [
-            self.create_subscription(String, self.params["input_topic"], self._on_text, 10),
-            self.create_subscription(Bool, self.params["voice_activity_topic"], self._on_voice_activity, 10),
+            self.create_subscription(String, self.interface("tts_input"), self._on_text, self.interface_qos("tts_input")),
+            self.create_subscription(Bool, self.interface("voice_activity"), self._on_voice_activity,
+                                     self.interface_qos("voice_activity")),
         ]
         self.speaking_pub.publish(Bool(data=False))
 
@@ -218,7 +211,7 @@ class TextToSpeechNode(DecLifecycleNode):
     def _on_text(self, msg: String) -> None:
         reason = self._check_text(msg.data)
         if reason is not None:
-            self.get_logger().warning(f"{self.params['input_topic']}: refused: {reason}")
+            self.get_logger().warning(f"{self.interface('tts_input')}: refused: {reason}")
             return
         if not msg.data.strip() or self.queue is None:
             return
@@ -284,7 +277,7 @@ class TextToSpeechNode(DecLifecycleNode):
         client = self.bridge_clients.get("mute")
         if client is None or not client.service_is_ready():
             if not self._mute_warned:
-                self.get_logger().warning(f"{self.params['mute_service']} is not available: speaking without "
+                self.get_logger().warning(f"{self.interface('speech_set_enabled')} is not available: speaking without "
                                           f"muting the microphone")
                 self._mute_warned = True
             return
@@ -292,7 +285,7 @@ class TextToSpeechNode(DecLifecycleNode):
         call = ServiceCall(client, SetBool.Request(data=not mute), server_timeout=0.0,
                            response_timeout=self.params["mute_timeout"])
         if call.wait(period=0.002) is not CallState.SUCCEEDED:
-            self.get_logger().warning(f"{self.params['mute_service']}: {call.error}")
+            self.get_logger().warning(f"{self.interface('speech_set_enabled')}: {call.error}")
 
 
 def main(args: Optional[list[str]] = None) -> None:
