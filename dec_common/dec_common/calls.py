@@ -111,15 +111,28 @@ class DecActionClient(ActionClient):
 
 
 class ActionCall:
-    """One goal to an action server: send, poll feedback and result, cancel on demand."""
+    """One goal to an action server: send, poll feedback and result, cancel on demand.
+
+    It never waits forever. A goal that gets no answer fails after ``accept_timeout``; while it runs, the
+    call asks the server for the result again every ``liveness_period`` seconds: a restarted server answers
+    that it does not know the goal (it was lost with the old process), and a server gone from the graph
+    for ``lost_timeout`` seconds ends the call too, each with a reason naming the server.
+    """
 
     def __init__(self, client: ActionClient, goal: Any, server_timeout: float = 2.0,
-                 result_timeout: Optional[float] = None, on_feedback=None):
+                 result_timeout: Optional[float] = None, on_feedback=None, accept_timeout: float = 10.0,
+                 liveness_period: float = 2.0, lost_timeout: float = 5.0):
         self.client = client
         self.goal = goal
         self.server_timeout = server_timeout
         self.result_timeout = result_timeout
+        self.accept_timeout = accept_timeout
+        self.liveness_period = liveness_period
+        self.lost_timeout = lost_timeout
         self.on_feedback = on_feedback
+        self._probes: list = []
+        self._last_probe = 0.0
+        self._absent_since: Optional[float] = None
         self.state = CallState.WAITING_FOR_SERVER
         self.result: Any = None
         self.status: int = GoalStatus.STATUS_UNKNOWN
@@ -152,31 +165,60 @@ class ActionCall:
                 self.error = f"action server {self.server_name} not available within {self.server_timeout:.1f} s"
                 return self.state
         if self.state is CallState.PENDING:
-            if self._goal_handle is None and self._goal_future.done():
+            if self._goal_handle is None:
+                if not self._goal_future.done():
+                    if now - self._t0 > self.accept_timeout:
+                        self.state = CallState.FAILED
+                        self.error = f"{self.server_name} did not answer the goal within {self.accept_timeout:.1f} s"
+                    return self.state
                 handle = self._goal_future.result()
                 if handle is None or not handle.accepted:
                     self.state, self.error = CallState.FAILED, f"goal rejected by {self.server_name}"
                     return self.state
                 self._goal_handle = handle
                 self._result_future = handle.get_result_async()
+                self._last_probe = now
                 if self._cancel_sent:
                     handle.cancel_goal_async()
-            if self._result_future is not None and self._result_future.done():
-                wrapped = self._result_future.result()
-                self.result, self.status = wrapped.result, wrapped.status
-                if self.status == GoalStatus.STATUS_SUCCEEDED:
-                    self.state = CallState.SUCCEEDED
-                elif self.status == GoalStatus.STATUS_CANCELED:
-                    self.state = CallState.CANCELED
-                else:
-                    self.state = CallState.FAILED
-                    self.error = getattr(self.result, "message", "") or getattr(self.result, "error_msg", "") \
-                        or f"goal ended with status {self.status}"
+            answered = next((f for f in [self._result_future, *self._probes] if f.done()), None)
+            if answered is not None:
+                self._finish(answered.result())
             elif self.result_timeout is not None and now - self._t0 > self.result_timeout:
                 self.cancel()
                 self.state = CallState.TIMEOUT
                 self.error = f"{self.server_name} gave no result within {self.result_timeout:.1f} s"
+            else:
+                self._check_liveness(now)
         return self.state
+
+    def _finish(self, wrapped: Any) -> None:
+        self.result, self.status = wrapped.result, wrapped.status
+        if self.status == GoalStatus.STATUS_SUCCEEDED:
+            self.state = CallState.SUCCEEDED
+        elif self.status == GoalStatus.STATUS_CANCELED:
+            self.state = CallState.CANCELED
+        elif self.status == GoalStatus.STATUS_UNKNOWN:
+            self.state = CallState.FAILED
+            self.error = f"{self.server_name} lost the goal (the server restarted while it ran)"
+        else:
+            self.state = CallState.FAILED
+            self.error = getattr(self.result, "message", "") or getattr(self.result, "error_msg", "") \
+                or f"goal ended with status {self.status}"
+
+    def _check_liveness(self, now: float) -> None:
+        """Ask for the result again now and then; notice a server that left the graph."""
+        if self.client.server_is_ready():
+            self._absent_since = None
+        elif self._absent_since is None:
+            self._absent_since = now
+        elif now - self._absent_since > self.lost_timeout:
+            self.state = CallState.FAILED
+            self.error = f"action server {self.server_name} left the graph while the goal ran"
+            return
+        if self._absent_since is None and now - self._last_probe >= self.liveness_period:
+            self._last_probe = now
+            self._probes = [f for f in self._probes if not f.cancelled()][-3:]
+            self._probes.append(self._goal_handle.get_result_async())
 
     def cancel(self) -> None:
         """Request cancellation: now, or as soon as the goal is accepted (even if nobody polls again, as

@@ -109,3 +109,32 @@ def test_service_call_succeeds(setup):
     server.create_service(Trigger, "/poke", lambda req, resp: Trigger.Response(success=True, message="ok"))
     call = ServiceCall(client_node.create_client(Trigger, "/poke"), Trigger.Request(), server_timeout=10.0)
     assert call.wait() is CallState.SUCCEEDED and call.response.message == "ok"
+
+
+def test_a_goal_lost_in_a_server_restart_fails_naming_the_server():
+    """A server that is replaced while a goal runs (a crashed, respawned node) does not know the goal: the
+    call notices within a few liveness periods instead of waiting for ever."""
+    with RosHarness() as harness:
+        server_node = harness.make_node("server")
+        server = DecActionServer(server_node, Gesture, "/restarting", execute, feedback_period=0.02)
+        client = DecActionClient(harness.make_node("client"), Gesture, "/restarting")
+        call = ActionCall(client, goal(60_000), server_timeout=10.0, liveness_period=0.3)
+        assert wait_for(lambda: call.poll() is CallState.PENDING and call._goal_handle is not None, 10.0)
+        server.destroy()                                   # the old process's server is gone ...
+        restarted_node = harness.make_node("server_again")
+        DecActionServer(restarted_node, Gesture, "/restarting", execute)   # ... and a new one came up
+        t0 = time.monotonic()
+        assert wait_for(lambda: call.poll().done, 15.0), call.state
+        assert call.state is CallState.FAILED
+        assert "/restarting" in call.error and "lost the goal" in call.error
+        assert time.monotonic() - t0 < 10.0
+
+
+def test_a_goal_nobody_answers_fails_after_the_accept_timeout():
+    with RosHarness() as harness:
+        node = harness.make_node("client")
+        client = DecActionClient(node, Gesture, "/silent")
+        client.server_is_ready = lambda: True               # a server that is listed but never answers
+        call = ActionCall(client, goal(100), server_timeout=1.0, accept_timeout=0.5)
+        assert call.wait() is CallState.FAILED
+        assert "/silent did not answer the goal" in call.error
