@@ -10,7 +10,7 @@ text_to_speech:
     voice: "af_bella"              # Kokoro voice (the shipped int8 model's voices are jf_alpha, jf_gongitsune, jf_nezumi, jf_tebukuro, jm_kumo)
     sample_rate: 24000
     output_device: -1
-    elevenlabs_api_key: ""         # or the environment variable named by elevenlabs_api_key_env
+    elevenlabs_api_key_file: ""    # the key: $ELEVENLABS_API_KEY (elevenlabs_api_key_env), else this file
     elevenlabs_voice_id: ""
     elevenlabs_model: "eleven_turbo_v2_5"
     elevenlabs_stability: 0.83

@@ -94,8 +94,8 @@ def test_elevenlabs_against_a_local_server_speaking_its_api(monkeypatch):
 
 def test_elevenlabs_configuration_errors(monkeypatch):
     monkeypatch.delenv("ELEVENLABS_API_KEY", raising=False)
-    with pytest.raises(EngineError, match="no ElevenLabs API key: set the elevenlabs_api_key parameter or the "
-                                          "ELEVENLABS_API_KEY environment variable"):
+    with pytest.raises(EngineError, match="no ElevenLabs API key: put it in the ELEVENLABS_API_KEY environment "
+                                          "variable or a file named by the elevenlabs_api_key_file parameter"):
         ElevenLabsEngine("v").load()
     with pytest.raises(EngineError, match="elevenlabs_voice_id is empty"):
         ElevenLabsEngine("", api_key="k").load()

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-import os
 import re
 import urllib.error
 import urllib.parse
@@ -10,6 +9,8 @@ import urllib.request
 from typing import Optional
 
 import numpy as np
+
+from dec_common.secrets import SecretError, read_secret, where_to_put
 
 from .engine import EngineError, SpeechEngine, language_key
 
@@ -23,15 +24,16 @@ class ElevenLabsEngine(SpeechEngine):
     def __init__(self, voice_id: str, model: str = "eleven_turbo_v2_5", stability: float = 0.83,
                  similarity_boost: float = 0.75, style: float = 0.3, speed: float = 1.05, api_key: str = "",
                  api_key_env: str = "ELEVENLABS_API_KEY", base_url: str = DEFAULT_BASE_URL,
-                 output_format: str = "pcm_24000", timeout: float = 15.0):
+                 output_format: str = "pcm_24000", timeout: float = 15.0, api_key_file: str = ""):
         if output_format not in OUTPUT_FORMATS:
             raise EngineError(f"elevenlabs_output_format must be one of {', '.join(OUTPUT_FORMATS)}")
         self.voice_id = voice_id
         self.model = model
         self.settings = {"stability": stability, "similarity_boost": similarity_boost, "style": style,
                          "speed": speed, "use_speaker_boost": True}
-        self._api_key = api_key or os.environ.get(api_key_env, "")
+        self._api_key = api_key
         self.api_key_env = api_key_env
+        self.api_key_file = api_key_file
         self.base_url = base_url.rstrip("/")
         self.output_format = output_format
         self.sample_rate = int(output_format.split("_")[1])
@@ -40,10 +42,19 @@ class ElevenLabsEngine(SpeechEngine):
     def __repr__(self) -> str:           # never show the key
         return f"ElevenLabsEngine(voice_id={self.voice_id!r}, model={self.model!r}, base_url={self.base_url!r})"
 
-    def load(self) -> None:
+    def _key(self) -> str:
+        """The API key (given, else from the environment or the key file); an error says where to put it."""
         if not self._api_key:
-            raise EngineError(f"no ElevenLabs API key: set the elevenlabs_api_key parameter or the "
-                              f"{self.api_key_env} environment variable")
+            try:
+                self._api_key = read_secret("ElevenLabs API key", self.api_key_env, self.api_key_file)
+            except SecretError as exc:
+                raise EngineError(str(exc)) from None
+        if not self._api_key:
+            raise EngineError(where_to_put("ElevenLabs API key", self.api_key_env, "elevenlabs_api_key_file"))
+        return self._api_key
+
+    def load(self) -> None:
+        self._key()
         if not self.voice_id:
             raise EngineError("elevenlabs_voice_id is empty: set it to a voice id of your ElevenLabs account")
         scheme = urllib.parse.urlparse(self.base_url).scheme
@@ -61,7 +72,7 @@ class ElevenLabsEngine(SpeechEngine):
         if code:
             body["language_code"] = code
         request = urllib.request.Request(url, data=json.dumps(body).encode(), method="POST", headers={
-            "xi-api-key": self._api_key, "Content-Type": "application/json", "Accept": "audio/pcm"})
+            "xi-api-key": self._key(), "Content-Type": "application/json", "Accept": "audio/pcm"})
         try:
             with urllib.request.urlopen(request, timeout=self.timeout) as response:
                 data = response.read()

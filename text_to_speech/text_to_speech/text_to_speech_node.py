@@ -43,8 +43,9 @@ class TextToSpeechNode(DecLifecycleNode):
         ParamSpec("voice", "af_bella", "Kokoro voice."),
         ParamSpec("sample_rate", 24000, "Kokoro output rate (Hz).", choices=(16000, 22050, 24000, 44100, 48000)),
         ParamSpec("output_device", -1, "Sound card for *_local engines (-1 = default).", minimum=-1, maximum=31),
-        ParamSpec("elevenlabs_api_key", "", "ElevenLabs API key (empty: the elevenlabs_api_key_env variable). "
-                  "Never logged."),
+        ParamSpec("elevenlabs_api_key_file", "", "File whose first line is the ElevenLabs API key, used when the "
+                  "elevenlabs_api_key_env variable is unset (keys are never parameters: they would show in "
+                  "parameter dumps)."),
         ParamSpec("elevenlabs_voice_id", "", "ElevenLabs voice id."),
         ParamSpec("elevenlabs_model", "eleven_turbo_v2_5", "ElevenLabs model id."),
         ParamSpec("elevenlabs_stability", 0.83, "Voice stability.", minimum=0.0, maximum=1.0),
@@ -128,8 +129,8 @@ class TextToSpeechNode(DecLifecycleNode):
                                 p["kokoro_voices_path"], p["kokoro_cache_dir"], p["kokoro_threads"])
         return ElevenLabsEngine(p["elevenlabs_voice_id"], p["elevenlabs_model"], p["elevenlabs_stability"],
                                 p["elevenlabs_similarity_boost"], p["elevenlabs_style"], p["elevenlabs_speed"],
-                                p["elevenlabs_api_key"], p["elevenlabs_api_key_env"], p["elevenlabs_base_url"],
-                                p["elevenlabs_output_format"], p["elevenlabs_timeout"])
+                                "", p["elevenlabs_api_key_env"], p["elevenlabs_base_url"],
+                                p["elevenlabs_output_format"], p["elevenlabs_timeout"], p["elevenlabs_api_key_file"])
 
     def _make_sink(self, where: str, p: dict[str, Any], group):
         if where == "local":
