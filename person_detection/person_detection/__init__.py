@@ -1,0 +1,1 @@
+"""person_detection: people in the camera image, tracked, with metric depth."""
