@@ -1,6 +1,6 @@
 description: >
-  Two visitors standing in the camera's view at different distances, one walking across it
-  (person_detection's recorded bag: tools/record_sim_bag.py).
+  Two visitors in the camera's view at different distances: one there from the start, the second
+  arriving after a second (person_detection's recorded bag: tools/record_sim_bag.py).
 scene: dec_exhibition_scene.yaml
 robot_start: {x: 1.5, y: 4.5, theta: 0.0}
 seed: 11
@@ -15,7 +15,7 @@ visitors:
   - id: grace
     photo: grace_hopper
     height: 1.62
-    arrive_at: 0.0
+    arrive_at: 1.2
     position: {x: 4.6, y: 3.9}
     view: side
     leave_at: never

@@ -84,9 +84,10 @@ def compressed_depth_to_m(fmt: str, data) -> np.ndarray:
     return depth
 
 
-def encode_compressed_depth(depth_mm: np.ndarray) -> bytes:
-    """A 16UC1 compressedDepth payload (header + PNG) of a uint16 millimetre image."""
-    ok, png = cv2.imencode(".png", np.ascontiguousarray(depth_mm, dtype=np.uint16))
+def encode_compressed_depth(depth_mm: np.ndarray, level: int = 3) -> bytes:
+    """A 16UC1 compressedDepth payload (header + PNG at zlib ``level``) of a uint16 millimetre image."""
+    ok, png = cv2.imencode(".png", np.ascontiguousarray(depth_mm, dtype=np.uint16),
+                           [cv2.IMWRITE_PNG_COMPRESSION, level])
     if not ok:
         raise ImageError("PNG encoding of the depth image failed")
     return struct.pack("<iff", 0, 0.0, 0.0) + png.tobytes()

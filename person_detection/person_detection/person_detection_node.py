@@ -38,6 +38,8 @@ TOPICS = {
 }
 SHIPPED_MODEL = "models/ssdlite_mobilenet_v2_person.onnx"
 COMPRESSED_DEPTH_SUFFIX = "/compressedDepth"
+#: s: how long a colour frame waits for its depth partner while a depth stream is active
+DEPTH_WAIT = 0.25
 WORKER_POLL = 0.05          # s: how often the idle worker looks for an expired frame or a camera timeout
 
 
@@ -98,9 +100,10 @@ class PersonDetectionNode(DecLifecycleNode):
                                  params["target_classes"], params["num_threads"])
         settings = TrackerSettings(params["track_threshold"], params["track_buffer"], params["match_threshold"],
                                    params["frame_rate"])
+        detector.detect(np.zeros((480, 640, 3), np.uint8))     # the first run allocates: not on a live frame
         self.pipeline = PersonPipeline(detector, ByteTracker(settings), params["depth_core_fraction"])
         self.pairer = StampPairer(params["sync_max_interval"], params["image_timeout"],
-                                  wait=max(0.1, 2 * params["sync_max_interval"]))
+                                  wait=max(DEPTH_WAIT, 2 * params["sync_max_interval"]))
         self.pubs = {"data": self.create_lifecycle_publisher(PersonDetection, TOPICS["data"], 10),
                      "debug": self.create_lifecycle_publisher(Image, TOPICS["debug"], SENSOR_QOS),
                      "depth_debug": self.create_lifecycle_publisher(Image, TOPICS["depth_debug"], SENSOR_QOS)}
