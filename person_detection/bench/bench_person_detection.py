@@ -1,0 +1,141 @@
+"""Benchmark: person detection + tracking time per 640x480 frame (1 and 2 onnxruntime threads), and the
+node in its own process fed at 15 fps: latency from image stamp to published message, and its CPU."""
+import json
+import os
+import time
+from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+
+from dec_common.paths import package_data_file  # noqa: E402
+from dec_common.tracking import ByteTracker  # noqa: E402
+from person_detection.detectors import load_detector  # noqa: E402
+from person_detection.pipeline import PersonPipeline  # noqa: E402
+
+cv2.setNumThreads(1)
+HERE = Path(__file__).resolve().parents[1]
+FRAME = HERE / "test" / "data" / "sim_two_visitors.jpg"
+MODEL = package_data_file("person_detection", "models/ssdlite_mobilenet_v2_person.onnx", str(HERE / "x" / "y"))
+FPS = 15.0
+SECONDS = 20.0
+
+
+def scene():
+    rgb = np.ascontiguousarray(cv2.imread(str(FRAME))[:, :, ::-1])
+    depth = np.full((480, 640), 6.0, np.float32)
+    depth[210:450, 80:250], depth[275:478, 385:505] = 1.8, 3.0
+    return rgb, depth
+
+
+def frame_time(threads: int, repeats: int = 60) -> tuple[float, float]:
+    """(median wall ms, mean CPU ms) of detect + track + depth for one frame (the median resists the
+    host's stalls; the CPU time shows the cost without the other processes' share of the cores)."""
+    rgb, depth = scene()
+    pipeline = PersonPipeline(load_detector(MODEL, 0.6, 0.45, ["person"], threads), ByteTracker())
+    k = (580.0, 580.0, 319.5, 239.5)
+    for _ in range(5):
+        pipeline.process(rgb, depth, k)
+    times = []
+    cpu0 = time.process_time()
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        persons = pipeline.process(rgb, depth, k)
+        times.append((time.perf_counter() - t0) * 1000.0)
+    cpu = (time.process_time() - cpu0) * 1000.0 / repeats
+    assert len(persons) == 2, persons
+    return float(np.median(times)), cpu
+
+
+def _cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def node_at_15_fps() -> tuple[float, float, float, int, int]:
+    """(p50 ms, p95 ms, % of a core, messages, frames) of the node process fed at 15 fps."""
+    from sensor_msgs.msg import CameraInfo, Image
+
+    from dec_common.lifecycle_client import LifecycleClient
+    from dec_common.qos import SENSOR_QOS
+    from dec_common.testing import NodeProcess, RosHarness, wait_for
+    from dec_interfaces.msg import PersonDetection
+
+    rgb, depth = scene()
+    mm = (depth * 1000).astype(np.uint16)
+    latencies = []
+    with NodeProcess.module("person_detection.person_detection_node") as proc, RosHarness() as harness:
+        node = harness.make_node("person_detection_bench")
+        clock = node.get_clock()
+
+        def on_data(msg):
+            sent = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+            latencies.append(clock.now().nanoseconds * 1e-9 - sent)
+
+        node.create_subscription(PersonDetection, "/person_detection/data", on_data, 50)
+        color = node.create_publisher(Image, "/naoqi_driver/camera/front/image_raw", SENSOR_QOS)
+        depth_pub = node.create_publisher(Image, "/naoqi_driver/camera/depth/image_raw", SENSOR_QOS)
+        info = node.create_publisher(CameraInfo, "/naoqi_driver/camera/front/camera_info", SENSOR_QOS)
+        client = LifecycleClient(node, "/person_detection")
+        assert client.wait_for_services(30.0), proc.output()
+        assert client.change_state("configure", timeout=60.0), proc.output()
+        assert client.change_state("activate", timeout=30.0), proc.output()
+        assert wait_for(lambda: color.get_subscription_count() and depth_pub.get_subscription_count(), 10.0)
+        k = [580.0, 0.0, 319.5, 0.0, 580.0, 239.5, 0.0, 0.0, 1.0]
+
+        def send():
+            stamp = clock.now().to_msg()
+            ci = CameraInfo(width=640, height=480, k=k)
+            ci.header.stamp = stamp
+            info.publish(ci)
+            depth_pub.publish(Image(header=ci.header, height=480, width=640, encoding="16UC1", step=1280,
+                                    data=mm.tobytes()))
+            color.publish(Image(header=ci.header, height=480, width=640, encoding="rgb8", step=1920,
+                                data=rgb.tobytes()))
+
+        for _ in range(int(FPS * 2)):                # warm-up: tracks confirmed, caches filled
+            send()
+            time.sleep(1.0 / FPS)
+        latencies.clear()
+        cpu0, t0 = _cpu_seconds(proc.pid), time.monotonic()
+        frames, next_t = 0, time.monotonic()
+        while time.monotonic() - t0 < SECONDS:
+            send()
+            frames += 1
+            next_t += 1.0 / FPS
+            time.sleep(max(0.0, next_t - time.monotonic()))
+        cpu = (_cpu_seconds(proc.pid) - cpu0) / (time.monotonic() - t0) * 100.0
+        time.sleep(0.5)
+        client.change_state("deactivate", timeout=10.0)
+    ms = np.array(latencies) * 1000.0
+    return float(np.percentile(ms, 50)), float(np.percentile(ms, 95)), cpu, len(ms), frames
+
+
+def main():
+    (one, one_cpu), (two, _) = frame_time(1), frame_time(2)
+    p50, p95, cpu, messages, frames = node_at_15_fps()
+    print(f"# {messages} messages for {frames} frames at {FPS:.0f} fps", flush=True)
+    print(json.dumps([
+        {"name": "person detection + tracking per 640x480 frame, 1 thread", "value": one, "unit": "ms",
+         "target": "-", "ok": True},
+        {"name": "person detection + tracking CPU time per 640x480 frame, 1 thread", "value": one_cpu,
+         "unit": "ms", "target": "-", "ok": True},
+        {"name": "person detection + tracking per 640x480 frame, 2 threads", "value": two, "unit": "ms",
+         "target": "-", "ok": True},
+        {"name": "person detection throughput on 2 cores", "value": 1000.0 / two, "unit": "fps",
+         "target": ">= 30", "ok": bool(1000.0 / two >= 30)},
+        {"name": "person_detection latency image stamp -> message, p50 at 15 fps", "value": p50, "unit": "ms",
+         "target": "-", "ok": True},
+        {"name": "person_detection latency image stamp -> message, p95 at 15 fps", "value": p95, "unit": "ms",
+         "target": "< 60", "ok": bool(p95 < 60)},
+        {"name": "person_detection CPU at 15 fps", "value": cpu, "unit": "% of a core", "target": "< 35",
+         "ok": bool(cpu < 35)},
+        {"name": "person_detection messages per frame at 15 fps", "value": messages / max(frames, 1),
+         "unit": "ratio", "target": "-", "ok": True},
+    ]))
+
+
+if __name__ == "__main__":
+    main()
