@@ -1,7 +1,7 @@
 description: >
   The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
-  naoqi_bridge (sim backend), animate_behavior, gesture_execution, overt_attention and text_to_speech now;
-  behavior_controller, then perception, speech, conversation and navigation.
+  naoqi_bridge (sim backend), person_detection, animate_behavior, gesture_execution, overt_attention,
+  text_to_speech and behavior_controller now; then face detection, speech, conversation and navigation.
 nodes:
   - name: naoqi_bridge
     package: naoqi_bridge
@@ -11,6 +11,13 @@ nodes:
     parameters: {backend: sim, scenario: tour_default, publish_compressed: false}
     respawn: true
     max_respawns: 3
+  - name: person_detection
+    package: person_detection
+    executable: person_detection
+    params_files: [person_detection_configuration.yaml]
+    # five frames a second leaves the CPU to the other modules; the tracker keeps lost tracks 2 s
+    parameters: {max_rate: 5.0, frame_rate: 10.0}
+    respawn: true
   - name: animate_behavior
     package: animate_behavior
     executable: animate_behavior

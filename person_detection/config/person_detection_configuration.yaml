@@ -9,6 +9,7 @@ person_detection:
     nms_iou_threshold: 0.45          # YOLO models (the SSD graph does its own NMS)
     target_classes: ["person"]
     num_threads: 1
+    max_rate: 0.0                    # 0: every frame
     image_timeout: 2.0
     sync_max_interval: 0.05
     depth_core_fraction: 0.4

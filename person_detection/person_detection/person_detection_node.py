@@ -59,6 +59,8 @@ class PersonDetectionNode(DecLifecycleNode):
                   minimum=0.05, maximum=1.0),
         ParamSpec("target_classes", ["person"], "Detector classes to report.", list_of=str),
         ParamSpec("num_threads", 1, "onnxruntime threads (no spinning).", minimum=1, maximum=4),
+        ParamSpec("max_rate", 0.0, "Most frames processed per second (0: every frame; newer frames replace "
+                  "waiting ones).", minimum=0.0, maximum=120.0),
         ParamSpec("image_timeout", 2.0, "No image for this long: warn; no depth for this long: colour only (s).",
                   minimum=0.1, maximum=60.0),
         ParamSpec("sync_max_interval", 0.05, "Largest stamp difference of a colour-depth pair (s).",
@@ -169,12 +171,15 @@ class PersonDetectionNode(DecLifecycleNode):
                     self._wake.wait(WORKER_POLL)
                 self._check_timeout()
                 continue
+            started = time.monotonic()
             try:
                 self._process(frame.color, frame.depth)
             except ImageError as exc:
                 self.get_logger().error(f"frame skipped: {exc}", throttle_duration_sec=5.0)
             except Exception as exc:   # one bad frame must not end the worker
                 self.get_logger().error(f"frame failed: {type(exc).__name__}: {exc}", throttle_duration_sec=5.0)
+            if self.params["max_rate"] > 0:
+                self._stop.wait(max(0.0, started + 1.0 / self.params["max_rate"] - time.monotonic()))
 
     def _check_timeout(self) -> None:
         idle = time.monotonic() - self._last_color
