@@ -25,7 +25,7 @@ class ImageError(ValueError):
 
 def image_to_rgb(encoding: str, height: int, width: int, step: int, data) -> np.ndarray:
     """RGB uint8 array of raw image fields (rgb8, bgr8, rgba8, bgra8, mono8)."""
-    buf = np.frombuffer(bytes(data), np.uint8)
+    buf = np.frombuffer(data, np.uint8)
     channels = {"rgb8": 3, "bgr8": 3, "rgba8": 4, "bgra8": 4, "mono8": 1}.get(encoding)
     if channels is None:
         raise ImageError(f"unsupported image encoding '{encoding}' (rgb8, bgr8, rgba8, bgra8, mono8)")
@@ -41,7 +41,7 @@ def image_to_rgb(encoding: str, height: int, width: int, step: int, data) -> np.
 
 def compressed_to_rgb(data) -> np.ndarray:
     """RGB uint8 array of a JPEG or PNG (sensor_msgs/CompressedImage data)."""
-    bgr = cv2.imdecode(np.frombuffer(bytes(data), np.uint8), cv2.IMREAD_COLOR)
+    bgr = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
     if bgr is None:
         raise ImageError("compressed colour image could not be decoded")
     return np.ascontiguousarray(bgr[:, :, ::-1])
@@ -53,7 +53,7 @@ def depth_to_m(encoding: str, height: int, width: int, step: int, data) -> np.nd
     if dtype is None:
         raise ImageError(f"unsupported depth encoding '{encoding}' (16UC1 millimetres, 32FC1 metres)")
     size = np.dtype(dtype).itemsize
-    buf = np.frombuffer(bytes(data), np.uint8)
+    buf = np.frombuffer(data, np.uint8)
     if buf.size < height * step or step < width * size:
         raise ImageError(f"{encoding} depth {width}x{height}: {buf.size} bytes with step {step} is too short")
     raw = buf[:height * step].reshape(height, step)[:, :width * size].copy().view(dtype).reshape(height, width)
