@@ -88,6 +88,7 @@ class PersonDetectionNode(DecLifecycleNode):
         self._worker: Optional[threading.Thread] = None
         self._last_color = 0.0
         self.frames = 0
+        self.skipped = 0
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
@@ -124,6 +125,7 @@ class PersonDetectionNode(DecLifecycleNode):
             self.subs.append(self.create_subscription(color_type, self.topics["depth"], self._on_depth,
                                                       SENSOR_QOS, callback_group=group))
         self.pairer.clear()
+        self.pipeline.tracker.reset()
         self._last_color = time.monotonic()
         self._stop.clear()
         self._worker = threading.Thread(target=self._work, name="person_detection", daemon=True)
@@ -175,6 +177,7 @@ class PersonDetectionNode(DecLifecycleNode):
             try:
                 self._process(frame.color, frame.depth)
             except ImageError as exc:
+                self.skipped += 1
                 self.get_logger().error(f"frame skipped: {exc}", throttle_duration_sec=5.0)
             except Exception as exc:   # one bad frame must not end the worker
                 self.get_logger().error(f"frame failed: {type(exc).__name__}: {exc}", throttle_duration_sec=5.0)
@@ -186,6 +189,8 @@ class PersonDetectionNode(DecLifecycleNode):
         if idle > self.params["image_timeout"]:
             self.get_logger().warning(f"no image on {self.topics['color']} for {idle:.1f} s",
                                       throttle_duration_sec=10.0)
+            if self.pipeline.tracker.tracks:     # what the tracks predict is stale: people seen later are new
+                self.pipeline.tracker.reset()
 
     def _intrinsics_for(self, width: int, height: int) -> Optional[tuple[float, float, float, float]]:
         if self.intrinsics is None:

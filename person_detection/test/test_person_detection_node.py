@@ -1,6 +1,7 @@
 """The node in-process, driven by images: a simulator frame with two visitors and a depth image with
 known distances comes back as two tracked persons with stable ids, depths and 3D positions; compressed
 input works the same; bad parameters fail configure with a message."""
+import time
 from pathlib import Path
 
 import cv2
@@ -139,6 +140,27 @@ def test_colour_only_without_depth():
     with RosHarness() as harness:
         _, got, _, sent = run_node(harness, [Parameter("use_depth", value=False)], publish, frames=4)
         check(got, sent, with_depth=False)
+
+
+def test_a_bad_image_is_skipped_and_the_node_goes_on():
+    rgb, _ = scene()
+
+    def publish(probe):
+        color = probe.create_publisher(Image, COLOR, SENSOR_QOS)
+
+        def send(stamp):
+            header = camera_info(stamp).header
+            color.publish(Image(header=header, height=480, width=640, encoding="yuv422", step=1280,
+                                data=bytes(480 * 1280)))
+            time.sleep(0.5)
+            color.publish(Image(header=header, height=480, width=640, encoding="rgb8", step=1920, data=rgb.tobytes()))
+        return {"color": color, "send": send}
+
+    with RosHarness() as harness:
+        node, got, _, sent = run_node(harness, [Parameter("use_depth", value=False)], publish, frames=2)
+        assert len(got) == 2 and node.state_label == "active"
+        # each bad frame was refused, or replaced by the good one before the worker got to it
+        assert node.skipped + node.pairer.dropped == 2 and node.skipped >= 1
 
 
 @pytest.mark.parametrize("override, expected", [
