@@ -132,15 +132,23 @@ class PersonDetectionNode(DecLifecycleNode):
         self._worker.start()
 
     def stop(self) -> None:
+        self._stop_worker()
+        for sub in self.subs:
+            self.destroy_subscription(sub)
+        self.subs = []
+
+    def _stop_worker(self) -> None:
         self._stop.set()
         with self._wake:
             self._wake.notify_all()
         if self._worker is not None:
             self._worker.join(5.0)
             self._worker = None
-        for sub in self.subs:
-            self.destroy_subscription(sub)
-        self.subs = []
+
+    def destroy_node(self) -> None:
+        """Also when destroyed while active (no deactivate): the worker must not publish on a dead node."""
+        self._stop_worker()
+        super().destroy_node()
 
     def release(self) -> None:
         for pub in self.pubs.values():

@@ -68,11 +68,11 @@ def test_replayed_simulator_bag_tracks_every_visitor_with_one_id_and_true_depth(
         assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
         assert node.trigger_activate() == TransitionCallbackReturn.SUCCESS
         # half speed: the detector gets 200 ms per frame on a loaded 2-core machine
-        got, stats = replay_and_collect(BAG, {"/person_detection/data": PersonDetection,
-                                              "/sim/visitors": PersonDetection, "/sim/robot_pose": Odometry,
-                                              "/joint_states": JointState, COLOR: CompressedImage,
-                                              "/naoqi_driver/camera/front/camera_info": CameraInfo},
-                                        rate=0.5, linger=2.0, harness=harness)
+        got, _ = replay_and_collect(BAG, {"/person_detection/data": PersonDetection,
+                                          "/sim/visitors": PersonDetection, "/sim/robot_pose": Odometry,
+                                          "/joint_states": JointState, COLOR: CompressedImage,
+                                          "/naoqi_driver/camera/front/camera_info": CameraInfo},
+                                    rate=0.5, linger=2.0, harness=harness)
     frames = [m for _, m in got[COLOR]]
     data = [m for _, m in got["/person_detection/data"]]
     truth = {k: [m for _, m in got[k]] for k in ("/sim/visitors", "/sim/robot_pose", "/joint_states",

@@ -168,7 +168,7 @@ def test_a_bad_image_is_skipped_and_the_node_goes_on():
     (Parameter("model_path", value="/nonexistent/model.onnx"), "does not exist"),
     (Parameter("confidence_threshold", value=1.5), "confidence_threshold"),
 ])
-def test_bad_parameters_fail_configure(override, expected, caplog):
+def test_bad_parameters_fail_configure(override, expected):
     with RosHarness() as harness:
         node = harness.add_node(PersonDetectionNode(context=harness.context, parameter_overrides=[override]))
         messages = []
