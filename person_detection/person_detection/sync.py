@@ -2,8 +2,9 @@
 
 Only the newest colour frame waits (older ones are dropped: the detector works on the latest image, so
 latency does not build up behind a slow frame). It is paired with the depth frame nearest in stamp within
-``max_interval``; it goes on alone when no depth stream is active (no depth for ``depth_timeout``), or
-when no matching depth arrived within ``wait`` of the colour frame.
+``max_interval``; it goes on alone when no depth stream is active (no depth for ``depth_timeout``), when
+a depth frame newer than its partner could be has already arrived (a depth stream slower than the colour
+one), or when no matching depth arrived within ``wait`` of the colour frame.
 """
 from __future__ import annotations
 
@@ -66,8 +67,9 @@ class StampPairer:
                 frame.depth = self._depth[best][1]
                 for _ in range(best + 1):          # this depth and older ones are used up
                     self._depth.popleft()
-            elif self.depth_active(now) and now - frame.arrived < self.wait:
-                return None                         # its depth may still come
+            elif (self.depth_active(now) and now - frame.arrived < self.wait
+                  and not (self._depth and self._depth[-1][0] > frame.stamp + self.max_interval)):
+                return None                         # its depth may still come (depth arrives in stamp order)
             self._pending = None
             return frame
 

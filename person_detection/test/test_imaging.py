@@ -130,3 +130,15 @@ def test_pairing_drops_old_colour_and_goes_on_alone():
     assert (f.color, f.depth) == ("c2", None)
     p.add_color(9.0, "c3", now=5.0)                          # the depth stream stopped 4 s ago
     assert p.pop(now=5.0).color == "c3"
+
+
+def test_a_slower_depth_stream_does_not_hold_colour_frames_back():
+    p = StampPairer(max_interval=0.02, depth_timeout=2.0, wait=0.25)
+    p.add_depth(1.00, "d0", now=0.0)
+    p.add_color(1.00, "c0", now=0.0)
+    assert p.pop(now=0.0).depth == "d0"
+    p.add_color(1.066, "c1", now=0.07)
+    assert p.pop(now=0.07) is None                           # a depth frame for 1.066 may still come
+    p.add_depth(1.133, "d1", now=0.14)                       # depth at half the rate: it never will
+    f = p.pop(now=0.14)
+    assert (f.color, f.depth) == ("c1", None)
