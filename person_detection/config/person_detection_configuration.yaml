@@ -17,5 +17,6 @@ person_detection:
     track_buffer: 30
     match_threshold: 0.8
     frame_rate: 30.0
-    topic_map_file: ""
     verbose_mode: false
+    interfaces_file: ""
+    interface_overrides: []

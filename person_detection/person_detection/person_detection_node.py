@@ -20,8 +20,6 @@ from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
-from dec_common.qos import SENSOR_QOS
-from dec_common.topic_map import TopicMap
 from dec_common.tracking import ByteTracker, TrackerSettings
 from dec_interfaces.msg import Person, PersonDetection
 
@@ -30,14 +28,7 @@ from .imaging import (ImageError, compressed_depth_to_m, compressed_to_rgb, dept
 from .pipeline import PersonPipeline, TrackedPerson, draw_depth, draw_persons
 from .sync import StampPairer
 
-#: this node's own topic names (relative; the interface registry will take these over)
-TOPICS = {
-    "data": "person_detection/data",
-    "debug": "person_detection/debug",
-    "depth_debug": "person_detection/depth_debug",
-}
 SHIPPED_MODEL = "models/ssdlite_mobilenet_v2_person.onnx"
-COMPRESSED_DEPTH_SUFFIX = "/compressedDepth"
 #: s: how long a colour frame waits for its depth partner while a depth stream is active
 DEPTH_WAIT = 0.25
 WORKER_POLL = 0.05          # s: how often the idle worker looks for an expired frame or a camera timeout
@@ -73,7 +64,6 @@ class PersonDetectionNode(DecLifecycleNode):
                   minimum=1, maximum=600),
         ParamSpec("match_threshold", 0.8, "ByteTrack: largest 1 - IoU of a match.", minimum=0.05, maximum=1.0),
         ParamSpec("frame_rate", 30.0, "ByteTrack: frame rate the buffer is scaled by.", minimum=1.0, maximum=120.0),
-        ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
     )
 
     def __init__(self, **kwargs: Any):
@@ -92,12 +82,9 @@ class PersonDetectionNode(DecLifecycleNode):
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
-        topics = TopicMap.load(params["topic_map_file"] or None)
-        cam, compressed = params["camera_type"], params["use_compressed"]
-        self.topics = {"color": topics.resolve("color_image", cam, compressed=compressed),
-                       "color_info": topics.resolve("color_info", cam),
-                       "depth": topics.resolve("depth_image", cam)
-                       + (COMPRESSED_DEPTH_SUFFIX if compressed else "")}
+        compressed = params["use_compressed"]
+        self.topics = {"color": self.interface("color_image", compressed), "color_info": self.interface("color_info"),
+                       "depth": self.interface("depth_image", compressed)}
         model = params["model_path"] or str(package_data_file("person_detection", SHIPPED_MODEL, __file__))
         detector = load_detector(model, params["confidence_threshold"], params["nms_iou_threshold"],
                                  params["target_classes"], params["num_threads"])
@@ -107,9 +94,9 @@ class PersonDetectionNode(DecLifecycleNode):
         self.pipeline = PersonPipeline(detector, ByteTracker(settings), params["depth_core_fraction"])
         self.pairer = StampPairer(params["sync_max_interval"], params["image_timeout"],
                                   wait=max(DEPTH_WAIT, 2 * params["sync_max_interval"]))
-        self.pubs = {"data": self.create_lifecycle_publisher(PersonDetection, TOPICS["data"], 10),
-                     "debug": self.create_lifecycle_publisher(Image, TOPICS["debug"], SENSOR_QOS),
-                     "depth_debug": self.create_lifecycle_publisher(Image, TOPICS["depth_debug"], SENSOR_QOS)}
+        self.pubs = {key: self.create_lifecycle_publisher(kind, self.interface(logical), self.interface_qos(logical))
+                     for key, kind, logical in (("data", PersonDetection, "persons"), ("debug", Image, "person_debug"),
+                                                ("depth_debug", Image, "person_depth_debug"))}
         self.get_logger().info(f"{detector.kind} detector {model}, classes {list(params['target_classes'])}; "
                                f"colour {self.topics['color']}"
                                + (f", depth {self.topics['depth']}" if params["use_depth"] else ", no depth"))
@@ -117,13 +104,13 @@ class PersonDetectionNode(DecLifecycleNode):
     def start(self) -> None:
         group = ReentrantCallbackGroup()
         color_type = CompressedImage if self.params["use_compressed"] else Image
-        self.subs = [self.create_subscription(color_type, self.topics["color"], self._on_color, SENSOR_QOS,
-                                              callback_group=group),
-                     self.create_subscription(CameraInfo, self.topics["color_info"], self._on_info, SENSOR_QOS,
-                                              callback_group=group)]
+        self.subs = [self.create_subscription(color_type, self.topics["color"], self._on_color,
+                                              self.interface_qos("color_image"), callback_group=group),
+                     self.create_subscription(CameraInfo, self.topics["color_info"], self._on_info,
+                                              self.interface_qos("color_info"), callback_group=group)]
         if self.params["use_depth"]:
             self.subs.append(self.create_subscription(color_type, self.topics["depth"], self._on_depth,
-                                                      SENSOR_QOS, callback_group=group))
+                                                      self.interface_qos("depth_image"), callback_group=group))
         self.pairer.clear()
         self.pipeline.tracker.reset()
         self._last_color = time.monotonic()

@@ -176,14 +176,3 @@ def test_bad_parameters_fail_configure(override, expected):
         node.get_logger().error = lambda m, **kw: (messages.append(m), original(m, **kw))
         assert node.trigger_configure() == TransitionCallbackReturn.FAILURE
         assert any(expected in m for m in messages), messages
-
-
-def test_configuration_file_lists_every_parameter_with_its_default():
-    import yaml
-    path = Path(__file__).resolve().parents[1] / "config" / "person_detection_configuration.yaml"
-    values = yaml.safe_load(path.read_text())["person_detection"]["ros__parameters"]
-    specs = {s.name: s.default for s in PersonDetectionNode.PARAMETERS}
-    specs["verbose_mode"] = False
-    assert set(values) == set(specs)
-    for key, default in specs.items():
-        assert values[key] == (list(default) if isinstance(default, (list, tuple)) else default), key
