@@ -10,6 +10,7 @@
   <exec_depend>dec_common</exec_depend>
   <exec_depend>dec_interfaces</exec_depend>
   <exec_depend>naoqi_bridge_msgs</exec_depend>
+  <exec_depend>pepper_sim</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>

@@ -22,7 +22,6 @@ setup(
     entry_points={
         "console_scripts": [
             "naoqi_bridge = naoqi_bridge.naoqi_bridge_node:main",
-            "fake_pepper = naoqi_bridge.fake_pepper:main",
         ],
     },
 )

@@ -40,9 +40,9 @@ def joint_states_rate() -> list:
 
 
 def render_time() -> list:
-    from naoqi_bridge.sim_backend import SimBackend
-    from naoqi_bridge.sim_scenario import load_scenario
-    from naoqi_bridge.sim_scene import load_scene
+    from pepper_sim.backend import SimBackend
+    from pepper_sim.scenario import load_scenario
+    from pepper_sim.scene import load_scene
     scenario = load_scenario(config_dir() / "sim" / "tour_default.yaml")
     scene = load_scene(config_dir() / "sim" / "dec_exhibition_scene.yaml")
     backend = SimBackend(scene, scenario, None)
@@ -69,7 +69,7 @@ def qi_round_trip() -> list:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    fake = NodeProcess([sys.executable, "-m", "naoqi_bridge.fake_pepper", "--port", str(port)])
+    fake = NodeProcess([sys.executable, "-m", "pepper_sim.fake_naoqi", "--port", str(port)])
     try:
         wait_for(lambda: "listening" in fake.output(), 20.0)
         args = ["-p", "backend:=naoqi", "-p", f"port:={port}", "-p", "camera_fps:=0.0"]

@@ -181,9 +181,9 @@ class NaoqiBridgeNode(DecLifecycleNode):
                                 camera_size=(params["camera_width"], params["camera_height"]),
                                 camera_fps=int(params["camera_fps"] or 1), cameras=params["camera_fps"] > 0,
                                 call_timeout=params["call_timeout"])
-        from .sim_backend import SimBackend
-        from .sim_scenario import load_scenario
-        from .sim_scene import load_scene
+        from pepper_sim.backend import SimBackend
+        from pepper_sim.scenario import load_scenario
+        from pepper_sim.scene import load_scene
         scenario_path = resolve_config_path(params["scenario"], "sim", (".yaml",))
         scenario = load_scenario(scenario_path)
         if params["seed"] >= 0:
@@ -418,7 +418,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         if model is not None:
             k = model.K()
         else:  # a real Pepper's top camera from its field of view
-            from .sim_camera import PEPPER_FRONT_FOV, CameraModel
+            from pepper_sim.camera import PEPPER_FRONT_FOV, CameraModel
             k = CameraModel(width, height, *PEPPER_FRONT_FOV).K()
         info.k = k
         info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]

@@ -29,7 +29,7 @@ def free_port() -> int:
 
 
 def start_fake(port: int) -> NodeProcess:
-    fake = NodeProcess([sys.executable, "-m", "naoqi_bridge.fake_pepper", "--port", str(port)])
+    fake = NodeProcess([sys.executable, "-m", "pepper_sim.fake_naoqi", "--port", str(port)])
     assert wait_for(lambda: "fake Pepper listening" in fake.output(), 20.0), fake.output()
     return fake
 

@@ -9,7 +9,7 @@ from typing import Optional
 
 import yaml
 
-from .sim_scene import PHOTOS
+from .scene import PHOTOS
 
 VIEWS = ("front", "side", "back")
 

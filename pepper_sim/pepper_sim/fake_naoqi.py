@@ -2,7 +2,7 @@
 ALTextToSpeech, ALAnimatedSpeech, ALAudioDevice, ALLeds and ALVideoDevice on a standalone libqi session,
 so the real qi protocol is exercised. Every call is recorded; ``FakeRecorder.getCalls()`` returns them.
 
-Run: python -m naoqi_bridge.fake_pepper --port 9559
+Run: python -m pepper_sim.fake_naoqi --port 9559
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The simulator's core without ROS: joints, base, map, renderer, scenario, LEDs, commands, audio."""
+"""The simulator's core without ROS: joints, base, map, renderer, scenario, LEDs, audio."""
 import math
 from pathlib import Path
 
@@ -8,15 +8,13 @@ import pytest
 from dec_common.audio import espeak, read_wav, rms, wav_bytes
 from dec_common.occupancy_map import FREE, OCCUPIED, UNKNOWN, MapError, OccupancyMap, load_map, save_map
 from dec_common.paths import config_dir
-from dec_common.pepper import JOINTS, REST_POSE, check_command
-from naoqi_bridge.commands import CommandError, joint_trajectory, pan_gains
+from dec_common.pepper import JOINTS
 from naoqi_bridge.leds import LedError, LedState, resolve_leds
-from naoqi_bridge.sim_base import BaseSim
-from naoqi_bridge.sim_camera import (PEPPER_FRONT_FOV, Billboard, CameraModel, Renderer, camera_pose,
-                                     laser_scan)
-from naoqi_bridge.sim_joints import JointSim
-from naoqi_bridge.sim_scenario import ScenarioError, ScenarioRunner, load_scenario
-from naoqi_bridge.sim_scene import load_scene, visitor_texture
+from pepper_sim.base import BaseSim
+from pepper_sim.camera import PEPPER_FRONT_FOV, Billboard, CameraModel, Renderer, camera_pose, laser_scan
+from pepper_sim.joints import JointSim
+from pepper_sim.scenario import ScenarioError, ScenarioRunner, load_scenario
+from pepper_sim.scene import load_scene, visitor_texture
 
 SIM = config_dir() / "sim"
 
@@ -64,32 +62,6 @@ def test_bezier_is_smooth_at_a_keyframe():
     v = np.diff(values) / 0.01
     assert abs(v[100] - v[98]) < 0.05      # no velocity jump through the keyframe at 1 s
     assert abs(v[0]) < 0.05 and abs(v[-1]) < 0.05   # starts and ends at rest
-
-
-def test_command_checks():
-    check = check_command(["RShoulderRoll", "HeadYaw"], [0.1, 0.3])
-    assert check.ok and check.angles[0] == pytest.approx(JOINTS["RShoulderRoll"].upper)
-    assert "RShoulderRoll 0.1000 -> -0.0087" in check.clamped[0]
-    assert check_command(["Nose"], [0.1]).rejected == ["unknown joint name 'Nose'"]
-    assert "not a number" in check_command(["HeadYaw"], [math.nan]).rejected[0]
-    assert "wheel" in check_command(["WheelFL"], [1.0]).rejected[0]
-    assert check_command(["Head"], [0.1, 0.2]).names == ["HeadYaw", "HeadPitch"]
-    assert "2 joint names but 3 angles" in check_command(["Head"], [0.1, 0.2, 0.3]).rejected[0]
-    rel = check_command(["HeadYaw"], [3.0], relative=True, current={"HeadYaw": 0.5})
-    assert rel.angles[0] == pytest.approx(JOINTS["HeadYaw"].upper - 0.5)
-
-
-def test_trajectory_command_validation():
-    cmd = joint_trajectory(["HeadYaw", "HeadPitch"], [0.1, 0.2, -0.1, 2.0], [1.0, 2.0, 1.0, 2.0], False, {})
-    assert cmd.keyframes == [[0.1, 0.2], [-0.1, pytest.approx(JOINTS["HeadPitch"].upper)]] and cmd.clamped
-    with pytest.raises(CommandError, match="strictly increasing"):
-        joint_trajectory(["HeadYaw"], [0.1, 0.2], [2.0, 1.0], False, {})
-    with pytest.raises(CommandError, match="do not divide"):
-        joint_trajectory(["HeadYaw", "HeadPitch"], [0.1, 0.2, 0.3], [1.0, 2.0, 3.0], False, {})
-    with pytest.raises(CommandError, match="unknown joint name 'Tail'"):
-        joint_trajectory(["Tail"], [0.1], [1.0], False, {})
-    assert pan_gains(0.0) == (pytest.approx(1.0), pytest.approx(1.0))
-    assert pan_gains(-1.0)[1] == pytest.approx(0.0, abs=1e-9)
 
 
 # ---------------------------------------------------------------------- map and base

@@ -14,7 +14,7 @@ import numpy as np
 
 from dec_common.occupancy_map import FREE, OccupancyMap
 
-from .sim_scene import Quad, Scene
+from .scene import Quad, Scene
 
 TORSO_HEIGHT = 0.820                      # torso above the floor at zero hip/knee angles (m)
 NECK_OFFSET = np.array([-0.038, 0.0, 0.1699])

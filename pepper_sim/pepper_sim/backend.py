@@ -12,15 +12,15 @@ import numpy as np
 from dec_common.audio import espeak, resample
 from dec_common.pepper import JOINTS, REST_POSE
 
-from .backend import BackendError, CameraFrame, Odometry, RobotBackend
-from .leds import LedState
-from .sim_audio import CHANNEL_MAP, MIC_RATE, MicrophoneSim, SpeakerSim
-from .sim_base import BaseSim
-from .sim_camera import (PEPPER_FRONT_FOV, REALSENSE_FOV, Billboard, CameraModel, FaceTruth, Renderer,
+from naoqi_bridge.backend import BackendError, CameraFrame, Odometry, RobotBackend
+from naoqi_bridge.leds import LedState
+from .audio import CHANNEL_MAP, MIC_RATE, MicrophoneSim, SpeakerSim
+from .base import BaseSim
+from .camera import (PEPPER_FRONT_FOV, REALSENSE_FOV, Billboard, CameraModel, FaceTruth, Renderer,
                          camera_pose, laser_scan, project_faces)
-from .sim_joints import JointSim
-from .sim_scenario import Scenario, ScenarioRunner
-from .sim_scene import Scene, face_in_texture, visitor_texture
+from .joints import JointSim
+from .scenario import Scenario, ScenarioRunner
+from .scene import Scene, face_in_texture, visitor_texture
 
 WHEEL_RADIUS = 0.07
 PEPPER_VOICE = "en-us+m3"
