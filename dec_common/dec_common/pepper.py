@@ -1,4 +1,5 @@
-"""Pepper's joints: NAOqi names, limits, maximum velocities, groups and the rest pose (no rclpy).
+"""Pepper's joints (NAOqi names, limits, maximum velocities, groups, the rest pose), LEDs, cameras and
+laser (no rclpy).
 
 Figures from the Pepper URDF (ros-naoqi pepper_description) and the DEC modules; see
 ../shared/reference/pepper-robot.md. Angles in radians; hands are an open fraction 0..1.
@@ -132,3 +133,90 @@ def check_command(names: Sequence[str], angles: Iterable[float], relative: bool 
         out_names.append(name)
         out_angles.append(limited - (current or {}).get(name, 0.0) if relative else limited)
     return CommandCheck(out_names, out_angles, clamped, rejected)
+
+
+# ---------------------------------------------------------------------- LEDs
+FACE_RIGHT = tuple(f"FaceLedRight{i}" for i in range(8))
+FACE_LEFT = tuple(f"FaceLedLeft{i}" for i in range(8))
+EARS = tuple(f"RightEarLed{i}" for i in range(1, 11)) + tuple(f"LeftEarLed{i}" for i in range(1, 11))
+CHEST = ("ChestLedRed", "ChestLedGreen", "ChestLedBlue")
+LED_GROUPS = {
+    "FaceLeds": FACE_RIGHT + FACE_LEFT, "FaceLedsRight": FACE_RIGHT, "FaceLedsLeft": FACE_LEFT,
+    "RightFaceLeds": FACE_RIGHT, "LeftFaceLeds": FACE_LEFT,
+    "EarLeds": EARS, "ChestLeds": CHEST, "AllLeds": FACE_RIGHT + FACE_LEFT + EARS + CHEST,
+}
+ALL_LEDS = LED_GROUPS["AllLeds"]
+
+
+class LedError(ValueError):
+    """An LED or group name NAOqi does not know."""
+
+
+def resolve_leds(target: str) -> tuple[str, ...]:
+    """LED names of a group or single LED name; LedError for an unknown name."""
+    if target in LED_GROUPS:
+        return LED_GROUPS[target]
+    if target in ALL_LEDS:
+        return (target,)
+    raise LedError(f"unknown LED or group '{target}' (groups: {', '.join(LED_GROUPS)}; or a single LED "
+                   f"such as FaceLedRight1)")
+
+
+# ---------------------------------------------------------------------- cameras and laser
+PEPPER_FRONT_FOV = (55.20, 44.30)         # top camera, degrees, horizontal x vertical
+REALSENSE_FOV = (69.50, 42.50)            # the RealSense colour camera some DEC robots carry
+
+
+@dataclass
+class CameraModel:
+    """A pinhole camera from its field of view (no distortion)."""
+    width: int
+    height: int
+    hfov_deg: float
+    vfov_deg: float
+
+    @property
+    def fx(self) -> float:
+        return (self.width / 2.0) / math.tan(math.radians(self.hfov_deg) / 2.0)
+
+    @property
+    def fy(self) -> float:
+        return (self.height / 2.0) / math.tan(math.radians(self.vfov_deg) / 2.0)
+
+    @property
+    def cx(self) -> float:
+        return (self.width - 1) / 2.0
+
+    @property
+    def cy(self) -> float:
+        return (self.height - 1) / 2.0
+
+    def K(self) -> list[float]:  # noqa: N802 (the camera matrix's usual name)
+        return [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0]
+
+
+def colour_camera(camera_type: str, width: int, height: int) -> CameraModel:
+    """The colour camera of ``camera_type`` (pepper: the top camera; realsense) at an image size."""
+    return CameraModel(width, height, *(PEPPER_FRONT_FOV if camera_type == "pepper" else REALSENSE_FOV))
+
+
+@dataclass(frozen=True)
+class LaserGeometry:
+    """A planar scan at the base: ``beams`` angles evenly from ``angle_min`` to ``angle_max`` (rad)."""
+    angle_min: float
+    angle_max: float
+    beams: int
+    range_min: float
+    range_max: float
+
+    @property
+    def increment(self) -> float:
+        return (self.angle_max - self.angle_min) / (self.beams - 1)
+
+    def angles(self):
+        import numpy as np
+        return np.linspace(self.angle_min, self.angle_max, self.beams)
+
+
+#: the base lasers as one scan: +-120 degrees, 121 beams, 0.1..5 m
+PEPPER_LASER = LaserGeometry(-2.0944, 2.0944, 121, 0.1, 5.0)

@@ -5,13 +5,13 @@ from __future__ import annotations
 import math
 import threading
 import time
-from typing import Callable, Optional
+from typing import Any, Callable, Optional
 
 import numpy as np
 
 from dec_common.audio import resample, to_int16
-
-from .backend import BackendError, CameraFrame, Odometry, RobotBackend
+from dec_common.pepper import PEPPER_FRONT_FOV, CameraModel
+from dec_common.robot_backend import BackendError, CameraFrame, Log, Odometry, RobotBackend
 
 AUDIO_RATE = 48000
 MAX_BUFFER_FRAMES = 16384
@@ -98,6 +98,16 @@ class NaoqiBackend(RobotBackend):
         self._last_angles: dict[str, float] = {}
         self._last_angles_t = 0.0
         self.connect_count = 0
+
+    @classmethod
+    def from_params(cls, params: dict[str, Any], log: Log) -> "NaoqiBackend":
+        url = f"{params['transport']}://{params['robot_ip']}:{params['port']}"
+        log("info", f"naoqi backend: robot at {url}" + (f" as {params['user']}" if params["user"] else ""))
+        return cls(url, params["user"], params["password"], log=log,
+                   reconnect_max_delay=params["reconnect_max_delay"],
+                   camera_size=(params["camera_width"], params["camera_height"]),
+                   camera_fps=int(params["camera_fps"] or 1), cameras=params["camera_fps"] > 0,
+                   call_timeout=params["call_timeout"])
 
     # ------------------------------------------------------------------ connection
     @property
@@ -345,3 +355,7 @@ class NaoqiBackend(RobotBackend):
                 depth = mm.astype(np.float32) / 1000.0
         stamp = float(image[4]) + float(image[5]) * 1e-6
         return CameraFrame(rgb=rgb, depth_m=depth, stamp=stamp)
+
+    def camera_model(self, which: str, width: int, height: int) -> CameraModel:
+        """Both images from the top camera's field of view (the depth camera's own is not modelled)."""
+        return CameraModel(width, height, *PEPPER_FRONT_FOV)

@@ -62,7 +62,7 @@ def isolated_ros_domain(monkeypatch, module_domain):
     monkeypatch.setenv("ROS_DOMAIN_ID", str(module_domain))
 
 
-def test_naoqi_backend_against_fake_pepper(module_domain, tmp_path):
+def test_naoqi_backend_against_fake_naoqi(module_domain, tmp_path):
     port = free_port()
     fake = start_fake(port)
     args = ["-p", "backend:=naoqi", "-p", "robot_ip:=127.0.0.1", "-p", f"port:={port}", "-p", "camera_fps:=5.0",

@@ -2,25 +2,27 @@
 from __future__ import annotations
 
 import math
+import os
 import threading
 import time
 from pathlib import Path
-from typing import Callable, Optional, Sequence
+from typing import Any, Optional
 
 import numpy as np
 
-from dec_common.audio import espeak, resample
-from dec_common.pepper import JOINTS, REST_POSE
+from dec_common.audio import espeak
+from dec_common.paths import resolve_config_path, workspace_root
+from dec_common.pepper import PEPPER_LASER, REST_POSE, CameraModel, LaserGeometry, colour_camera
+from dec_common.robot_backend import (BackendError, CameraFrame, GroundTruth, Log, Odometry, RobotBackend,
+                                      VisitorTruth)
 
-from naoqi_bridge.backend import BackendError, CameraFrame, Odometry, RobotBackend
-from naoqi_bridge.leds import LedState
 from .audio import CHANNEL_MAP, MIC_RATE, MicrophoneSim, SpeakerSim
 from .base import BaseSim
-from .camera import (PEPPER_FRONT_FOV, REALSENSE_FOV, Billboard, CameraModel, FaceTruth, Renderer,
-                         camera_pose, laser_scan, project_faces)
+from .camera import Billboard, FaceTruth, Renderer, camera_pose, laser_scan, project_faces
 from .joints import JointSim
-from .scenario import Scenario, ScenarioRunner
-from .scene import Scene, face_in_texture, visitor_texture
+from .leds import LedState
+from .scenario import Scenario, ScenarioRunner, load_scenario
+from .scene import Scene, face_in_texture, load_scene, visitor_texture
 
 WHEEL_RADIUS = 0.07
 PEPPER_VOICE = "en-us+m3"
@@ -34,7 +36,7 @@ class SimBackend(RobotBackend):
     def __init__(self, scene: Scene, scenario: Scenario, run_dir: Optional[Path], camera_type: str = "pepper",
                  width: int = 640, height: int = 480, physics_rate: float = 100.0, odom_scale_error: float = 0.0,
                  odom_yaw_drift: float = 0.0, odom_noise: float = 0.0, mic_chunk_frames: int = 4096,
-                 laser_angles: Optional[np.ndarray] = None, laser_range: float = 5.0, visitor_gain: float = 0.6,
+                 laser: LaserGeometry = PEPPER_LASER, visitor_gain: float = 0.6,
                  speaker_echo_gain: float = 0.0, render_scale: float = 0.5):
         self.scene = scene
         self.scenario = scenario
@@ -43,9 +45,9 @@ class SimBackend(RobotBackend):
         self.base = BaseSim(room=scene.room, odom_scale_error=odom_scale_error, odom_yaw_drift=odom_yaw_drift,
                             odom_noise=odom_noise, seed=scenario.seed)
         self.base.place(*scenario.robot_start)
-        fov = PEPPER_FRONT_FOV if camera_type == "pepper" else REALSENSE_FOV
-        self.camera_model = CameraModel(width, height, *fov)
-        self.renderer = Renderer(scene, self.camera_model, background_scale=render_scale)
+        self.camera_type = camera_type
+        self.front_camera = colour_camera(camera_type, width, height)
+        self.renderer = Renderer(scene, self.front_camera, background_scale=render_scale)
         self.mic = MicrophoneSim(noise_rms=scenario.room_noise, seed=scenario.seed, chunk_frames=mic_chunk_frames)
         self.speakers = SpeakerSim(Path(run_dir) / "robot_audio" if run_dir else None,
                                    on_sound=self._echo if speaker_echo_gain > 0 else None)
@@ -53,8 +55,8 @@ class SimBackend(RobotBackend):
         self.visitor_gain = visitor_gain
         self.led_state = LedState()
         self.physics_dt = 1.0 / physics_rate
-        self.laser_angles = laser_angles if laser_angles is not None else np.linspace(-2.0944, 2.0944, 121)
-        self.laser_range = laser_range
+        self.laser_shape = laser
+        self.laser_angles = laser.angles()
         self.wheels = {"WheelFL": 0.0, "WheelFR": 0.0, "WheelB": 0.0}
         self._lock = threading.RLock()
         self._stop = threading.Event()
@@ -62,6 +64,27 @@ class SimBackend(RobotBackend):
         self._mic_callback = None
         self._t_start = 0.0
         self.sim_time = 0.0
+
+    @classmethod
+    def from_params(cls, params: dict[str, Any], log: Log) -> "SimBackend":
+        """The scenario, its scene and the run folder from the bridge's parameters (pepper_sim.parameters)."""
+        scenario = load_scenario(resolve_config_path(params["scenario"], "sim", (".yaml",)))
+        if params["seed"] >= 0:
+            scenario.seed = params["seed"]
+        scene = load_scene(resolve_config_path(scenario.scene, "sim", (".yaml",))
+                           if not Path(scenario.scene).is_absolute() else Path(scenario.scene))
+        out = params["output_dir"] or os.environ.get("DEC_RUN_DIR")
+        if not out:
+            out = str(workspace_root() / "runs" / (time.strftime("%Y%m%d-%H%M%S") + "-naoqi_bridge"))
+        output_dir = Path(out)
+        log("info", f"sim backend: scenario '{scenario.name}' ({len(scenario.visitors)} visitors), "
+                    f"robot audio to {output_dir / 'robot_audio'}")
+        return cls(scene, scenario, output_dir, camera_type=params["camera_type"],
+                   width=params["camera_width"], height=params["camera_height"],
+                   physics_rate=params["physics_rate"], odom_scale_error=params["odom_scale_error"],
+                   odom_yaw_drift=params["odom_yaw_drift"], odom_noise=params["odom_noise"],
+                   mic_chunk_frames=params["audio_chunk_frames"], visitor_gain=params["visitor_gain"],
+                   speaker_echo_gain=params["speaker_echo_gain"], render_scale=params["render_scale"])
 
     # ------------------------------------------------------------------ lifecycle
     def start(self) -> None:
@@ -150,13 +173,17 @@ class SimBackend(RobotBackend):
         with self._lock:
             self.base.reset_odometry()
 
-    def ground_truth(self) -> dict:
+    @property
+    def has_ground_truth(self) -> bool:
+        return True
+
+    def ground_truth(self) -> GroundTruth:
         with self._lock:
             t = self.base.true
-            visitors = [{"id": v.id, "x": v.x, "y": v.y, "view": v.view, "looks_at_robot": v.looks_at_robot,
-                         "height": v.height} for v in self.runner.present()]
-            return {"robot": (t.x, t.y, t.theta), "blocked": self.base.blocked, "visitors": visitors,
-                    "sim_time": self.sim_time}
+            visitors = [VisitorTruth(v.id, v.x, v.y, v.height, v.view, v.looks_at_robot)
+                        for v in self.runner.present()]
+            return GroundTruth((t.x, t.y, t.theta), visitors, self.led_state.snapshot(), self.base.blocked,
+                               self.sim_time)
 
     # ------------------------------------------------------------------ commands
     def set_angles(self, names, angles, speed, relative) -> None:
@@ -204,9 +231,6 @@ class SimBackend(RobotBackend):
         if wait > 0:
             time.sleep(wait)
 
-    def leds(self):
-        return self.led_state.snapshot()
-
     def play(self, samples, rate, label, should_stop, on_progress=None):
         return self.speakers.play(samples, rate, label, should_stop, on_progress)
 
@@ -247,10 +271,18 @@ class SimBackend(RobotBackend):
             faces = self._face_truths(position)
         rgb, depth = self.renderer.render(position, rot, billboards)
         return CameraFrame(rgb=rgb, depth_m=depth, stamp=stamp,
-                           faces=project_faces(self.camera_model, position, rot, depth, faces))
+                           faces=project_faces(self.front_camera, position, rot, depth, faces))
+
+    def camera_model(self, which: str, width: int, height: int) -> CameraModel:
+        """The depth image is rendered with the colour camera's model, so both share it."""
+        return colour_camera(self.camera_type, width, height)
+
+    def laser_geometry(self) -> LaserGeometry:
+        return self.laser_shape
 
     def laser(self) -> np.ndarray:
         with self._lock:
             b = self.base.true
             obstacles = [(v.x, v.y, 0.22) for v in self.runner.present()]
-        return laser_scan(self.scene.room, b.x, b.y, b.theta, self.laser_angles, obstacles, self.laser_range)
+        return laser_scan(self.scene.room, b.x, b.y, b.theta, self.laser_angles, obstacles,
+                          self.laser_shape.range_max, self.laser_shape.range_min)

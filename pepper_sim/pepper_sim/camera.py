@@ -13,42 +13,14 @@ from typing import Iterable, Optional
 import numpy as np
 
 from dec_common.occupancy_map import FREE, OccupancyMap
+from dec_common.pepper import CameraModel
+from dec_common.robot_backend import ImageFace
 
 from .scene import Quad, Scene
 
 TORSO_HEIGHT = 0.820                      # torso above the floor at zero hip/knee angles (m)
 NECK_OFFSET = np.array([-0.038, 0.0, 0.1699])
 CAMERA_TOP_OFFSET = np.array([0.0868, 0.0, 0.1631])
-PEPPER_FRONT_FOV = (55.20, 44.30)         # degrees, horizontal x vertical
-REALSENSE_FOV = (69.50, 42.50)
-
-
-@dataclass
-class CameraModel:
-    """A pinhole camera from its field of view."""
-    width: int
-    height: int
-    hfov_deg: float
-    vfov_deg: float
-
-    @property
-    def fx(self) -> float:
-        return (self.width / 2.0) / math.tan(math.radians(self.hfov_deg) / 2.0)
-
-    @property
-    def fy(self) -> float:
-        return (self.height / 2.0) / math.tan(math.radians(self.vfov_deg) / 2.0)
-
-    @property
-    def cx(self) -> float:
-        return (self.width - 1) / 2.0
-
-    @property
-    def cy(self) -> float:
-        return (self.height - 1) / 2.0
-
-    def K(self) -> list[float]:
-        return [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0]
 
 
 def rotation(yaw: float, pitch: float) -> np.ndarray:
@@ -266,19 +238,6 @@ class FaceTruth:
     centre: np.ndarray
     width: float
     height: float
-    mutual_gaze: bool
-    head_yaw: float
-
-
-@dataclass
-class ImageFace:
-    """A face as it appears in one rendered image (pixels; depth along the optical axis in metres)."""
-    id: str
-    u: float
-    v: float
-    width: float
-    height: float
-    depth: float
     mutual_gaze: bool
     head_yaw: float
 

@@ -8,11 +8,11 @@ import pytest
 from dec_common.audio import espeak, read_wav, rms, wav_bytes
 from dec_common.occupancy_map import FREE, OCCUPIED, UNKNOWN, MapError, OccupancyMap, load_map, save_map
 from dec_common.paths import config_dir
-from dec_common.pepper import JOINTS
-from naoqi_bridge.leds import LedError, LedState, resolve_leds
+from dec_common.pepper import JOINTS, PEPPER_FRONT_FOV, CameraModel, LedError, resolve_leds
 from pepper_sim.base import BaseSim
-from pepper_sim.camera import PEPPER_FRONT_FOV, Billboard, CameraModel, Renderer, camera_pose, laser_scan
+from pepper_sim.camera import Billboard, Renderer, camera_pose, laser_scan
 from pepper_sim.joints import JointSim
+from pepper_sim.leds import LedState
 from pepper_sim.scenario import ScenarioError, ScenarioRunner, load_scenario
 from pepper_sim.scene import load_scene, visitor_texture
 

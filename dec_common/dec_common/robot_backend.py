@@ -1,11 +1,18 @@
-"""What a robot backend offers the bridge node: the same calls for the simulator and for NAOqi."""
+"""What a robot backend offers naoqi_bridge: the same calls for a real Pepper (naoqi_bridge's NAOqi backend)
+and for the simulated one (pepper_sim). Here, not in naoqi_bridge, because both packages implement it and
+the bridge depends on pepper_sim (no rclpy)."""
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import Callable, Optional, Sequence
+from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
+
+from .pepper import PEPPER_LASER, CameraModel, LaserGeometry
+
+#: log(level, text) with level "info", "warn" or "error"
+Log = Callable[[str, str], None]
 
 
 @dataclass
@@ -19,11 +26,45 @@ class Odometry:
 
 
 @dataclass
+class ImageFace:
+    """A face as it appears in one image (pixels; depth along the optical axis in metres)."""
+    id: str
+    u: float
+    v: float
+    width: float
+    height: float
+    depth: float
+    mutual_gaze: bool
+    head_yaw: float
+
+
+@dataclass
 class CameraFrame:
     rgb: np.ndarray              # H x W x 3 uint8
     depth_m: Optional[np.ndarray]  # H x W float32 metres (0 = no return), aligned with rgb
     stamp: float                 # time.time() of the capture
-    faces: list = field(default_factory=list)  # sim only: ground-truth ImageFace list for this image
+    faces: Optional[list[ImageFace]] = None  # ground truth (a simulator): every visible face in this image
+
+
+@dataclass
+class VisitorTruth:
+    """Where a simulated visitor is (map frame) and how they stand."""
+    id: str
+    x: float
+    y: float
+    height: float
+    view: str                    # front, side or back: the way they face the robot
+    looks_at_robot: bool
+
+
+@dataclass
+class GroundTruth:
+    """What a simulator knows exactly, for tests and benchmarks."""
+    robot: tuple[float, float, float]          # x, y, theta in the map
+    visitors: list[VisitorTruth] = field(default_factory=list)
+    leds: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+    blocked: bool = False                      # the base is pressed against a wall
+    sim_time: float = 0.0
 
 
 class BackendError(RuntimeError):
@@ -34,6 +75,11 @@ class RobotBackend(ABC):
     """The robot, whatever it is. Blocking calls are made from the bridge's worker threads."""
 
     name = "abstract"
+
+    @classmethod
+    @abstractmethod
+    def from_params(cls, params: dict[str, Any], log: Log) -> "RobotBackend":
+        """The backend the bridge's parameters describe (not started)."""
 
     @abstractmethod
     def start(self) -> None:
@@ -95,17 +141,31 @@ class RobotBackend(ABC):
         """The latest frame of a camera ('front'), or None."""
         return None
 
+    @abstractmethod
+    def camera_model(self, which: str, width: int, height: int) -> CameraModel:
+        """The intrinsics of an image of this size from camera ``which`` ('front' or 'depth')."""
+
     def laser(self) -> Optional[np.ndarray]:
-        """Ranges of the base laser (angles from the node's laser parameters), or None."""
+        """Ranges of the base laser along ``laser_geometry().angles()``, or None."""
         return None
+
+    def laser_geometry(self) -> LaserGeometry:
+        """Angles and range limits of the ranges ``laser()`` returns."""
+        return PEPPER_LASER
 
     def set_microphone_callback(self, callback: Optional[Callable[[np.ndarray, int, list], None]]) -> None:
         """callback(int16 interleaved samples, sample rate, channel map) for each microphone block."""
         self._mic_callback = callback
 
-    def leds(self) -> dict[str, tuple[float, float, float]]:
-        return {}
+    def robot_said(self, text: str) -> None:
+        """Robot-speech hook: the robot finished saying ``text`` through another path (text_to_speech's
+        streamed audio). A simulator tells its visitors; a real robot's listeners heard it themselves."""
 
-    def ground_truth(self) -> Optional[dict]:
-        """Simulator only: {'robot': (x, y, theta), 'visitors': [...]}."""
+    @property
+    def has_ground_truth(self) -> bool:
+        """Whether ground_truth() answers and camera frames carry the faces in view (a simulator)."""
+        return False
+
+    def ground_truth(self) -> Optional[GroundTruth]:
+        """A simulator's exact state; None from a real robot."""
         return None

@@ -1,33 +1,10 @@
-"""Pepper's LED names and groups, and an LED state model with fades (no rclpy)."""
+"""The simulated LEDs: every LED's colour, with fades (no rclpy)."""
 from __future__ import annotations
 
 import threading
 import time
 
-FACE_RIGHT = tuple(f"FaceLedRight{i}" for i in range(8))
-FACE_LEFT = tuple(f"FaceLedLeft{i}" for i in range(8))
-EARS = tuple(f"RightEarLed{i}" for i in range(1, 11)) + tuple(f"LeftEarLed{i}" for i in range(1, 11))
-CHEST = ("ChestLedRed", "ChestLedGreen", "ChestLedBlue")
-LED_GROUPS = {
-    "FaceLeds": FACE_RIGHT + FACE_LEFT, "FaceLedsRight": FACE_RIGHT, "FaceLedsLeft": FACE_LEFT,
-    "RightFaceLeds": FACE_RIGHT, "LeftFaceLeds": FACE_LEFT,
-    "EarLeds": EARS, "ChestLeds": CHEST, "AllLeds": FACE_RIGHT + FACE_LEFT + EARS + CHEST,
-}
-ALL_LEDS = LED_GROUPS["AllLeds"]
-
-
-class LedError(ValueError):
-    pass
-
-
-def resolve_leds(target: str) -> tuple[str, ...]:
-    """LED names of a group or single LED name; LedError for an unknown name."""
-    if target in LED_GROUPS:
-        return LED_GROUPS[target]
-    if target in ALL_LEDS:
-        return (target,)
-    raise LedError(f"unknown LED or group '{target}' (groups: {', '.join(LED_GROUPS)}; or a single LED "
-                   f"such as FaceLedRight1)")
+from dec_common.pepper import ALL_LEDS, resolve_leds
 
 
 class LedState:

@@ -1,0 +1,144 @@
+"""Backend readings as ROS messages: joint states, odometry, laser, images, camera info, microphone audio and
+a simulator's ground truth (message classes only, no rclpy)."""
+from __future__ import annotations
+
+import array
+import math
+import time
+from typing import Callable, Optional, Sequence
+
+import numpy as np
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState, LaserScan
+from std_msgs.msg import Header
+
+from dec_common.geometry import yaw_quaternion
+from dec_common.pepper import CameraModel, LaserGeometry
+from dec_common.robot_backend import CameraFrame, GroundTruth, ImageFace
+from dec_common.robot_backend import Odometry as OdometryReading
+from dec_interfaces.msg import Face, FaceDetection, Person, PersonDetection
+from naoqi_bridge_msgs.msg import AudioBuffer
+
+
+def stamp(t: float) -> Time:
+    return Time(sec=int(t), nanosec=int((t % 1.0) * 1e9))
+
+
+def header(frame: str, t: Optional[float] = None) -> Header:
+    """A header in ``frame`` at ``t`` (time.time(); now when None)."""
+    return Header(stamp=stamp(t if t is not None else time.time()), frame_id=frame)
+
+
+def joint_state(names: Sequence[str], positions: Sequence[float], velocities: Sequence[float]) -> JointState:
+    return JointState(header=header("base_link"), name=list(names), position=[float(p) for p in positions],
+                      velocity=[float(v) for v in velocities])
+
+
+def _pose_msg(frame: str, child: str, x: float, y: float, theta: float) -> Odometry:
+    msg = Odometry(header=header(frame), child_frame_id=child)
+    msg.pose.pose.position.x, msg.pose.pose.position.y = float(x), float(y)
+    o = msg.pose.pose.orientation
+    o.x, o.y, o.z, o.w = yaw_quaternion(theta)
+    return msg
+
+
+def odometry(odom: OdometryReading) -> Odometry:
+    """odom -> base_footprint with the body-frame velocity."""
+    msg = _pose_msg("odom", "base_footprint", odom.x, odom.y, odom.theta)
+    msg.twist.twist.linear.x, msg.twist.twist.linear.y = float(odom.vx), float(odom.vy)
+    msg.twist.twist.angular.z = float(odom.wz)
+    return msg
+
+
+def laser_scan(ranges: Sequence[float], geometry: LaserGeometry, rate: float) -> LaserScan:
+    msg = LaserScan(header=header("base_footprint"), range_min=float(geometry.range_min),
+                    range_max=float(geometry.range_max))
+    msg.angle_min, msg.angle_max = float(geometry.angle_min), float(geometry.angle_max)
+    msg.angle_increment = float(geometry.increment)
+    msg.scan_time = 1.0 / max(rate, 1e-3)
+    msg.ranges = [float(r) for r in ranges]
+    return msg
+
+
+def rgb_image(hdr: Header, rgb: np.ndarray) -> Image:
+    h, w = rgb.shape[:2]
+    return Image(header=hdr, height=h, width=w, encoding="rgb8", step=w * 3, data=rgb.tobytes())
+
+
+def jpeg_image(hdr: Header, rgb: np.ndarray, quality: int) -> Optional[CompressedImage]:
+    """The colour image as JPEG, or None when OpenCV cannot encode it."""
+    import cv2
+    ok, jpeg = cv2.imencode(".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality])
+    return CompressedImage(header=hdr, format="jpeg", data=jpeg.tobytes()) if ok else None
+
+
+def depth_image(hdr: Header, depth_m: np.ndarray) -> Image:
+    """16UC1 in millimetres (0: no return)."""
+    mm = np.clip(depth_m * 1000.0, 0, 65535).astype(np.uint16)
+    h, w = mm.shape
+    return Image(header=hdr, height=h, width=w, encoding="16UC1", step=w * 2, data=mm.tobytes())
+
+
+def camera_info(hdr: Header, model: CameraModel) -> CameraInfo:
+    """A pinhole CameraInfo without distortion."""
+    k = model.K()
+    return CameraInfo(header=hdr, width=model.width, height=model.height, distortion_model="plumb_bob",
+                      d=[0.0] * 5, k=k, r=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+                      p=[k[0], 0.0, k[2], 0.0, 0.0, k[4], k[5], 0.0, 0.0, 0.0, 1.0, 0.0])
+
+
+def camera_messages(frame: CameraFrame, optical_frame: str, model: Callable[[str, int, int], CameraModel],
+                    jpeg_quality: Optional[int] = None, depth: bool = True) -> dict[str, object]:
+    """Everything one front camera frame is published as, keyed like the bridge's publishers: the colour
+    image and its camera_info, the JPEG (with ``jpeg_quality``), the depth image and its camera_info (with
+    ``depth`` and a depth image), and a simulator's ground-truth faces. ``model(which, width, height)``
+    gives the intrinsics."""
+    hdr = header(optical_frame, frame.stamp)
+    h, w = frame.rgb.shape[:2]
+    out: dict[str, object] = {"color": rgb_image(hdr, frame.rgb), "color_info": camera_info(hdr, model("front", w, h))}
+    if frame.faces is not None:
+        out["sim_faces"] = face_detection(hdr, frame.faces)
+    jpeg = jpeg_image(hdr, frame.rgb, jpeg_quality) if jpeg_quality is not None else None
+    if jpeg is not None:
+        out["compressed"] = jpeg
+    if depth and frame.depth_m is not None:
+        dh, dw = frame.depth_m.shape
+        out["depth"] = depth_image(hdr, frame.depth_m)
+        out["depth_info"] = camera_info(hdr, model("depth", dw, dh))
+    return out
+
+
+def audio_buffer(samples: np.ndarray, rate: int, channel_map: Sequence[int]) -> AudioBuffer:
+    msg = AudioBuffer(header=header("Head"), frequency=rate, channel_map=list(channel_map))
+    msg.data = array.array("h", samples.astype(np.int16).tobytes())
+    return msg
+
+
+def face_detection(hdr: Header, faces: Sequence[ImageFace]) -> FaceDetection:
+    """Ground-truth faces in face_detection's format, with the header of the image they are in."""
+    return FaceDetection(header=hdr, faces=[
+        Face(label_id=f.id, centroid=Point(x=f.u, y=f.v, z=f.depth), width=float(f.width),
+             height=float(f.height), confidence=1.0, mutual_gaze=f.mutual_gaze, head_yaw=float(f.head_yaw))
+        for f in faces])
+
+
+def ground_truth(truth: GroundTruth) -> dict[str, object]:
+    """The robot's pose (Odometry in map), the visitors (PersonDetection in map) and the LEDs
+    (DiagnosticStatus), keyed like the bridge's ground-truth topics."""
+    people = PersonDetection(header=header("map"))
+    for v in truth.visitors:
+        people.persons.append(Person(label_id=v.id, class_name=v.view, confidence=1.0 if v.looks_at_robot else 0.5,
+                                     position=Point(x=float(v.x), y=float(v.y), z=float(v.height)),
+                                     centroid=Point(x=math.nan, y=math.nan, z=math.nan)))
+    leds = truth.leds
+    return {
+        "sim_pose": _pose_msg("map", "base_footprint", *truth.robot),
+        "sim_visitors": people,
+        "sim_leds": DiagnosticStatus(
+            name="leds", message=f"{sum(1 for c in leds.values() if any(c))} of {len(leds)} lit",
+            values=[KeyValue(key=k, value=" ".join(f"{c:.3f}" for c in rgb)) for k, rgb in leds.items()]),
+    }

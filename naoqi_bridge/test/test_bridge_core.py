@@ -1,0 +1,153 @@
+"""The bridge's core without rclpy: message conversions, checked commands, audio files and the sensor
+streams, over the simulated Pepper and over a backend that only has what the interface requires."""
+import math
+import time
+
+import numpy as np
+import pytest
+
+from dec_common.audio import wav_bytes
+from dec_common.paths import config_dir
+from dec_common.pepper import PEPPER_FRONT_FOV, PEPPER_LASER, CameraModel
+from dec_common.robot_backend import BackendError, CameraFrame, GroundTruth, ImageFace, VisitorTruth
+from naoqi_bridge import conversions as convert
+from naoqi_bridge.audio_files import AudioFiles, stream_frames
+from naoqi_bridge.commands import BaseWatchdog, CommandError, SpeechQueue, backend_call, joint_angles
+from naoqi_bridge.naoqi_backend import NaoqiBackend
+from naoqi_bridge.parameters import PARAMETERS
+from naoqi_bridge.streams import SensorStreams
+from pepper_sim.backend import SimBackend
+
+DEFAULTS = {spec.name: spec.default for spec in PARAMETERS}
+
+
+def test_camera_info_and_laser_scan_follow_the_models():
+    model = CameraModel(640, 480, *PEPPER_FRONT_FOV)
+    info = convert.camera_info(convert.header("CameraTop_optical_frame", 12.5), model)
+    assert (info.width, info.height) == (640, 480) and info.header.stamp.sec == 12
+    assert info.k[0] == pytest.approx(320 / math.tan(math.radians(55.2) / 2)) and info.k[2] == pytest.approx(319.5)
+    assert list(info.p) == [info.k[0], 0.0, info.k[2], 0.0, 0.0, info.k[4], info.k[5], 0.0, 0.0, 0.0, 1.0, 0.0]
+    scan = convert.laser_scan(np.full(121, 2.0), PEPPER_LASER, 10.0)
+    assert scan.angle_min == pytest.approx(-2.0944) and scan.angle_increment == pytest.approx(4.1888 / 120)
+    assert (scan.range_min, scan.range_max, scan.scan_time) == (pytest.approx(0.1), 5.0, pytest.approx(0.1))
+
+
+def test_camera_messages_and_ground_truth():
+    rgb = np.zeros((48, 64, 3), np.uint8)
+    depth = np.full((48, 64), 1.5, np.float32)
+    face = ImageFace("v1", 30.0, 20.0, 8.0, 10.0, 1.5, True, 0.0)
+    frame = CameraFrame(rgb, depth, 100.0, faces=[face])
+
+    def model(which, w, h):
+        return CameraModel(w, h, *PEPPER_FRONT_FOV)
+
+    msgs = convert.camera_messages(frame, "CameraTop_optical_frame", model, jpeg_quality=80)
+    assert set(msgs) == {"color", "color_info", "compressed", "depth", "depth_info", "sim_faces"}
+    assert msgs["depth"].encoding == "16UC1" and np.frombuffer(bytes(msgs["depth"].data), np.uint16)[0] == 1500
+    assert msgs["sim_faces"].faces[0].label_id == "v1" and msgs["sim_faces"].faces[0].centroid.z == 1.5
+    robot_frame = CameraFrame(rgb, None, 100.0)                    # a real robot: no depth here, no truth
+    assert set(convert.camera_messages(robot_frame, "f", model, depth=True)) == {"color", "color_info"}
+    truth = convert.ground_truth(GroundTruth((1.0, 2.0, 0.5), [VisitorTruth("v1", 3.0, 4.0, 1.7, "side", False)],
+                                             {"FaceLedRight1": (1.0, 0.0, 0.0), "ChestLedRed": (0.0, 0.0, 0.0)}))
+    assert truth["sim_pose"].header.frame_id == "map" and truth["sim_pose"].pose.pose.position.y == 2.0
+    person = truth["sim_visitors"].persons[0]
+    assert (person.label_id, person.class_name, person.confidence, person.position.z) == ("v1", "side", 0.5, 1.7)
+    assert truth["sim_leds"].message == "1 of 2 lit"
+
+
+def test_joint_angles_refusals_keep_the_clamped_notes():
+    cmd = joint_angles(["HeadPitch"], [5.0], 2.0, False, None)
+    assert cmd.speed == 1.0 and "HeadPitch 5.0000 -> 0.6370" in cmd.clamped[0]
+    with pytest.raises(CommandError, match="speed nan must be in") as refused:
+        joint_angles(["HeadPitch"], [5.0], math.nan, False, None)
+    assert refused.value.clamped == cmd.clamped
+    with pytest.raises(CommandError, match="unknown joint name 'Tail'"):
+        joint_angles(["HeadYaw", "Tail"], [0.1, 0.2], 0.5, False, None)
+    relative = joint_angles(["HeadYaw"], [0.1], 0.5, True, {"HeadYaw": 0.3})
+    assert relative.angles == [pytest.approx(0.1)] and relative.relative
+
+
+def test_base_watchdog_and_speech_queue():
+    base = BaseWatchdog()
+    with pytest.raises(CommandError, match="not a number"):
+        base.command((math.nan, 0.0, 0.0))
+    base.command((0.2, 0.0, 0.0))
+    assert not base.expired(0.05)
+    time.sleep(0.08)
+    assert base.expired(0.05) and not base.expired(0.05)      # once, then the base counts as stopped
+    base.command((0.2, 0.0, 0.0))
+    assert not base.expired(0.0)                                # 0: never
+    said = []
+    speech = SpeechQueue(said.append)
+    speech.start()
+    for text in ("  Hello ", "", "again"):
+        speech.put(text)
+    speech.stop(timeout=5.0)
+    assert said == ["Hello", "again"]
+
+
+class Speakers:
+    """Stands in for a backend's speakers: plays instantly, keeps what it was given."""
+
+    def __init__(self):
+        self.played = []
+
+    def play(self, samples, rate, label, should_stop, on_progress=None):
+        self.played.append((samples, rate, label))
+        on_progress(len(samples) / rate)
+        return "completed", len(samples) / rate
+
+
+def test_audio_files_load_play_and_refuse():
+    files = AudioFiles(max_bytes=100_000)
+    tone = (np.sin(np.arange(8000) * 0.1) * 0.5).astype(np.float32)
+    ok, file_id, message = files.load(wav_bytes(tone, 16000))
+    assert ok and file_id == "audio_1" and message == "0.50 s at 16000 Hz, 1 channel(s)"
+    assert files.load(b"x" * 200_000)[2] == "audio_data is 200000 bytes; the limit is 100000"
+    assert not files.load(b"not a wav")[0]
+    speakers, positions = Speakers(), []
+    ok, status, result = files.play(speakers, file_id, 0.5, -1.0, False, lambda: False, positions.append)
+    assert ok and result == {"status": "completed", "played_secs": pytest.approx(0.5)} and positions == [0.5]
+    stereo = speakers.played[0][0]
+    assert np.abs(stereo[:, 1]).max() < 1e-6 and np.abs(stereo[:, 0]).max() == pytest.approx(0.25, 0.01)
+    assert files.unload(file_id) == (True, "unloaded audio_1") and file_id not in files
+    assert stream_frames([1, 2, 3])[0] is None and "stereo interleaved" in stream_frames([1, 2, 3])[1]
+    frames, message = stream_frames(list(range(8)))
+    assert frames.shape == (4, 2) and message == "4 frames queued"
+    assert stream_frames([0] * (2 * 16385))[1] == "16385 frames; at most 16384 per call"
+
+    def fails():
+        raise BackendError("not connected to NAOqi at tcp://x:9559")
+    assert backend_call(fails, "done") == (False, "not connected to NAOqi at tcp://x:9559")
+
+
+def test_sensor_streams_over_the_simulator(tmp_path):
+    params = dict(DEFAULTS, scenario=str(config_dir() / "sim" / "tour_default.yaml"), output_dir=str(tmp_path),
+                  camera_width=160, camera_height=120, publish_compressed=False)
+    logged = []
+    backend = SimBackend.from_params(params, lambda level, text: logged.append((level, text)))
+    assert logged[0][0] == "info" and "sim backend: scenario" in logged[0][1]
+    assert backend.has_ground_truth and backend.laser_geometry() == PEPPER_LASER
+    for v in backend.scenario.visitors:
+        v.present = True
+    published = {}
+    streams = SensorStreams(backend, lambda call, what: call(), published.update, params)
+    for stream in (streams.joint_states, streams.odometry, streams.laser, streams.camera, streams.ground_truth):
+        stream()
+    assert {"joint_states", "odom", "laser", "color", "color_info", "depth", "depth_info", "sim_faces", "sim_pose",
+            "sim_visitors", "sim_leds"} <= set(published) and "compressed" not in published
+    assert published["color"].width == 160 and published["color_info"].k[2] == pytest.approx(79.5)
+    assert len(published["laser"].ranges) == 121 and len(published["sim_visitors"].persons) >= 1
+    assert published["odom"].header.frame_id == "odom" and "HeadYaw" in published["joint_states"].name
+    backend.robot_said("Would you like a tour?")        # the hook reaches the scripted visitors
+    assert [text for _, _, text in backend.runner._pending] == ["Yes please, I would love a tour"]
+    backend.stop()
+
+
+def test_naoqi_backend_has_no_ground_truth_and_the_top_camera_model():
+    backend = NaoqiBackend.from_params(dict(DEFAULTS, backend="naoqi"), lambda level, text: None)
+    assert backend.url == "tcp://127.0.0.1:9559" and not backend.has_ground_truth
+    assert backend.ground_truth() is None and backend.laser() is None and backend.laser_geometry() == PEPPER_LASER
+    depth = backend.camera_model("depth", 320, 240)
+    assert (depth.width, depth.hfov_deg) == (320, PEPPER_FRONT_FOV[0])
+    backend.robot_said("nothing to do on a robot")
