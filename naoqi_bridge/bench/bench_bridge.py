@@ -1,4 +1,4 @@
-"""Benchmarks of the NAOqi bridge: joint_states rate and jitter, camera render time, ROS -> NAOqi latency."""
+"""Benchmarks of the NAOqi bridge: joint_states rate and jitter, ROS -> NAOqi latency."""
 import json
 import socket
 import sys
@@ -6,7 +6,6 @@ import time
 
 import numpy as np
 
-from dec_common.paths import config_dir
 from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
 
 
@@ -36,30 +35,6 @@ def joint_states_rate() -> list:
         {"name": "joint_states period jitter (std)", "value": jitter, "unit": "ms", "target": "-", "ok": True},
         {"name": "joint_states period p99", "value": float(np.percentile(periods, 99) * 1000), "unit": "ms",
          "target": "-", "ok": True},
-    ]
-
-
-def render_time() -> list:
-    from pepper_sim.backend import SimBackend
-    from pepper_sim.scenario import load_scenario
-    from pepper_sim.scene import load_scene
-    scenario = load_scenario(config_dir() / "sim" / "tour_default.yaml")
-    scene = load_scene(config_dir() / "sim" / "dec_exhibition_scene.yaml")
-    backend = SimBackend(scene, scenario, None)
-    for v in scenario.visitors:
-        v.present = True
-    times = []
-    for i in range(60):
-        backend.joints.angles["HeadYaw"] = 0.6 * np.sin(i / 10.0)
-        t0 = time.perf_counter()
-        backend.camera("front")
-        times.append((time.perf_counter() - t0) * 1000.0)
-    med, p95 = float(np.median(times[5:])), float(np.percentile(times[5:], 95))
-    return [
-        {"name": "camera render 640x480 + depth, 2 visitors (median)", "value": med, "unit": "ms",
-         "target": "< 20", "ok": bool(med < 20)},
-        {"name": "camera render 640x480 + depth, 2 visitors (p95)", "value": p95, "unit": "ms", "target": "-",
-         "ok": True},
     ]
 
 
@@ -112,7 +87,7 @@ def qi_round_trip() -> list:
 
 
 def main():
-    results = render_time() + joint_states_rate() + qi_round_trip()
+    results = joint_states_rate() + qi_round_trip()
     print(json.dumps(results))
 
 

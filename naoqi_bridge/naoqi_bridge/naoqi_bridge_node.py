@@ -19,7 +19,7 @@ from dec_common.callback_gate import CallbackGate
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.periodic import PeriodicThread
 from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS as RELIABLE, SENSOR_QOS
-from dec_common.robot_backend import BackendError, RobotBackend
+from dec_common.robot_backend import RobotBackend
 from dec_common.topic_map import TopicMap
 from dec_interfaces.msg import FaceDetection, PersonDetection, TourEvent
 from naoqi_bridge_msgs.action import PlayAudio, RunLed, SpeechWithFeedback
@@ -29,6 +29,7 @@ from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer, UnloadAudioFil
 from .audio_files import AudioFiles, stream_frames
 from .commands import (BaseWatchdog, CommandError, SpeechQueue, backend_call, joint_angles, joint_trajectory,
                        led_goal_error, play_goal_error, run_led, speak, speech_goal_error)
+from .guarded import GuardedCalls
 from .parameters import PARAMETERS as BRIDGE_PARAMETERS
 from .streams import SensorStreams
 
@@ -66,10 +67,10 @@ class NaoqiBridgeNode(DecLifecycleNode):
         super().__init__("naoqi_bridge", **kwargs)
         self.backend: Optional[RobotBackend] = None
         self._pubs: dict = {}
-        self._gate = CallbackGate()
+        self._gate, self._calls = CallbackGate(), GuardedCalls(self.get_logger(), lambda: self.backend)
         self._action_servers, self._bridge_services, self._subs, self._bridge_timers, self._loops = [], [], [], [], []
         self._audio, self._base = AudioFiles(0), BaseWatchdog()
-        self._speech = SpeechQueue(lambda text: self._safe(lambda: self.backend.say(
+        self._speech = SpeechQueue(lambda text: self._calls.safe(lambda: self.backend.say(
             text, should_stop=lambda: not self._gate.is_open), "speech"))
 
     # ================================================================== lifecycle hooks
@@ -81,8 +82,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
             from .naoqi_backend import NaoqiBackend as Backend
         else:
             from pepper_sim.backend import SimBackend as Backend
-        self.backend = Backend.from_params(params, self._log)
-        self._streams = SensorStreams(self.backend, self._poll, self._publish, params)
+        self.backend = Backend.from_params(params, self._calls.log)
+        self._streams = SensorStreams(self.backend, self._calls.poll, self._publish, params)
         self.backend.set_microphone_callback(lambda *block: self._gate.run(self._streams.microphones, *block))
         self.backend.start()
         self._audio.max_bytes = params["max_audio_file_bytes"]
@@ -107,15 +108,6 @@ class NaoqiBridgeNode(DecLifecycleNode):
             DecActionServer(self, SpeechWithFeedback, NAMES["speech_with_feedback"], self._speak_feedback,
                             validate=speech_goal_error, preempt=False, callback_group=group)]
         self.debug(f"topics: {self.topics}")
-
-    def _log(self, level: str, text: str) -> None:
-        # one call site per severity: rclpy refuses a call site whose severity changes
-        if level == "warn":
-            self.get_logger().warning(text)
-        elif level == "error":
-            self.get_logger().error(text)
-        else:
-            self.get_logger().info(text)
 
     def start(self) -> None:
         p, gate, group = self.params, self._gate.wrap, ReentrantCallbackGroup()
@@ -158,7 +150,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self._speech.stop(timeout=10.0)
         for server in self._action_servers:
             server.stop_active()
-        self._safe(lambda: self.backend.move(0.0, 0.0, 0.0), "stop the base")
+        self._calls.safe(lambda: self.backend.move(0.0, 0.0, 0.0), "stop the base")
 
     def release(self) -> None:
         for server in self._action_servers:
@@ -173,52 +165,24 @@ class NaoqiBridgeNode(DecLifecycleNode):
             self.backend = None
         self._audio.clear()
 
-    def _poll(self, call, what: str):
-        """A periodic read: skipped quietly while the robot is not connected (the connection logs that)."""
-        if self.backend is None or not self.backend.connected:
-            return None
-        return self._safe(call, what)
-
-    def _safe(self, call, what: str):
-        """Run a backend call; a failure is logged (throttled), never raised into a callback."""
-        try:
-            return call()
-        except BackendError as exc:
-            self.get_logger().warning(f"{what}: {exc}", throttle_duration_sec=5.0)
-        except Exception as exc:  # a robot that answers nonsense must not take the node down
-            self.get_logger().error(f"{what}: {type(exc).__name__}: {exc}", throttle_duration_sec=5.0)
-        return None
-
     # ================================================================== commands
     def _current_angles(self) -> dict[str, float]:
-        names, positions, _ = self._safe(self.backend.joint_states, "read joint angles") or ([], [], [])
+        names, positions, _ = self._calls.safe(self.backend.joint_states, "read joint angles") or ([], [], [])
         return dict(zip(names, positions))
 
-    def _checked(self, what: str, build):
-        """The checked command ``build()`` makes; what it clamps is warned about, a refusal logged (None)."""
-        try:
-            cmd = build()
-        except CommandError as exc:
-            for note in exc.clamped:
-                self.get_logger().warning(f"{what} clamped to the joint limits: {note}")
-            self.get_logger().error(f"{what} rejected: {exc}")
-            return None
-        for note in cmd.clamped:
-            self.get_logger().warning(f"{what} clamped to the joint limits: {note}")
-        return cmd
-
     def _on_joint_angles(self, msg: JointAnglesWithSpeed) -> None:
-        cmd = self._checked("joint_angles", lambda: joint_angles(
+        cmd = self._calls.checked("joint_angles", lambda: joint_angles(
             msg.joint_names, msg.joint_angles, msg.speed, bool(msg.relative),
             self._current_angles() if msg.relative else None))
         if cmd is not None:
-            self._safe(lambda: self.backend.set_angles(cmd.names, cmd.angles, cmd.speed, cmd.relative), "joint_angles")
+            self._calls.safe(lambda: self.backend.set_angles(cmd.names, cmd.angles, cmd.speed, cmd.relative),
+                             "joint_angles")
 
     def _on_trajectory(self, msg: JointAnglesTrajectory) -> None:
-        cmd = self._checked("joint_angles_trajectory", lambda: joint_trajectory(
+        cmd = self._calls.checked("joint_angles_trajectory", lambda: joint_trajectory(
             list(msg.joint_names), list(msg.joint_angles), list(msg.times), bool(msg.relative), self._current_angles()))
-        duration = cmd and self._safe(lambda: self.backend.trajectory(cmd.names, cmd.keyframes, cmd.times,
-                                                                      msg.use_bezier), "joint_angles_trajectory")
+        duration = cmd and self._calls.safe(lambda: self.backend.trajectory(
+            cmd.names, cmd.keyframes, cmd.times, msg.use_bezier), "joint_angles_trajectory")
         if duration is not None:
             self.debug(f"trajectory of {len(cmd.names)} joints, {duration:.2f} s, "
                        f"{'bezier' if msg.use_bezier else 'linear'}")
@@ -230,12 +194,12 @@ class NaoqiBridgeNode(DecLifecycleNode):
         except CommandError as exc:
             self.get_logger().error(f"cmd_vel rejected: {exc}")
             return
-        self._safe(lambda: self.backend.move(*values), "cmd_vel")
+        self._calls.safe(lambda: self.backend.move(*values), "cmd_vel")
 
     def _watchdog(self) -> None:
         if self._base.expired(self.params["cmd_vel_timeout"]):
             self.get_logger().warning(f"no cmd_vel for {self.params['cmd_vel_timeout']:.1f} s: stopping the base")
-            self._safe(lambda: self.backend.move(0.0, 0.0, 0.0), "stop the base")
+            self._calls.safe(lambda: self.backend.move(0.0, 0.0, 0.0), "stop the base")
 
     def _on_speech(self, msg: String) -> None:
         self._speech.put(msg.data)

@@ -13,6 +13,7 @@ from dec_common.robot_backend import BackendError, CameraFrame, GroundTruth, Ima
 from naoqi_bridge import conversions as convert
 from naoqi_bridge.audio_files import AudioFiles, stream_frames
 from naoqi_bridge.commands import BaseWatchdog, CommandError, SpeechQueue, backend_call, joint_angles
+from naoqi_bridge.guarded import GuardedCalls
 from naoqi_bridge.naoqi_backend import NaoqiBackend
 from naoqi_bridge.parameters import PARAMETERS
 from naoqi_bridge.streams import SensorStreams
@@ -151,3 +152,33 @@ def test_naoqi_backend_has_no_ground_truth_and_the_top_camera_model():
     depth = backend.camera_model("depth", 320, 240)
     assert (depth.width, depth.hfov_deg) == (320, PEPPER_FRONT_FOV[0])
     backend.robot_said("nothing to do on a robot")
+
+
+class Logger:
+    def __init__(self):
+        self.lines = []
+
+    def info(self, text, **kwargs):
+        self.lines.append(("info", text))
+
+    def warning(self, text, **kwargs):
+        self.lines.append(("warn", text))
+
+    def error(self, text, **kwargs):
+        self.lines.append(("error", text))
+
+
+def test_guarded_calls_log_instead_of_raising():
+    logger, backend = Logger(), None
+    calls = GuardedCalls(logger, lambda: backend)
+    assert calls.checked("joint_angles", lambda: joint_angles(["HeadPitch"], [5.0], 0.0, False, None)) is None
+    assert [level for level, _ in logger.lines] == ["warn", "error"]
+    assert logger.lines[1][1] == "joint_angles rejected: speed 0.0 must be in (0, 1]"
+
+    def fails():
+        raise BackendError("ALMotion.move failed: boom")
+    assert calls.safe(fails, "cmd_vel") is None and logger.lines[-1] == ("warn", "cmd_vel: ALMotion.move failed: boom")
+    assert calls.safe(lambda: 1 / 0, "odometry") is None and logger.lines[-1][1].startswith("odometry: ZeroDivision")
+    assert calls.poll(lambda: 42, "laser") is None                # no backend: nothing read
+    calls.log("warn", "lost the NAOqi connection")
+    assert logger.lines[-1] == ("warn", "lost the NAOqi connection")

@@ -1,0 +1,56 @@
+"""Backend calls made from the bridge's callbacks: a failure is logged (throttled) and never raised into
+the callback; a refused command is logged with what was clamped before it was refused."""
+from __future__ import annotations
+
+from typing import Any, Callable, Optional
+
+from dec_common.robot_backend import BackendError, RobotBackend
+
+from .commands import CommandError
+
+
+class GuardedCalls:
+    """``logger``: the node's rclpy logger; ``backend()``: the backend now (None while unconfigured)."""
+
+    def __init__(self, logger, backend: Callable[[], Optional[RobotBackend]]):
+        self.logger, self._backend = logger, backend
+
+    def log(self, level: str, text: str) -> None:
+        """The backends' log callback."""
+        # one call site per severity: rclpy refuses a call site whose severity changes
+        if level == "warn":
+            self.logger.warning(text)
+        elif level == "error":
+            self.logger.error(text)
+        else:
+            self.logger.info(text)
+
+    def safe(self, call: Callable[[], Any], what: str) -> Any:
+        """Run a backend call; None when it failed."""
+        try:
+            return call()
+        except BackendError as exc:
+            self.logger.warning(f"{what}: {exc}", throttle_duration_sec=5.0)
+        except Exception as exc:  # a robot that answers nonsense must not take the node down
+            self.logger.error(f"{what}: {type(exc).__name__}: {exc}", throttle_duration_sec=5.0)
+        return None
+
+    def poll(self, call: Callable[[], Any], what: str) -> Any:
+        """A periodic read: skipped quietly while the robot is not connected (the connection logs that)."""
+        backend = self._backend()
+        if backend is None or not backend.connected:
+            return None
+        return self.safe(call, what)
+
+    def checked(self, what: str, build: Callable[[], Any]) -> Any:
+        """The checked command ``build()`` makes (its ``clamped`` notes warned about), or None when refused."""
+        try:
+            cmd = build()
+        except CommandError as exc:
+            for note in exc.clamped:
+                self.logger.warning(f"{what} clamped to the joint limits: {note}")
+            self.logger.error(f"{what} rejected: {exc}")
+            return None
+        for note in cmd.clamped:
+            self.logger.warning(f"{what} clamped to the joint limits: {note}")
+        return cmd
