@@ -9,9 +9,7 @@ naoqi_bridge:
     password: ""
     call_timeout: 2.0
     reconnect_max_delay: 10.0
-    camera_type: "pepper"           # pepper | realsense (topic names through config/pepper_topics.yaml)
-    topic_map_file: ""
-    topic_overrides: []
+    camera_type: "pepper"           # pepper | realsense (camera topic names from config/interfaces.yaml)
     joint_states_rate: 50.0
     odom_rate: 15.0
     laser_rate: 10.0
@@ -34,7 +32,7 @@ naoqi_bridge:
     speaker_echo_gain: 0.0
     audio_chunk_frames: 4096
     output_dir: ""
-    robot_speech_events_topic: "/behavior_controller/events"
+    hear_robot_speech: true
     verbose_mode: false
     interfaces_file: ""
     interface_overrides: []

@@ -18,9 +18,7 @@ from dec_common.action_server import DecActionServer
 from dec_common.callback_gate import CallbackGate
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.periodic import PeriodicThread
-from dec_common.qos import COMMAND_QOS, RELIABLE_SENSOR_QOS as RELIABLE, SENSOR_QOS
 from dec_common.robot_backend import RobotBackend
-from dec_common.topic_map import TopicMap
 from dec_interfaces.msg import FaceDetection, PersonDetection, TourEvent
 from naoqi_bridge_msgs.action import PlayAudio, RunLed, SpeechWithFeedback
 from naoqi_bridge_msgs.msg import AudioBuffer, JointAnglesTrajectory, JointAnglesWithSpeed
@@ -33,27 +31,15 @@ from .guarded import GuardedCalls
 from .parameters import PARAMETERS as BRIDGE_PARAMETERS
 from .streams import SensorStreams
 
-#: topics whose names come from the topic map (config/pepper_topics.yaml, by camera_type)
-MAPPED_TOPICS = ("joint_states", "joint_angles", "joint_angles_trajectory", "cmd_vel", "speech", "odom", "audio",
-                 "laser", "color_image", "color_info", "depth_image", "depth_info")
-#: the other names: services, actions and the ground-truth topics of a backend that has ground truth
-NAMES = {
-    "load_audio_file": "/naoqi_driver/load_audio_file", "unload_audio_file": "/naoqi_driver/unload_audio_file",
-    "send_audio_buffer": "/naoqi_driver/send_audio_buffer", "reset_odometry": "/naoqi_driver/reset_odometry",
-    "run_led": "/naoqi_driver/run_led", "play_audio": "/naoqi_driver/play_audio",
-    "speech_with_feedback": "/naoqi_driver/speech_with_feedback",
-    "sim_pose": "/sim/robot_pose", "sim_visitors": "/sim/visitors", "sim_leds": "/sim/leds",
-    "sim_faces": "/sim/face_detection/data",
-}
-#: publisher key: (type, name, QoS); conversions build messages under the same keys
+#: publisher key: (type, registry name, compressed stream); conversions build messages under the same keys
 PUBLISHERS = {
-    "joint_states": (JointState, "joint_states", RELIABLE), "odom": (Odometry, "odom", RELIABLE),
-    "audio": (AudioBuffer, "audio", RELIABLE), "laser": (LaserScan, "laser", SENSOR_QOS),
-    "color": (Image, "color_image", SENSOR_QOS), "color_info": (CameraInfo, "color_info", SENSOR_QOS),
-    "compressed": (CompressedImage, "color_compressed", SENSOR_QOS),
-    "depth": (Image, "depth_image", SENSOR_QOS), "depth_info": (CameraInfo, "depth_info", SENSOR_QOS),
-    "sim_pose": (Odometry, "sim_pose", RELIABLE), "sim_visitors": (PersonDetection, "sim_visitors", RELIABLE),
-    "sim_leds": (DiagnosticStatus, "sim_leds", RELIABLE), "sim_faces": (FaceDetection, "sim_faces", RELIABLE),
+    "joint_states": (JointState, "joint_states", False), "odom": (Odometry, "odom", False),
+    "audio": (AudioBuffer, "audio", False), "laser": (LaserScan, "laser", False),
+    "color": (Image, "color_image", False), "color_info": (CameraInfo, "color_info", False),
+    "compressed": (CompressedImage, "color_image", True),
+    "depth": (Image, "depth_image", False), "depth_info": (CameraInfo, "depth_info", False),
+    "sim_pose": (Odometry, "sim_robot_pose", False), "sim_visitors": (PersonDetection, "sim_visitors", False),
+    "sim_leds": (DiagnosticStatus, "sim_leds", False), "sim_faces": (FaceDetection, "sim_faces", False),
 }
 GROUND_TRUTH = ("sim_pose", "sim_visitors", "sim_leds", "sim_faces")
 
@@ -75,9 +61,6 @@ class NaoqiBridgeNode(DecLifecycleNode):
 
     # ================================================================== lifecycle hooks
     def acquire(self, params: dict[str, Any]) -> None:
-        topic_map = TopicMap.load(params["topic_map_file"] or None).with_overrides(params["topic_overrides"])
-        self.topics = {name: topic_map.resolve(name, params["camera_type"]) for name in MAPPED_TOPICS}
-        self.topics["color_compressed"] = topic_map.resolve("color_image", params["camera_type"], compressed=True)
         if params["backend"] == "naoqi":
             from .naoqi_backend import NaoqiBackend as Backend
         else:
@@ -87,37 +70,37 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self.backend.set_microphone_callback(lambda *block: self._gate.run(self._streams.microphones, *block))
         self.backend.start()
         self._audio.max_bytes = params["max_audio_file_bytes"]
-        names = {**self.topics, **NAMES}
         wanted = {"compressed": params["publish_compressed"], "depth": params["publish_depth"],
                   "depth_info": params["publish_depth"], **{k: self.backend.has_ground_truth for k in GROUND_TRUTH}}
-        self._pubs = {key: self.create_lifecycle_publisher(kind, names[name], qos)
-                      for key, (kind, name, qos) in PUBLISHERS.items() if wanted.get(key, True)}
+        self._pubs = {key: self.create_lifecycle_publisher(kind, self.interface(logical, compressed),
+                                                           self.interface_qos(logical))
+                      for key, (kind, logical, compressed) in PUBLISHERS.items() if wanted.get(key, True)}
         group = ReentrantCallbackGroup()
         services = ((LoadAudioFile, "load_audio_file", self._load_audio),
                     (UnloadAudioFile, "unload_audio_file", self._unload_audio),
                     (SendAudioBuffer, "send_audio_buffer", self._send_audio),
                     (Trigger, "reset_odometry", self._reset_odometry))
-        self._bridge_services = [self.create_service(kind, NAMES[key], callback, callback_group=group)
+        self._bridge_services = [self.create_service(kind, self.interface(key), callback, callback_group=group)
                                  for kind, key, callback in services]
         self._action_servers = [
-            DecActionServer(self, RunLed, NAMES["run_led"], lambda ctx: run_led(self.backend, ctx.goal),
+            DecActionServer(self, RunLed, self.interface("run_led"), lambda ctx: run_led(self.backend, ctx.goal),
                             validate=led_goal_error, preempt=False, callback_group=group),
-            DecActionServer(self, PlayAudio, NAMES["play_audio"], self._play_audio, preempt=True,
+            DecActionServer(self, PlayAudio, self.interface("play_audio"), self._play_audio, preempt=True,
                             validate=lambda goal: play_goal_error(goal, self._audio), callback_group=group,
                             failure_fields={"status": "failed"}),
-            DecActionServer(self, SpeechWithFeedback, NAMES["speech_with_feedback"], self._speak_feedback,
+            DecActionServer(self, SpeechWithFeedback, self.interface("speech_with_feedback"), self._speak_feedback,
                             validate=speech_goal_error, preempt=False, callback_group=group)]
-        self.debug(f"topics: {self.topics}")
 
     def start(self) -> None:
         p, gate, group = self.params, self._gate.wrap, ReentrantCallbackGroup()
-        subscriptions = [(JointAnglesWithSpeed, self.topics["joint_angles"], self._on_joint_angles),
-                         (JointAnglesTrajectory, self.topics["joint_angles_trajectory"], self._on_trajectory),
-                         (Twist, self.topics["cmd_vel"], self._on_cmd_vel),
-                         (String, self.topics["speech"], self._on_speech),
-                         (TourEvent, p["robot_speech_events_topic"], self._on_tour_event)]
-        self._subs = [self.create_subscription(kind, name, gate(callback), COMMAND_QOS, callback_group=group)
-                      for kind, name, callback in subscriptions if name]
+        subscriptions = [(JointAnglesWithSpeed, "joint_angles", self._on_joint_angles),
+                         (JointAnglesTrajectory, "joint_angles_trajectory", self._on_trajectory),
+                         (Twist, "cmd_vel", self._on_cmd_vel), (String, "speech", self._on_speech)]
+        if p["hear_robot_speech"]:
+            subscriptions.append((TourEvent, "tour_events", self._on_tour_event))
+        self._subs = [self.create_subscription(kind, self.interface(logical), gate(callback),
+                                               self.interface_qos(logical), callback_group=group)
+                      for kind, logical, callback in subscriptions]
         # joint states and odometry keep their rate in their own threads (executor timers drop ticks
         # while a camera frame is being rendered)
         self._loops = [PeriodicThread(rate, callback, name, on_error=self._loop_error).start() for rate, callback, name

@@ -16,10 +16,8 @@ PARAMETERS = (
               minimum=0.1, maximum=30.0),
     ParamSpec("reconnect_max_delay", 10.0, "Longest wait between reconnection attempts (s).",
               minimum=0.5, maximum=120.0),
-    ParamSpec("camera_type", "pepper", "Camera topics of the topic map: pepper or realsense.",
+    ParamSpec("camera_type", "pepper", "Camera topic names of the interface registry: pepper or realsense.",
               choices=("pepper", "realsense")),
-    ParamSpec("topic_map_file", "", "Topic map YAML (empty: config/pepper_topics.yaml)."),
-    ParamSpec("topic_overrides", [], "Topic map entries to override, as logical_name=/ros/name.", list_of=str),
     ParamSpec("joint_states_rate", 50.0, "Rate of /joint_states (Hz).", minimum=1.0, maximum=200.0),
     ParamSpec("odom_rate", 15.0, "Rate of the odometry (Hz).", minimum=1.0, maximum=100.0),
     ParamSpec("laser_rate", 10.0, "Rate of the laser scan (Hz).", minimum=0.0, maximum=40.0),
@@ -34,7 +32,7 @@ PARAMETERS = (
     ParamSpec("max_audio_file_bytes", 50_000_000, "Largest WAV accepted by load_audio_file.",
               minimum=1000, maximum=500_000_000),
     *SIM_PARAMETERS,
-    ParamSpec("robot_speech_events_topic", "/behavior_controller/events",
-              "TourEvents whose event is 'robot_speech' go to the backend's robot-speech hook (the simulated "
-              "visitors hear what the robot said; a real robot ignores them). Empty: not subscribed."),
+    ParamSpec("hear_robot_speech", True,
+              "Pass the mission's TourEvents whose event is 'robot_speech' to the backend's robot-speech hook "
+              "(the simulated visitors hear what the robot said; a real robot ignores them)."),
 )
