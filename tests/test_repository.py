@@ -39,3 +39,29 @@ def test_nothing_points_outside_the_repository():
     offenders = [f"{path.relative_to(ROOT)}:{n}" for path, text in tracked_text_files()
                  for n, line in enumerate(text.splitlines(), 1) if any(o in line for o in OUTSIDE)]
     assert not offenders, f"references to files users do not have: {offenders}"
+
+
+ENDPOINT_CALLS = {"create_publisher": 1, "create_lifecycle_publisher": 1, "create_subscription": 1,
+                  "create_service": 1, "create_client": 1, "DecActionServer": 2, "DecActionClient": 2,
+                  "ActionServer": 2, "ActionClient": 2}
+ROS_STANDARD_NAMES = {"/clock"}   # ROS's own global names (the bag player's simulated time)
+
+
+def test_node_code_spells_no_cross_node_name():
+    """Every topic, service and action name in package code comes from the interface registry: a string
+    literal is allowed only for the node's private names (~/...) and ROS's own (/clock)."""
+    import ast
+    offenders = []
+    for path in sorted(ROOT.glob("*/*/*.py")):
+        if path.parts[-3] in ("tests", "tools", "build", "install") or "/test/" in str(path) or "/bench/" in str(path):
+            continue
+        for call in (n for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Call)):
+            name = getattr(call.func, "attr", getattr(call.func, "id", ""))
+            index = ENDPOINT_CALLS.get(name)
+            if index is None or len(call.args) <= index:
+                continue
+            arg = call.args[index]
+            if isinstance(arg, ast.Constant) and isinstance(arg.value, str) and not arg.value.startswith("~") \
+                    and arg.value not in ROS_STANDARD_NAMES:
+                offenders.append(f"{path.relative_to(ROOT)}:{call.lineno}: {name}(..., {arg.value!r})")
+    assert not offenders, "names to take from config/interfaces.yaml:\n" + "\n".join(offenders)
