@@ -65,3 +65,12 @@ def test_node_code_spells_no_cross_node_name():
                     and arg.value not in ROS_STANDARD_NAMES:
                 offenders.append(f"{path.relative_to(ROOT)}:{call.lineno}: {name}(..., {arg.value!r})")
     assert not offenders, "names to take from config/interfaces.yaml:\n" + "\n".join(offenders)
+
+
+def test_the_licence_file_matches_the_packages():
+    import re
+    declared = {re.search(r"<license>(.*?)</license>", p.read_text()).group(1)
+                for p in ROOT.glob("*/package.xml")}
+    assert declared == {"Apache-2.0"}, declared
+    text = (ROOT / "LICENSE").read_text()
+    assert "Apache License" in text and "Version 2.0, January 2004" in text
