@@ -197,8 +197,8 @@ class ActionCall:
             self.state = CallState.SUCCEEDED
         elif self.status == GoalStatus.STATUS_CANCELED:
             self.state = CallState.CANCELED
-        elif self.status == GoalStatus.STATUS_UNKNOWN:
-            self.state = CallState.FAILED
+        elif self.status == GoalStatus.STATUS_UNKNOWN:   # the server has no such goal: there is no result
+            self.state, self.result = CallState.FAILED, None
             self.error = f"{self.server_name} lost the goal (the server restarted while it ran)"
         else:
             self.state = CallState.FAILED
