@@ -26,15 +26,20 @@ def whisper_model_dir() -> Path:
     return Path(spec.origin).parent / "model"
 
 
-@lru_cache(maxsize=2)
-def load_whisper(model_dir: str = "", threads: int = 2):
-    """A faster-whisper model (int8, CPU), loaded once per directory."""
+@lru_cache(maxsize=4)
+def load_whisper(model_dir: str = "", threads: int = 2, device: str = "cpu", compute_type: str = "int8"):
+    """A faster-whisper model, loaded once per (directory or name, threads, device, compute type); the
+    default is the shipped tiny.en on the CPU in int8. Nothing is downloaded (local files only)."""
     try:
         from faster_whisper import WhisperModel
     except ImportError as exc:
         raise RecognizerError("faster-whisper is not installed (make setup installs it)") from exc
     path = model_dir or str(whisper_model_dir())
-    return WhisperModel(path, device="cpu", compute_type="int8", cpu_threads=threads, local_files_only=True)
+    try:
+        return WhisperModel(path, device=device, compute_type=compute_type, cpu_threads=threads,
+                            local_files_only=True)
+    except Exception as exc:
+        raise RecognizerError(f"cannot load the Whisper model {path!r} ({device}, {compute_type}): {exc}") from exc
 
 
 def transcribe(samples: np.ndarray, rate: int, language: str = "en", model_dir: str = "") -> str:
