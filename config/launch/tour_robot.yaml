@@ -1,5 +1,6 @@
 description: >
-  The museum tour on a real Pepper: the tour_sim modules with the NAOqi bridge's naoqi backend.
+  The museum tour on a real Pepper: the tour_sim modules (speech_event listening to the head microphones
+  included) with the NAOqi bridge's naoqi backend.
   Set the robot's address: dec launch tour_robot --set naoqi_bridge.robot_ip=192.168.1.20
   (NAOqi 2.9: --set naoqi_bridge.transport=tcps --set naoqi_bridge.port=9503 plus user and password).
   There is no simulator ground truth on a robot: faces come from face_detection and the pose from

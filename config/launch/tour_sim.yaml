@@ -1,6 +1,7 @@
 description: >
   The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
-  naoqi_bridge (sim backend), animate_behavior, gesture_execution, overt_attention and text_to_speech now;
+  naoqi_bridge (sim backend), animate_behavior, gesture_execution, overt_attention, speech_event and
+  text_to_speech now;
   behavior_controller, then perception, speech, conversation and navigation.
 nodes:
   - name: naoqi_bridge
@@ -36,6 +37,12 @@ nodes:
     params_files: [overt_attention_configuration.yaml]
     # until face_detection and localization land, the simulator's ground truth stands in
     parameters: {localization_topic: /sim/robot_pose, faces_topic: /sim/face_detection/data}
+    respawn: true
+  # before text_to_speech (DEC's order): its mute service is up when the robot first speaks
+  - name: speech_event
+    package: speech_event
+    executable: speech_event
+    params_files: [speech_event_configuration.yaml]
     respawn: true
   - name: text_to_speech
     package: text_to_speech

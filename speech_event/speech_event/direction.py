@@ -33,6 +33,9 @@ class DirectionEstimator:
         self.rate = int(rate)
         self.channel_map = list(channel_map)
         self.mics = microphone_positions(self.channel_map)          # KeyError: not Pepper's head mics
+        if len(self.channel_map) < 3:
+            raise KeyError(f"an azimuth all round needs 3 or more head microphones "
+                           f"(channel map {self.channel_map})")
         self.nfft = int(nfft)
         self.hop = self.nfft // 2
         self.window = np.hanning(self.nfft).astype(np.float32)
