@@ -83,6 +83,36 @@ def wait(pred, timeout=60.0):
         time.sleep(0.005)
 
 
+def process_cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def node_cpu_listening(seconds: float = 20.0, node_args: tuple = ()) -> tuple[float, float]:
+    """CPU (fractions of a core) of the speech_event process listening to the simulated bridge's empty,
+    quietly noisy room (message delivery, VAD, the per-frame publications), and of its floor beside it: an
+    empty lifecycle node with the same subscriptions (dec_launch's system budget benchmark's floor node)."""
+    import subprocess
+
+    from dec_common.testing import NodeProcess, RosHarness, bring_up
+    bridge_args = ["-p", "camera_fps:=0.0", "-p", "laser_rate:=0.0", "-p", "scenario:=empty_room"]
+    subs = [["/naoqi_driver/audio", "naoqi_bridge_msgs/msg/AudioBuffer", True, False, 10],
+            ["/text_to_speech/speaking", "std_msgs/msg/Bool", True, True, 1]]
+    floor_script = ROOT / "dec_launch" / "bench" / "bench_system_budget.py"
+    with NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=bridge_args), \
+            NodeProcess.module("speech_event.speech_event_node", ros_args=list(node_args)) as node_proc, \
+            NodeProcess([sys.executable, str(floor_script), "--floor-node", "floor_speech_event",
+                         json.dumps(subs)]) as floor, RosHarness() as harness:
+        probe = harness.make_node("speech_event_bench")
+        bring_up(probe, "/naoqi_bridge")
+        bring_up(probe, "/speech_event", timeout=90.0)
+        time.sleep(3.0)
+        n0, f0, t0 = process_cpu_seconds(node_proc.pid), process_cpu_seconds(floor.pid), time.monotonic()
+        time.sleep(seconds)
+        wall = time.monotonic() - t0
+        return ((process_cpu_seconds(node_proc.pid) - n0) / wall, (process_cpu_seconds(floor.pid) - f0) / wall)
+
+
 def main() -> None:
     rng = np.random.default_rng(11)
     vad, recognizer = SileroVad(), Recognizer(threads=2)
@@ -131,7 +161,7 @@ def main() -> None:
     samples, rate = espeak("Where can I find the exhibition about mobile money?", voice="en-gb+f2",
                            words_per_minute=165)          # a 3 s utterance
     speech = visitor(samples, rate)
-    latencies, cpu_transcribing = [], []
+    latencies, cpu_transcribing, cpu_seconds = [], [], []
     for run in range(5):
         probe = Probe()
         lis = listener(probe)
@@ -145,12 +175,15 @@ def main() -> None:
         if probe.texts and probe.ends:
             latencies.append(probe.texts[0][2] - probe.ends[0])
             cpu_transcribing.append((time.process_time() - cpu0) / max(1e-6, time.monotonic() - t0))
+            cpu_seconds.append(time.process_time() - cpu0)
         lis.close()
     results.append({"name": f"end of a {len(samples) / rate:.1f} s utterance -> transcript (median of 5)",
                     "value": 1000 * float(np.median(latencies)), "unit": "ms", "target": "< 500",
                     "ok": float(np.median(latencies)) < 0.5})
     results.append({"name": "end of utterance -> transcript, worst of 5", "value": 1000 * max(latencies),
                     "unit": "ms", "target": "-", "ok": True})
+    results.append({"name": "CPU time of one transcription after the end (load-independent)",
+                    "value": 1000 * float(np.median(cpu_seconds)), "unit": "core-ms", "target": "-", "ok": True})
     results.append({"name": "CPU while transcribing", "value": 100 * float(np.median(cpu_transcribing)),
                     "unit": "% of a core", "target": "-", "ok": True})
 
@@ -167,6 +200,19 @@ def main() -> None:
     lis.close()
     results.append({"name": "CPU while listening to room noise (pipeline, 48 kHz x 4)", "value": 100 * cpu / seconds,
                     "unit": "% of a core", "target": "< 5", "ok": cpu / seconds < 0.05})
+    try:
+        node_cpu, floor_cpu = node_cpu_listening()
+        results.append({"name": "CPU of the speech_event node listening to the simulated room (process)",
+                        "value": 100 * node_cpu, "unit": "% of a core", "target": "-", "ok": True})
+        results.append({"name": "  its middleware floor (empty node, same subscriptions)", "value": 100 * floor_cpu,
+                        "unit": "% of a core", "target": "-", "ok": True})
+        own = node_cpu - floor_cpu
+        results.append({"name": "  speech_event's own work over the floor", "value": 100 * own,
+                        "unit": "% of a core", "target": "< 5", "ok": own < 0.05})
+    except Exception as exc:          # reported, not hidden: the figure is missing
+        print(f"node CPU not measured: {exc}", file=sys.stderr)
+        results.append({"name": "CPU of the speech_event node listening (process): not measured",
+                        "value": float("nan"), "unit": "% of a core", "target": "< 5", "ok": False})
     results.append({"name": "false utterances in 30 s of room noise", "value": float(len(probe.ends)),
                     "unit": "count", "target": "0", "ok": not probe.ends})
 
