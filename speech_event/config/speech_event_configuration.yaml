@@ -23,3 +23,5 @@ speech_event:
     direction_period: 0.25           # sound direction updates while voice activity is on (s)
     direction_frame: "Head"
     verbose_mode: false
+    interfaces_file: ""              # empty: config/interfaces.yaml
+    interface_overrides: []          # "logical=ros/name" entries
