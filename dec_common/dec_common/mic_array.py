@@ -109,3 +109,13 @@ def render_source(samples: np.ndarray, rate: int, source_head: Sequence[float],
     extra = int(math.ceil(delay_samples.max())) + 1
     out = fractional_delay(np.asarray(samples, dtype=np.float64), delay_samples, extra)
     return (out * (gain * gains)[None, :]).astype(np.float32)
+
+
+def render_in_room(samples: np.ndarray, rate: int, source_world: Sequence[float], robot_x: float,
+                   robot_y: float, robot_theta: float, head_yaw: float = 0.0, head_pitch: float = 0.0,
+                   channel_map: Sequence[int] = PEPPER_CHANNEL_MAP, gain: float = 1.0) -> np.ndarray:
+    """A mono sound emitted at a world point (e.g. a visitor's mouth) as the robot's head microphones hear
+    it, from the base pose and head joints: ``render_source`` of ``to_head_frame``; ``gain`` is the level
+    at 1 m."""
+    source = to_head_frame(source_world, robot_x, robot_y, robot_theta, head_yaw, head_pitch)
+    return render_source(samples, rate, source, channel_map, gain)

@@ -56,3 +56,15 @@ def test_world_points_in_the_head_frame():
     assert azimuth_deg(p) == pytest.approx(-30.0, abs=2.0)
     # a visitor to the robot's left
     assert azimuth_deg(to_head_frame((-1.0, 0.0, 1.0), 1.0, 0.0, math.pi / 2)) == pytest.approx(90.0, abs=2.0)
+
+
+def test_rendering_in_the_room_follows_the_robot_pose():
+    from dec_common.mic_array import render_in_room
+    rate = 48000
+    burst = np.random.default_rng(2).standard_normal(4800) * 0.1
+    # a visitor to the robot's left (the robot faces +x): the left microphones hear it first and louder
+    out = render_in_room(burst, rate, (1.0, 2.0, 1.5), 1.0, 0.0, 0.0, gain=0.6)
+    level = np.sqrt(np.mean(out ** 2, axis=0))
+    rl, rr, fl, fr = level
+    assert rl > rr and fl > fr
+    assert level.mean() == pytest.approx(0.6 * 0.1 / 2.06, rel=0.1)       # about 2.06 m away
