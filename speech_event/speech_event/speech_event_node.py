@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Any, Optional
 
+import numpy as np
 from geometry_msgs.msg import Vector3Stamped
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from std_msgs.msg import Bool, Float32, String
@@ -90,6 +91,7 @@ class SpeechEventNode(DecLifecycleNode):
                                          params["cpu_threads"], params["beam_size"])
         except (VadError, RecognizerError) as exc:
             raise RuntimeError(str(exc)) from exc
+        self.recognizer.transcribe(np.zeros(16000, dtype=np.float32))   # warm up: the first utterance is not slower
         reason = self.recognizer.check_language(params["language"])
         if reason:
             raise ValueError(f"parameter 'language': {reason}")
