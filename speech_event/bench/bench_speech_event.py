@@ -118,44 +118,46 @@ def main() -> None:
     vad, recognizer = SileroVad(), Recognizer(threads=2)
     results = []
 
-    def listener(probe):
+    def listener(probe, noise_reduction="spectral_subtraction"):
         vad.reset()
-        return SpeechListener(vad, recognizer, VadConfig(), probe.callbacks(time.monotonic))
+        return SpeechListener(vad, recognizer, VadConfig(), probe.callbacks(time.monotonic),
+                              noise_reduction=noise_reduction)
 
     # ------------------------------------------------------------ word error per condition
     synth = {(s, v): espeak(s, voice=v) for s in SENTENCES for v in VOICES}
-    per_voice, total_err, total_words = {v: [0.0, 0] for v in VOICES}, 0.0, 0
-    for cond, rms in NOISE.items():
-        err = words = 0
-        snr = []
-        for (sentence, voice), (samples, rate) in synth.items():
-            probe = Probe()
-            lis = listener(probe)
-            speech = visitor(samples, rate)
-            block = room(len(speech) / RATE + 2.0, rms, rng)
-            snr.append(20 * math.log10(float(np.sqrt(np.mean(speech[:, 2:].mean(axis=1) ** 2)))
-                                       / float(np.sqrt(np.mean(block[:, 2:].mean(axis=1) ** 2)))))
-            block[int(0.5 * RATE):int(0.5 * RATE) + len(speech)] += speech
-            for data in pcm_buffers(block):
-                lis.feed(data, RATE, PEPPER_CHANNEL_MAP)
-            wait(lambda: not lis.transcribing)
-            lis.close()
-            heard = " ".join(t for _, t, _ in probe.texts)
-            n = len(sentence.split())
-            e = word_error_rate(sentence, heard) * n
-            err, words = err + e, words + n
-            per_voice[voice][0] += e
-            per_voice[voice][1] += n
-        total_err, total_words = total_err + err, total_words + words
-        quiet = rms == min(NOISE.values())
-        results.append({"name": f"word error, {cond} (noise {rms} RMS, SNR {np.mean(snr):.0f} dB), "
-                                f"{len(synth)} utterances", "value": 100 * err / words, "unit": "%",
-                        "target": "< 10" if quiet else "-", "ok": err / words < 0.10 or not quiet})
-    results.append({"name": "word error, all conditions", "value": 100 * total_err / total_words, "unit": "%",
-                    "target": "-", "ok": True})
+    for mode in ("off", "spectral_subtraction"):
+        per_voice, total_err, total_words = {v: [0.0, 0] for v in VOICES}, 0.0, 0
+        for cond, rms in NOISE.items():
+            err = words = 0
+            snr = []
+            for (sentence, voice), (samples, rate) in synth.items():
+                probe = Probe()
+                lis = listener(probe, mode)
+                speech = visitor(samples, rate)
+                block = room(len(speech) / RATE + 2.0, rms, np.random.default_rng(len(sentence) + len(voice)))
+                snr.append(20 * math.log10(float(np.sqrt(np.mean(speech[:, 2:].mean(axis=1) ** 2)))
+                                           / float(np.sqrt(np.mean(block[:, 2:].mean(axis=1) ** 2)))))
+                block[int(0.5 * RATE):int(0.5 * RATE) + len(speech)] += speech
+                for data in pcm_buffers(block):
+                    lis.feed(data, RATE, PEPPER_CHANNEL_MAP)
+                wait(lambda: not lis.transcribing)
+                lis.close()
+                heard = " ".join(t for _, t, _ in probe.texts)
+                n = len(sentence.split())
+                e = word_error_rate(sentence, heard) * n
+                err, words = err + e, words + n
+                per_voice[voice][0] += e
+                per_voice[voice][1] += n
+            total_err, total_words = total_err + err, total_words + words
+            quiet = rms == min(NOISE.values())
+            results.append({"name": f"word error, noise reduction {mode}, {cond} (noise {rms} RMS, SNR "
+                                    f"{np.mean(snr):.0f} dB), {len(synth)} utterances", "value": 100 * err / words,
+                            "unit": "%", "target": "< 10" if quiet else "-", "ok": err / words < 0.10 or not quiet})
+        results.append({"name": f"word error, noise reduction {mode}, all conditions",
+                        "value": 100 * total_err / total_words, "unit": "%", "target": "-", "ok": True})
     for voice, (e, n) in per_voice.items():
-        results.append({"name": f"word error, voice {voice} (all noise levels)", "value": 100 * e / n,
-                        "unit": "%", "target": "-", "ok": True})
+        results.append({"name": f"word error, voice {voice} (all noise levels, noise reduction on)",
+                        "value": 100 * e / n, "unit": "%", "target": "-", "ok": True})
 
     # ------------------------------------------------------------ end of utterance -> transcript, CPU
     samples, rate = espeak("Where can I find the exhibition about mobile money?", voice="en-gb+f2",

@@ -11,7 +11,7 @@ from __future__ import annotations
 import queue
 import threading
 import time
-from collections import OrderedDict
+from collections import OrderedDict, deque
 from dataclasses import dataclass
 from typing import Callable, Optional, Sequence
 
@@ -19,6 +19,7 @@ import numpy as np
 
 from .channels import StreamResampler, deinterleave, select_channel
 from .direction import Direction, DirectionEstimator
+from .noise import NOISE_REDUCTION, spectral_subtraction
 from .vad import FRAME, VAD_RATE, End, Onset, Segmenter, VadConfig
 
 STATUS_WAITING, STATUS_SPEECH, STATUS_TRANSCRIBING = "waiting", "speech", "transcribing"
@@ -62,7 +63,8 @@ class SpeechListener:
 
     def __init__(self, vad, recognizer, config: VadConfig = VadConfig(), callbacks: Callbacks = Callbacks(),
                  channel_mode: str = "front_pair", language: str = "en", direction_enabled: bool = True,
-                 direction_period_s: float = 0.25, clock: Callable[[], float] = time.monotonic):
+                 direction_period_s: float = 0.25, noise_reduction: str = "off",
+                 clock: Callable[[], float] = time.monotonic):
         self.vad = vad
         self.recognizer = recognizer
         self.config = config
@@ -72,6 +74,10 @@ class SpeechListener:
         self.direction_enabled = direction_enabled
         self.direction_period_s = direction_period_s
         self.clock = clock
+        if noise_reduction not in NOISE_REDUCTION:
+            raise ValueError(f"noise_reduction {noise_reduction!r} is not one of {', '.join(NOISE_REDUCTION)}")
+        self.noise_reduction = noise_reduction
+        self._noise: "deque[np.ndarray]" = deque(maxlen=32)     # about 1 s of the latest non-speech frames
         self.segmenter = Segmenter(config)
         self._format: Optional[tuple] = None
         self._resampler: Optional[StreamResampler] = None
@@ -84,7 +90,7 @@ class SpeechListener:
         self.mute_while_speaking = True
         self._lock = threading.Condition()
         self._records: "OrderedDict[int, UtteranceRecord]" = OrderedDict()
-        self._queue: "queue.Queue[Optional[End]]" = queue.Queue()
+        self._queue: "queue.Queue[Optional[tuple]]" = queue.Queue()
         self._worker = threading.Thread(target=self._transcribe_loop, name="speech_event-transcribe", daemon=True)
         self._worker.start()
         self.frames_seen = 0
@@ -161,6 +167,8 @@ class SpeechListener:
             self.cb.vad_prob(prob)
         with self._lock:    # goals read the segmenter's current utterance under the same lock
             events = self.segmenter.push(frame, prob, self.enabled)
+        if not self.segmenter.in_speech and prob < self.config.neg_threshold and not events:
+            self._noise.append(frame)
         self._handle(events)
 
     def _handle(self, events: list) -> None:
@@ -186,7 +194,8 @@ class SpeechListener:
                         rec.reason = event.reason
                     self._lock.notify_all()
                 if event.transcribe:
-                    self._queue.put(event)
+                    noise = np.concatenate(self._noise) if self._noise else np.zeros(0, np.float32)
+                    self._queue.put((event, noise))
                 else:
                     self._log(f"utterance {event.utterance} ({event.duration_s:.2f} s) not transcribed: "
                               f"{event.reason}")
@@ -196,11 +205,15 @@ class SpeechListener:
     # ------------------------------------------------------------------ transcription (its own thread)
     def _transcribe_loop(self) -> None:
         while True:
-            end = self._queue.get()
-            if end is None:
+            item = self._queue.get()
+            if item is None:
                 return
+            end, noise = item
             try:
-                text, confidence = self.recognizer.transcribe(end.audio, self.language)
+                audio = end.audio
+                if self.noise_reduction == "spectral_subtraction":
+                    audio = spectral_subtraction(audio, noise)
+                text, confidence = self.recognizer.transcribe(audio, self.language)
                 status, reason = "done", ""
             except Exception as exc:
                 text, confidence, status, reason = "", 0.0, "error", str(exc)

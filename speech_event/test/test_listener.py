@@ -209,3 +209,30 @@ def test_languages_are_refused_by_name():
     assert "Kinyarwanda is not supported by the recognition model tiny.en" in reason
     assert "english" in reason
     assert language_code("isiZulu") == "zu"
+
+
+def test_noise_reduction_uses_the_noise_before_the_utterance(vad, say):
+    from speech_event.noise import spectral_subtraction
+    rng = np.random.default_rng(5)
+    noise = rng.normal(0, 0.03, 32000).astype(np.float32)
+    speech = say("Where is the exhibition about mobile money?")
+    noisy = speech + rng.normal(0, 0.03, len(speech)).astype(np.float32)
+    cleaned = spectral_subtraction(noisy, noise)
+    assert cleaned.shape == noisy.shape
+    residual = lambda x: np.sqrt(np.mean((x - speech) ** 2))
+    assert residual(cleaned) < 0.8 * residual(noisy)
+    assert spectral_subtraction(noisy, noise[:100]) is not None          # too little noise: unchanged
+    assert np.array_equal(spectral_subtraction(noisy, noise[:100]), noisy)
+    # in the pipeline: the recogniser gets the reduced audio
+    rec = FakeRecognizer()
+    got = []
+    rec.transcribe = lambda audio, language: (got.append(audio), ("x", 1.0))[1]
+    listener, events = make(vad, rec, noise_reduction="spectral_subtraction")
+    feed(listener, np.concatenate([rng.normal(0, 0.02, 16000).astype(np.float32), speech + rng.normal(
+        0, 0.02, len(speech)).astype(np.float32), rng.normal(0, 0.02, 24000).astype(np.float32)]))
+    assert wait_until(lambda: got)
+    listener.close()
+    quiet_part = got[0][:1600]                                            # the pre-speech buffer: noise only
+    assert np.sqrt(np.mean(quiet_part ** 2)) < 0.7 * 0.02                 # a third of the noise gone
+    with pytest.raises(ValueError, match="not one of"):
+        SpeechListener(vad, rec, noise_reduction="wiener")
