@@ -1,7 +1,7 @@
 description: >
   The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
   naoqi_bridge (sim backend), person_detection, animate_behavior, gesture_execution, overt_attention,
-  text_to_speech and behavior_controller now; then face detection, speech, conversation and navigation.
+  speech_event, text_to_speech and behavior_controller now; then face detection, conversation and navigation.
 nodes:
   - name: naoqi_bridge
     package: naoqi_bridge
@@ -43,6 +43,12 @@ nodes:
     params_files: [overt_attention_configuration.yaml]
     # until face_detection and localization land, the simulator's ground truth stands in
     parameters: {interface_overrides: [localization=sim/robot_pose, faces=sim/face_detection/data]}
+    respawn: true
+  # before text_to_speech (DEC's order): its mute service is up when the robot first speaks
+  - name: speech_event
+    package: speech_event
+    executable: speech_event
+    params_files: [speech_event_configuration.yaml]
     respawn: true
   - name: text_to_speech
     package: text_to_speech
