@@ -42,7 +42,8 @@ class MicrophoneSim:
         return self._cache[key]
 
     def speak(self, samples: np.ndarray, gain: float) -> float:
-        """Start a sound in the room (mono float at 48 kHz); returns its duration in seconds."""
+        """Start a sound in the room at 48 kHz: mono (every microphone hears the same) or one column per
+        microphone (frames x 4, as dec_common.mic_array renders a source); returns its duration in s."""
         with self._lock:
             self._active.append([samples, 0, gain])
         return len(samples) / MIC_RATE
@@ -55,21 +56,17 @@ class MicrophoneSim:
     def next_chunk(self) -> np.ndarray:
         """The next chunk_frames x 4 block, int16 interleaved (frame-major)."""
         n = self.chunk_frames
-        mono = np.zeros(n, dtype=np.float32)
+        block = self._rng.normal(0.0, self.noise_rms, (n, MIC_CHANNELS)).astype(np.float32)
         with self._lock:
             keep = []
             for item in self._active:
                 samples, pos, gain = item
                 part = samples[pos:pos + n]
-                mono[:len(part)] += part * gain
+                block[:len(part)] += (part[:, None] if part.ndim == 1 else part) * gain
                 item[1] = pos + n
                 if item[1] < len(samples):
                     keep.append(item)
             self._active = keep
-        block = np.empty((n, MIC_CHANNELS), dtype=np.float32)
-        gains = (0.85, 0.85, 1.0, 1.0)  # the front microphones are closer to a visitor in front
-        for c in range(MIC_CHANNELS):
-            block[:, c] = mono * gains[c] + self._rng.normal(0.0, self.noise_rms, n)
         return (np.clip(block, -1, 1) * 32767).astype(np.int16).reshape(-1)
 
 

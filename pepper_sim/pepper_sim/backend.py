@@ -11,6 +11,7 @@ from typing import Any, Optional
 import numpy as np
 
 from dec_common.audio import espeak
+from dec_common.mic_array import render_in_room
 from dec_common.paths import resolve_config_path, workspace_root
 from dec_common.pepper import PEPPER_LASER, REST_POSE, CameraModel, LaserGeometry, colour_camera
 from dec_common.robot_backend import (BackendError, CameraFrame, GroundTruth, Log, Odometry, RobotBackend,
@@ -148,9 +149,12 @@ class SimBackend(RobotBackend):
             samples = self.mic.synthesize(text, visitor.voice)
         except Exception as exc:
             raise BackendError(f"cannot synthesise visitor speech: {exc}") from exc
-        b = self.base.true
-        distance = max(0.5, math.hypot(visitor.x - b.x, visitor.y - b.y))
-        self.mic.speak(samples, self.visitor_gain / distance)
+        with self._lock:
+            b = self.base.true
+            yaw, pitch = self.joints.angles["HeadYaw"], self.joints.angles["HeadPitch"]
+        # each microphone hears the mouth with its own delay and level (1/distance, the head's shadow)
+        self.mic.speak(render_in_room(samples, MIC_RATE, (visitor.x, visitor.y, visitor.height - 0.1), b.x, b.y,
+                                      b.theta, yaw, pitch, CHANNEL_MAP, gain=self.visitor_gain), 1.0)
 
     def _echo(self, samples: np.ndarray) -> None:
         mono = samples.mean(axis=1) if samples.ndim == 2 else samples
