@@ -71,6 +71,23 @@ if [[ "$(cat "$stamp" 2>/dev/null)" != "$req_hash" ]]; then
   echo "$req_hash" > "$stamp"
 fi
 
+# ---------------------------------------------------------------- packages installed without their dependencies
+# requirements/no-deps.txt explains why; they go to a folder outside site-packages (pip check stays clean)
+nodeps_hash="$(sha256sum "$REQ/no-deps.txt" | cut -d' ' -f1)"
+nodeps_dir="$VENV/share/pepper-tour/no-deps"
+nodeps_stamp="$VENV/.pepper-tour-no-deps"
+if [[ "$(cat "$nodeps_stamp" 2>/dev/null)" != "$nodeps_hash" || ! -d "$nodeps_dir" ]]; then
+  log "installing $(grep -cv -e '^#' -e '^$' "$REQ/no-deps.txt") package(s) without dependencies into $nodeps_dir"
+  rm -rf "$nodeps_dir.new"
+  mkdir -p "$(dirname "$nodeps_dir")"
+  "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps --target "$nodeps_dir.new" \
+      -r "$REQ/no-deps.txt" 2>&1 | "${QUIET_PIP[@]}" || true
+  [[ -d "$nodeps_dir.new" ]] || die "installing requirements/no-deps.txt failed"
+  rm -rf "$nodeps_dir"
+  mv "$nodeps_dir.new" "$nodeps_dir"
+  echo "$nodeps_hash" > "$nodeps_stamp"
+fi
+
 # ---------------------------------------------------------------- repair the wheels' CMake exports
 site="$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
 if [[ ! -f "$VENV/.pepper-tour-cmake-fixed" ]]; then
