@@ -174,7 +174,7 @@ interfaces:
     type: sensor_msgs/msg/CameraInfo
     qos: sensor
     providers: [naoqi_bridge]
-    users: [overt_attention, attention_visualization, person_detection, face_detection]
+    users: [overt_attention, attention_visualization, person_detection]
     description: Intrinsics of the colour image (pixels)
   depth_image:
     kind: topic
@@ -192,7 +192,7 @@ interfaces:
     type: sensor_msgs/msg/CameraInfo
     qos: sensor
     providers: [naoqi_bridge]
-    users: [person_detection, face_detection]
+    users: [person_detection]
     optional: true
     description: Intrinsics of the depth image (pixels)
   bottom_image:

@@ -1,7 +1,7 @@
 description: >
   The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
-  naoqi_bridge (sim backend), animate_behavior, gesture_execution, overt_attention and text_to_speech now;
-  behavior_controller, then perception, speech, conversation and navigation.
+  naoqi_bridge (sim backend), animate_behavior, gesture_execution, overt_attention, face_detection,
+  text_to_speech and behavior_controller now; then person detection, speech, conversation and navigation.
 nodes:
   - name: naoqi_bridge
     package: naoqi_bridge
@@ -34,8 +34,15 @@ nodes:
     package: overt_attention
     executable: overt_attention
     params_files: [overt_attention_configuration.yaml]
-    # until face_detection and localization land, the simulator's ground truth stands in
-    parameters: {localization_topic: /sim/robot_pose, faces_topic: /sim/face_detection/data}
+    # faces from face_detection (its default faces_topic); until localization lands the simulator's pose
+    parameters: {localization_topic: /sim/robot_pose}
+    respawn: true
+  - name: face_detection
+    package: face_detection
+    executable: face_detection
+    params_files: [face_detection_configuration.yaml]
+    # until person_detection joins the profile, faces are tracked on their own (face_<n> ids)
+    parameters: {require_person_detection: false}
     respawn: true
   - name: text_to_speech
     package: text_to_speech
@@ -46,7 +53,5 @@ nodes:
     package: behavior_controller
     executable: behavior_controller
     params_files: [behavior_controller_configuration.yaml]
-    # until face_detection lands, the simulator's ground-truth faces tell the mission a visitor is there
-    parameters: {scenario_specification: first_tour, exit_when_done: true,
-                 interface_overrides: [faces=sim/face_detection/data]}
+    parameters: {scenario_specification: first_tour, exit_when_done: true}
     ends_launch: true

@@ -11,8 +11,7 @@ face_detection:
     iris_tolerance: 0.1
     tiled_detection: true
     pitch_bias: 9.5
-    crop_scale: 1.6
-    crop_size: 256
+    crop_scale: 1.5
     require_person_detection: true
     person_detection_timeout: 0.5
     prioritize_face_depth: true

@@ -66,9 +66,8 @@ class FaceDetectionNode(DecLifecycleNode):
                   "smaller, more distant faces; costs two more detector runs)."),
         ParamSpec("pitch_bias", PITCH_BIAS_DEG, "Constant raw pitch of a frontal face, subtracted (degrees; "
                   "FaceMesh 9.5, SixDRepNet 0).", minimum=-30.0, maximum=30.0),
-        ParamSpec("crop_scale", 1.6, "Face crop side for FaceMesh / SixDRepNet over the box side.",
+        ParamSpec("crop_scale", 1.5, "FaceMesh's face rectangle side over the detector box's larger side.",
                   minimum=1.0, maximum=3.0),
-        ParamSpec("crop_size", 256, "FaceMesh crop size after upscaling (pixels).", minimum=128, maximum=512),
         ParamSpec("require_person_detection", True, "Report only faces on fresh person boxes, with the "
                   "person's id; off: faces tracked on their own (face_<n> ids)."),
         ParamSpec("person_detection_timeout", 0.5, "Person boxes older than this (stamp difference to the "
@@ -110,7 +109,7 @@ class FaceDetectionNode(DecLifecycleNode):
         settings = PipelineSettings(
             algorithm=p["algorithm"], min_confidence=p["min_confidence"], headpose_angle=p["headpose_angle"],
             gaze_mode=p["gaze_mode"], iris_tolerance=p["iris_tolerance"], tiled_detection=p["tiled_detection"],
-            pitch_bias_deg=p["pitch_bias"], crop_scale=p["crop_scale"], crop_size=p["crop_size"],
+            pitch_bias_deg=p["pitch_bias"], crop_scale=p["crop_scale"],
             require_person_detection=p["require_person_detection"],
             prioritize_face_depth=p["prioritize_face_depth"], depth_min_m=p["depth_min_m"],
             depth_max_m=p["depth_max_m"], sixdrep_model=p["sixdrep_model"],

@@ -1,16 +1,17 @@
-"""mediapipe 0.10.21: the full-range face detector on the whole image, then FaceMesh with refined irises
-on an upscaled square crop of each face (its own detector is short-range: distant visitors are found by
-the full-range one and enlarged for it).
+"""mediapipe 0.10.21: the full-range face detector on the whole image, then FaceMesh's landmark model with
+refined irises on each face's rectangle (the graph crops, levels and upscales the face to the model's
+192x192 input; FaceMesh's own detector is short-range and is not used: distant visitors are found by the
+full-range one).
 
 mediapipe is installed without its declared dependencies into ``<venv>/share/pepper-tour/no-deps`` (see
 requirements/no-deps.txt); ``import_mediapipe`` puts that folder on sys.path. With protobuf 7
-``FieldDescriptor.label`` is gone, which ``mp.solutions.FaceMesh`` needs for its calculator options: the
-FaceMesh graph is therefore built here from its graph file with the graph's default thresholds, and the
-detection threshold is applied to the full-range detector's output instead.
+``FieldDescriptor.label`` is gone, which ``mp.solutions.FaceMesh`` needs for its calculator options; the
+landmark graph built here has none to set.
 """
 from __future__ import annotations
 
 import importlib
+import math
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -71,24 +72,57 @@ def square_crop(rgb: np.ndarray, box: np.ndarray, scale: float, size: int) -> tu
     return crop, x0, y0, k
 
 
+#: FaceMesh's landmark model (with the attention mesh: refined irises) on a given face rectangle
+LANDMARK_GRAPH = """
+input_stream: "image"
+input_stream: "roi"
+input_side_packet: "with_attention"
+output_stream: "face_landmarks"
+node {
+  calculator: "FaceLandmarkCpu"
+  input_stream: "IMAGE:image"
+  input_stream: "ROI:roi"
+  input_side_packet: "WITH_ATTENTION:with_attention"
+  output_stream: "LANDMARKS:face_landmarks"
+}
+"""
+
+
+def face_rect(box: np.ndarray, keypoints: np.ndarray, width: int, height: int, scale: float) -> dict:
+    """FaceMesh's region of interest for a detected face, as mediapipe's face_landmark_front graph makes it:
+    a square ``scale`` times the box's larger side around its centre, turned so that the eyes (detector
+    keypoints 0 and 1) are level; normalised to the image."""
+    x1, y1, x2, y2 = [float(v) for v in box]
+    rotation = 0.0
+    if len(keypoints) >= 2:
+        (ax, ay), (bx, by) = keypoints[0], keypoints[1]
+        rotation = -math.atan2(-(by - ay), bx - ax)
+    side = max(x2 - x1, y2 - y1) * scale
+    return dict(x_center=(x1 + x2) / 2 / width, y_center=(y1 + y2) / 2 / height, width=side / width,
+                height=side / height, rotation=rotation)
+
+
 class MediaPipeFaces:
     """Face boxes and FaceMesh landmarks with mediapipe (one instance per thread)."""
 
-    def __init__(self, min_confidence: float = 0.5, crop_scale: float = 1.6, crop_size: int = 256):
+    def __init__(self, min_confidence: float = 0.5, crop_scale: float = 1.5):
         mp = import_mediapipe()
+        from google.protobuf import text_format
+        from mediapipe.framework import calculator_pb2
+        from mediapipe.framework.formats import rect_pb2
         from mediapipe.python.solution_base import SolutionBase
-        from mediapipe.python.solutions import face_mesh
 
         self.min_confidence = float(min_confidence)
         self.crop_scale = float(crop_scale)
-        self.crop_size = int(crop_size)
+        self._rect = rect_pb2.NormalizedRect
         # the detector's own threshold goes in through graph options, which protobuf 7 still handles
         self._detector = mp.solutions.face_detection.FaceDetection(model_selection=1,
                                                                    min_detection_confidence=self.min_confidence)
-        self._mesh = SolutionBase(binary_graph_path=face_mesh._BINARYPB_FILE_PATH,
-                                  side_inputs={"num_faces": 1, "with_attention": True,
-                                               "use_prev_landmarks": False},
-                                  outputs=["multi_face_landmarks"])
+        # FaceMesh's landmark subgraph on the detector's rectangle: the graph crops, turns and scales the
+        # face to the model's input itself, and FaceMesh's short-range detector is not run again
+        config = text_format.Parse(LANDMARK_GRAPH, calculator_pb2.CalculatorGraphConfig())
+        self._mesh = SolutionBase(graph_config=config, side_inputs={"with_attention": True},
+                                  outputs=["face_landmarks"])
 
     def detect(self, rgb: np.ndarray) -> list[FaceBox]:
         """Faces in an RGB uint8 image, boxes clipped to the image."""
@@ -104,23 +138,21 @@ class MediaPipeFaces:
             box = np.clip(box, 0, [w, h, w, h])
             if box[2] - box[0] < 2 or box[3] - box[1] < 2:
                 continue
-            kps = np.array([[k.x * w, k.y * h] for k in det.location_data.relative_keypoints])
+            kps = np.array([[k.x * w, k.y * h] for k in det.location_data.relative_keypoints]).reshape(-1, 2)
             out.append(FaceBox(box, score, kps))
         return out
 
-    def landmarks(self, rgb: np.ndarray, box: np.ndarray) -> Optional[np.ndarray]:
-        """478 FaceMesh landmarks (x, y, z in image pixels; z in the x scale) of the face in ``box``, or
-        None when FaceMesh finds no face in the crop."""
-        crop, x0, y0, k = square_crop(rgb, box, self.crop_scale, self.crop_size)
-        result = self._mesh.process(input_data={"image": crop})
-        faces = result.multi_face_landmarks
-        if not faces:
+    def landmarks(self, rgb: np.ndarray, face: FaceBox) -> Optional[np.ndarray]:
+        """478 FaceMesh landmarks (x, y, z in image pixels; z in the x scale) of a detected face, or None
+        when the landmark model does not see a face there."""
+        h, w = rgb.shape[:2]
+        roi = self._rect(**face_rect(face.box, face.keypoints, w, h, self.crop_scale))
+        result = self._mesh.process(input_data={"image": np.ascontiguousarray(rgb), "roi": roi})
+        found = result.face_landmarks
+        if found is None or not found.landmark:
             return None
-        pts = np.array([(p.x, p.y, p.z) for p in faces[0].landmark], dtype=np.float64) * self.crop_size
-        pts[:, 0] = pts[:, 0] * k + x0
-        pts[:, 1] = pts[:, 1] * k + y0
-        pts[:, 2] *= k
-        return pts
+        pts = np.array([(p.x, p.y, p.z) for p in found.landmark], dtype=np.float64)
+        return pts * np.array([w, h, w])
 
     def close(self) -> None:
         for graph in (self._detector, self._mesh):

@@ -29,8 +29,7 @@ class PipelineSettings:
     iris_tolerance: float = 0.1
     tiled_detection: bool = True
     pitch_bias_deg: float = PITCH_BIAS_DEG
-    crop_scale: float = 1.6
-    crop_size: int = 256
+    crop_scale: float = 1.5
     require_person_detection: bool = True
     prioritize_face_depth: bool = True
     depth_min_m: float = 0.2
@@ -124,7 +123,7 @@ class FacePipeline:
         self._mp = self._detector = self._sixdrep = None
         if settings.algorithm == "mediapipe":
             from .mediapipe_backend import MediaPipeFaces
-            self._mp = MediaPipeFaces(settings.min_confidence, settings.crop_scale, settings.crop_size)
+            self._mp = MediaPipeFaces(settings.min_confidence, settings.crop_scale)
             self._detector = self._mp
         else:
             from .sixdrep_backend import OnnxFaceDetector, SixDRepHeadPose
@@ -132,11 +131,11 @@ class FacePipeline:
                                               threads=settings.onnx_threads)
             self._sixdrep = SixDRepHeadPose(settings.sixdrep_model, threads=settings.onnx_threads)
 
-    def head_pose(self, rgb: np.ndarray, box: np.ndarray) -> tuple[Optional[HeadPose], Optional[np.ndarray]]:
-        """(pose, landmarks) of one face; pose None when FaceMesh finds no face in the crop."""
+    def head_pose(self, rgb: np.ndarray, face) -> tuple[Optional[HeadPose], Optional[np.ndarray]]:
+        """(pose, landmarks) of one detected face; pose None when FaceMesh sees no face there."""
         if self._sixdrep is not None:
-            return self._sixdrep.pose(rgb, box), None
-        points = self._mp.landmarks(rgb, box)
+            return self._sixdrep.pose(rgb, face.box), None
+        points = self._mp.landmarks(rgb, face)
         if points is None:
             return None, None
         return head_pose_from_landmarks(points, self.s.pitch_bias_deg), points
@@ -164,7 +163,7 @@ class FacePipeline:
         for face, fid, owner in zip(faces, ids, owners):
             if fid is None:
                 continue
-            pose, points = self.head_pose(rgb, face.box)
+            pose, points = self.head_pose(rgb, face)
             depth = self.face_depth(depth_m, face.box, rgb.shape[:2], owner)
             out.append(FaceResult(fid, face.box, face.score, pose, self.gaze(pose), depth, points))
         return out

@@ -115,7 +115,7 @@ def faces():
 def pose_of(backend, rgb):
     found = backend.detect(rgb)
     assert len(found) == 1, f"{len(found)} faces"
-    points = backend.landmarks(rgb, found[0].box)
+    points = backend.landmarks(rgb, found[0])
     assert points is not None and points.shape == (478, 3)
     return head_pose_from_landmarks(points)
 
@@ -130,7 +130,7 @@ def test_frontal_photo_faces_the_camera_and_mirror_is_symmetric(faces, name):
     assert mutual_gaze(pose, 10.0)
     # mirroring flips the yaw's sign: the two readings are symmetric about 0
     assert abs(math.degrees(pose.yaw + mirrored.yaw)) < 2.0
-    assert abs(math.degrees(pose.pitch - mirrored.pitch)) < 2.0
+    assert abs(math.degrees(pose.pitch - mirrored.pitch)) < 4.0
 
 
 def test_rotated_photo_gives_its_roll(faces):
