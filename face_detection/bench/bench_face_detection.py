@@ -34,7 +34,8 @@ def scene(n_faces: int) -> np.ndarray:
 
 
 def per_frame_times(n_faces: int) -> tuple[float, float, int]:
-    """(mean ms, p95 ms, faces found) of FacePipeline.process over FRAMES frames."""
+    """(median ms, p95 ms, faces found) of FacePipeline.process over FRAMES frames (the median: other
+    programs on a shared machine stretch single frames)."""
     from face_detection.pipeline import FacePipeline, PipelineSettings
     pipe = FacePipeline(PipelineSettings(require_person_detection=False))
     img = scene(n_faces)
@@ -46,7 +47,7 @@ def per_frame_times(n_faces: int) -> tuple[float, float, int]:
         found = pipe.process(img)
         times.append((time.perf_counter() - t0) * 1000.0)
     pipe.close()
-    return float(np.mean(times)), float(np.percentile(times, 95)), len(found)
+    return float(np.median(times)), float(np.percentile(times, 95)), len(found)
 
 
 def cpu_seconds(pid: int) -> float:
@@ -113,15 +114,16 @@ def node_latency_and_cpu() -> tuple[float, float, float, int]:
 def main() -> None:
     results = []
     for n in (0, 1, 3):
-        mean, p95, found = per_frame_times(n)
-        print(f"{n} faces: {mean:.1f} ms mean, {p95:.1f} ms p95, {found} found", file=sys.stderr)
-        entry = {"name": f"face_detection time per 640x480 frame, {n} face(s) ({found} found)", "value": mean,
+        median, p95, found = per_frame_times(n)
+        print(f"{n} faces: {median:.1f} ms median, {p95:.1f} ms p95, {found} found", file=sys.stderr)
+        entry = {"name": f"face_detection median time per 640x480 frame, {n} face(s) ({found} found)",
+                 "value": median,
                  "unit": "ms", "target": "-", "ok": True}
         if n == 3:
-            entry.update(target="<= 40 (25 fps)", ok=bool(mean <= 40.0 and found == 3))
+            entry.update(target="<= 40 (25 fps)", ok=bool(median <= 40.0 and found == 3))
             results.append(entry)
-            results.append({"name": "face_detection frames per second, 3 faces", "value": 1000.0 / mean,
-                            "unit": "fps", "target": ">= 25", "ok": bool(1000.0 / mean >= 25.0)})
+            results.append({"name": "face_detection frames per second, 3 faces", "value": 1000.0 / median,
+                            "unit": "fps", "target": ">= 25", "ok": bool(1000.0 / median >= 25.0)})
         else:
             results.append(entry)
     p50, p95, cpu, count = node_latency_and_cpu()

@@ -45,6 +45,9 @@ class FaceBox:
     box: np.ndarray
     score: float
     keypoints: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    #: FaceMesh landmarks once computed for this frame (pixels), and whether only an image tile found it
+    points: Optional[np.ndarray] = None
+    tile_only: bool = False
 
     @property
     def width(self) -> float:

@@ -27,7 +27,7 @@ class PipelineSettings:
     headpose_angle: float = 10.0
     gaze_mode: str = "pose_and_iris"
     iris_tolerance: float = 0.1
-    tiled_detection: bool = True
+    tile_every: int = 3
     pitch_bias_deg: float = PITCH_BIAS_DEG
     crop_scale: float = 1.5
     require_person_detection: bool = True
@@ -65,19 +65,25 @@ class FaceResult:
         return float(self.box[0] + self.box[2]) / 2, float(self.box[1] + self.box[3]) / 2
 
 
-#: the upper tiles of ``tiled_detection``: (x0, x1, y1) as fractions of the image width and height
+#: the upper tiles (``tile_every``): (x0, x1, y1) as fractions of the image width and height
 TILES = ((0.0, 0.625, 0.625), (0.375, 1.0, 0.625))
 #: detections of the full image and the tiles overlapping more than this are one face
 MERGE_IOU = 0.3
+#: between tile passes a tile-only face is searched in a crop this many times its size, and kept when the
+#: face found there overlaps its last box by more than FOLLOW_IOU
+FOLLOW_CROP = 4.0
+FOLLOW_IOU = 0.2
 
 
 def detect_tiled(detector, rgb: np.ndarray, tiled: bool) -> list:
     """Faces of the whole image and, when ``tiled``, of two overlapping upper tiles (left and right, the
     upper 5/8 of the image): the detector sees each tile larger, which finds faces of distant visitors
-    that the whole image shows too small for it. Overlapping detections are merged (highest score wins)."""
+    that the whole image shows too small for it. Overlapping detections are merged (highest score wins);
+    faces no whole-image detection overlaps are marked ``tile_only``."""
     faces = list(detector.detect(rgb))
     if not tiled:
         return faces
+    whole = np.array([f.box for f in faces]).reshape(-1, 4)
     h, w = rgb.shape[:2]
     for fx0, fx1, fy1 in TILES:
         x0, x1, y1 = int(fx0 * w), int(fx1 * w), int(fy1 * h)
@@ -90,8 +96,11 @@ def detect_tiled(detector, rgb: np.ndarray, tiled: bool) -> list:
     kept: list = []
     for f in faces:
         if not kept or iou_matrix(f.box[None], np.array([k.box for k in kept])).max() <= MERGE_IOU:
+            f.tile_only = not len(whole) or iou_matrix(f.box[None], whole).max() <= MERGE_IOU
             kept.append(f)
     return kept
+
+
 
 
 def region_depth(depth_m: Optional[np.ndarray], box: np.ndarray, image_shape: tuple[int, int],
@@ -120,6 +129,8 @@ class FacePipeline:
     def __init__(self, settings: PipelineSettings):
         self.s = settings
         self.tracker = FaceTracker(settings.tracker)
+        self._frame = 0
+        self._tile_faces: list = []      # faces only the tiles found, searched again between tile passes
         self._mp = self._detector = self._sixdrep = None
         if settings.algorithm == "mediapipe":
             from .mediapipe_backend import MediaPipeFaces
@@ -135,9 +146,10 @@ class FacePipeline:
         """(pose, landmarks) of one detected face; pose None when FaceMesh sees no face there."""
         if self._sixdrep is not None:
             return self._sixdrep.pose(rgb, face.box), None
-        points = self._mp.landmarks(rgb, face)
+        points = face.points if face.points is not None else self._mp.landmarks(rgb, face)
         if points is None:
             return None, None
+        face.points = points
         return head_pose_from_landmarks(points, self.s.pitch_bias_deg), points
 
     def gaze(self, pose: Optional[HeadPose]) -> bool:
@@ -150,7 +162,7 @@ class FacePipeline:
                 persons: Optional[Sequence[PersonBox]] = None) -> list[FaceResult]:
         """Faces of one RGB frame. ``persons``: fresh person boxes, or None when person detection is not
         required; with ``require_person_detection`` and ``persons`` None or empty, no face is reported."""
-        faces = detect_tiled(self._detector, rgb, self.s.tiled_detection)
+        faces = self.find_faces(rgb)
         boxes = [f.box for f in faces]
         if self.s.require_person_detection:
             matched = person_face_ids(boxes, persons or [])
@@ -168,6 +180,50 @@ class FacePipeline:
             out.append(FaceResult(fid, face.box, face.score, pose, self.gaze(pose), depth, points))
         return out
 
+    def find_faces(self, rgb: np.ndarray) -> list:
+        """The frame's faces: the whole image every frame, the two upper tiles every ``tile_every`` frames;
+        between tile passes, a face only the tiles found is searched again in a crop around its last box
+        (one detector run on a small image instead of two tiles), and dropped when it is not there."""
+        every = self.s.tile_every
+        tile_pass = every > 0 and self._frame % every == 0
+        self._frame += 1
+        if tile_pass or every == 0:
+            faces = detect_tiled(self._detector, rgb, tile_pass)
+            self._tile_faces = [f for f in faces if f.tile_only]
+            return faces
+        faces = list(self._detector.detect(rgb))
+        whole = np.array([f.box for f in faces]).reshape(-1, 4)
+        followed = []
+        for f in self._tile_faces:
+            if len(whole) and iou_matrix(f.box[None], whole).max() > MERGE_IOU:
+                continue                   # the whole image finds it now
+            again = self._detect_near(rgb, f.box)
+            if again is not None:
+                followed.append(again)
+        self._tile_faces = followed
+        return faces + followed
+
+    def _detect_near(self, rgb: np.ndarray, box: np.ndarray):
+        """The face overlapping ``box`` found in a square crop of FOLLOW_CROP times its size, or None."""
+        h, w = rgb.shape[:2]
+        cx, cy = (box[0] + box[2]) / 2, (box[1] + box[3]) / 2
+        half = FOLLOW_CROP * max(box[2] - box[0], box[3] - box[1]) / 2
+        x0, y0 = int(max(0, cx - half)), int(max(0, cy - half))
+        x1, y1 = int(min(w, cx + half)), int(min(h, cy + half))
+        if x1 - x0 < 8 or y1 - y0 < 8:
+            return None
+        best, best_iou = None, FOLLOW_IOU
+        for f in self._detector.detect(np.ascontiguousarray(rgb[y0:y1, x0:x1])):
+            f.box = f.box + np.array([x0, y0, x0, y0], dtype=np.float64)
+            if len(f.keypoints):
+                f.keypoints = f.keypoints + np.array([x0, y0])
+            overlap = float(iou_matrix(f.box[None], box[None])[0, 0])
+            if overlap > best_iou:
+                best, best_iou = f, overlap
+        if best is not None:
+            best.tile_only = True
+        return best
+
     def face_depth(self, depth_m: Optional[np.ndarray], box: np.ndarray, shape: tuple[int, int],
                    owner: Optional[PersonBox]) -> float:
         """The face region's median depth, or its person's depth (``prioritize_face_depth`` picks which
@@ -180,6 +236,8 @@ class FacePipeline:
     def reset(self) -> None:
         """Forget the face tracks (ids keep counting)."""
         self.tracker.reset()
+        self._tile_faces = []
+        self._frame = 0
 
     def close(self) -> None:
         if self._mp is not None:

@@ -109,3 +109,36 @@ def test_tiled_detection_adds_tile_faces_and_merges_duplicates():
     assert (300, 100, 340, 140) in boxes and (20, 50, 50, 80) in boxes and (260, 50, 290, 80) in boxes
     assert len(boxes) == 4       # (540, 100, 580, 140): the right tile's shifted copy of the first face
     assert len(detect_tiled(FixedDetector(faces, (480, 640)), np.zeros((480, 640, 3), np.uint8), False)) == 1
+
+
+def bag_frames(count):
+    """The first colour frames of the committed simulator bag (RGB arrays), read without ROS."""
+    from pathlib import Path
+
+    from dec_launch.bag import ensure_type, make_typestore, open_reader
+    from face_detection.imaging import compressed_to_rgb
+    reader = open_reader(Path(__file__).parent / "data" / "sim_faces_bag")
+    store, frames = make_typestore(), []
+    try:
+        for conn, _, raw in reader.messages():
+            if conn.topic.endswith("/compressed"):
+                ensure_type(store, conn.msgtype)
+                frames.append(compressed_to_rgb(store.deserialize_cdr(raw, conn.msgtype).data))
+                if len(frames) == count:
+                    break
+    finally:
+        reader.close()
+    return frames
+
+
+def test_a_face_only_the_tiles_find_is_followed_between_tile_passes():
+    from face_detection.pipeline import FacePipeline, PipelineSettings
+    frames = bag_frames(7)     # the visitor on the left (face about 55 px, near x = 81) looks at the robot
+    for every, least, most in ((3, 6, 7), (0, 0, 0)):
+        pipe = FacePipeline(PipelineSettings(require_person_detection=False, tile_every=every))
+        seen = 0
+        for rgb in frames:
+            seen += any(40 < f.centre[0] < 120 for f in pipe.process(rgb))
+        pipe.close()
+        # with tiles: every frame but the first (a new track is reported from its second frame on)
+        assert least <= seen <= most, (every, seen)

@@ -120,7 +120,7 @@ def test_sixdrep_pipeline_end_to_end(tmp_path):
     for model, gaze in ((frontal, True), (turned, False)):
         pipe = FacePipeline(PipelineSettings(algorithm="sixdrep", sixdrep_model=str(model),
                                              face_detector_model=str(det), require_person_detection=False,
-                                             tiled_detection=False, pitch_bias_deg=0.0))
+                                             tile_every=0, pitch_bias_deg=0.0))
         faces = pipe.process(white)
         assert [f.label_id for f in faces] == ["face_1"]
         assert faces[0].mutual_gaze is gaze
