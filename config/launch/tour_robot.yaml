@@ -2,13 +2,11 @@ description: >
   The museum tour on a real Pepper: the tour_sim modules with the NAOqi bridge's naoqi backend.
   Set the robot's address: dec launch tour_robot --set naoqi_bridge.robot_ip=192.168.1.20
   (NAOqi 2.9: --set naoqi_bridge.transport=tcps --set naoqi_bridge.port=9503 plus user and password).
-  There is no simulator ground truth on a robot: faces come from face_detection and the pose from
-  localization, which join this profile when those modules land (until then the mission waits for a
-  visitor it cannot see, and pointing gestures fail for want of a pose while the mission goes on).
+  There is no simulator ground truth on a robot: faces come from face_detection (as in tour_sim) and the
+  pose from localization, which joins this profile when that module lands (until then pointing gestures
+  fail for want of a pose while the mission goes on).
 include: [tour_sim]
 overrides:
   naoqi_bridge.backend: naoqi
-  overt_attention.faces_topic: /face_detection/data
   overt_attention.localization_topic: /localization
   gesture_execution.localization_topic: /localization
-  behavior_controller.interface_overrides: []
