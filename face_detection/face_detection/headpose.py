@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 
@@ -141,7 +140,3 @@ def rotation_from_euler(pitch: float, yaw: float, roll: float) -> np.ndarray:
     rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
     return rz @ ry @ rx
 
-
-def optional_degrees(value: Optional[float]) -> str:
-    """'12.3' or '-' (for log lines)."""
-    return "-" if value is None or not math.isfinite(value) else f"{math.degrees(value):.1f}"

@@ -50,7 +50,8 @@ def match_cost(face_box: np.ndarray, person_box: np.ndarray) -> float:
     return 0.3 * u + 0.2 * min(v, 1 / 3) * 3 + 2.0 * max(0.0, v - 1 / 3)
 
 
-def match_faces_to_persons(face_boxes: Sequence[np.ndarray], persons: Sequence[PersonBox]) -> list[Optional[tuple[int, int]]]:
+def match_faces_to_persons(face_boxes: Sequence[np.ndarray],
+                           persons: Sequence[PersonBox]) -> list[Optional[tuple[int, int]]]:
     """For each face: (person index, rank within that person: 1 for the assigned face, 2.. for further faces
     in the same box), or None when no person box takes it."""
     n, m = len(face_boxes), len(persons)
@@ -76,7 +77,8 @@ def match_faces_to_persons(face_boxes: Sequence[np.ndarray], persons: Sequence[P
     return out
 
 
-def person_face_ids(face_boxes: Sequence[np.ndarray], persons: Sequence[PersonBox]) -> list[Optional[tuple[str, int]]]:
+def person_face_ids(face_boxes: Sequence[np.ndarray],
+                    persons: Sequence[PersonBox]) -> list[Optional[tuple[str, int]]]:
     """For each face: (face id, person index) from ``match_faces_to_persons``, or None."""
     ids: list[Optional[tuple[str, int]]] = []
     for m in match_faces_to_persons(face_boxes, persons):

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Optional
 
 import cv2
 import numpy as np
@@ -127,7 +126,3 @@ class SixDRepHeadPose:
             return HeadPose(yaw, pitch - math.radians(self.pitch_bias_deg), roll)
         raise ValueError(f"SixDRepNet output must have 6 or 9 numbers, got shape {out.shape}")
 
-
-def optional_path(value: str) -> Optional[Path]:
-    """None for an empty parameter, else the path (user home expanded)."""
-    return Path(value).expanduser() if value else None

@@ -52,9 +52,10 @@ def test_faces_take_person_ids_and_every_frame_gets_a_message():
     with NodeProcess.module("face_detection.face_detection_node", ros_args=args) as proc, RosHarness() as harness:
         node = harness.make_node("face_probe")
         got, debug = {}, []
-        node.create_subscription(FaceDetection, "/face_detection/data",
-                                 lambda m: got.__setitem__(round(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, 3), m),
-                                 RELIABLE_SENSOR_QOS)
+        def on_faces(msg):
+            got[round(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, 3)] = msg
+
+        node.create_subscription(FaceDetection, "/face_detection/data", on_faces, RELIABLE_SENSOR_QOS)
         images = node.create_publisher(Image, COLOR, SENSOR_QOS)
         persons = node.create_publisher(PersonDetection, "/person_detection/data", RELIABLE_SENSOR_QOS)
         bring_up(node, "/face_detection", timeout=60.0)
