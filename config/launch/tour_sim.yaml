@@ -1,7 +1,7 @@
 description: >
   The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
-  naoqi_bridge (sim backend), person_detection, animate_behavior, gesture_execution, overt_attention,
-  speech_event, text_to_speech and behavior_controller now; then face detection, conversation and navigation.
+  naoqi_bridge (sim backend), person_detection, face_detection, animate_behavior, gesture_execution,
+  overt_attention, speech_event, text_to_speech and behavior_controller now; then conversation and navigation.
 nodes:
   - name: naoqi_bridge
     package: naoqi_bridge
@@ -41,8 +41,15 @@ nodes:
     package: overt_attention
     executable: overt_attention
     params_files: [overt_attention_configuration.yaml]
-    # until face_detection and localization land, the simulator's ground truth stands in
-    parameters: {interface_overrides: [localization=sim/robot_pose, faces=sim/face_detection/data]}
+    # faces from face_detection; until localization lands the simulator's pose stands in
+    parameters: {interface_overrides: [localization=sim/robot_pose]}
+    respawn: true
+  - name: face_detection
+    package: face_detection
+    executable: face_detection
+    params_files: [face_detection_configuration.yaml]
+    # faces tracked on their own (face_<n> ids): the tour does not wait for person boxes on a loaded machine
+    parameters: {require_person_detection: false}
     respawn: true
   # before text_to_speech (DEC's order): its mute service is up when the robot first speaks
   - name: speech_event
@@ -59,7 +66,5 @@ nodes:
     package: behavior_controller
     executable: behavior_controller
     params_files: [behavior_controller_configuration.yaml]
-    # until face_detection lands, the simulator's ground-truth faces tell the mission a visitor is there
-    parameters: {scenario_specification: first_tour, exit_when_done: true,
-                 interface_overrides: [faces=sim/face_detection/data]}
+    parameters: {scenario_specification: first_tour, exit_when_done: true}
     ends_launch: true
