@@ -1,0 +1,1 @@
+"""Conversation manager: knowledge retrieval, answers, intents and sentence streaming."""
