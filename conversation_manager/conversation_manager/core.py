@@ -72,7 +72,7 @@ class Settings:
     similarity_threshold: float = 0.15
     retrieval_mode: str = "rag"
     max_response_sentences: int = 3
-    answer_threshold: float = 0.3
+    answer_threshold: float = 0.4
     backend: str = "extractive"
     base_url: str = "http://127.0.0.1:8000/v1"
     model: str = "gpt-4o-mini"
@@ -313,7 +313,9 @@ class ConversationCore:
         if not idx:
             return []
         sims = self.sentence_matrix[idx] @ vector
-        if float(sims.max()) < self.settings.answer_threshold:
+        # both the best sentence and the best passage must be close enough, or the answer is "I don't know"
+        if float(sims.max()) < self.settings.answer_threshold or \
+                max(passage_score.values()) < 0.75 * self.settings.answer_threshold:
             return []
         q_words = content_words(prompt)
         scored = []
@@ -325,7 +327,7 @@ class ConversationCore:
         best, _, home, _, _ = scored[0]
         picked: list = []
         for score, j, pid, pos, sent in scored:
-            if len(picked) >= self.settings.max_response_sentences or score < best - self.margin:
+            if len(picked) >= self.settings.max_response_sentences or score < best - 2 * self.margin:
                 break
             if pid != home and score < best - self.margin / 2:
                 continue

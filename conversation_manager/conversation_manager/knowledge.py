@@ -99,7 +99,7 @@ def load_markdown(path: Path) -> list[Passage]:
     sections: list[tuple[str, list[str]]] = []
     title, body = path.stem.replace("_", " "), []
     has_headings = any(re.match(r"#{1,6}\s", ln) for ln in lines)
-    for line in lines + [""]:
+    for line in lines + ["# end"]:
         m = re.match(r"(#{1,6})\s+(.*)", line)
         if m or (not has_headings and not line.strip()):
             if any(b.strip() for b in body):
