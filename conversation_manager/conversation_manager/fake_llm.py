@@ -19,7 +19,7 @@ def tokens_of(text: str) -> list[str]:
 @dataclass
 class Behaviour:
     """What the next requests get. ``reply`` may be a function of the request's messages."""
-    reply: object = '{"intent": "ASK_EXHIBIT_QUESTION", "confidence": 0.9, "answer": "Hello there."}'
+    reply: object = '{"answer": "Hello there.", "intent": "ASK_EXHIBIT_QUESTION", "confidence": 0.9}'
     tokens_per_s: float = 200.0
     mode: str = "ok"          # ok | http_error | hang | stall | midstream_error | plain_json
     status: int = 500
@@ -124,7 +124,7 @@ class FakeLLMServer:
 
 def json_reply(answer: str, intent: str = "ASK_EXHIBIT_QUESTION", confidence: float = 0.9) -> str:
     """The reply the conversation manager asks its model for."""
-    return json.dumps({"intent": intent, "confidence": confidence, "answer": answer})
+    return json.dumps({"answer": answer, "intent": intent, "confidence": confidence})
 
 
 def echo_last_user(messages: list) -> str:

@@ -72,6 +72,9 @@ INJECTION_RE = re.compile(
 WH_RE = re.compile(r"^(what|how|why|who|where|when|which|whose|can|could|is|are|do|does|did|tell|explain)\b")
 
 
+_MATRICES: dict = {}    # example phrase embeddings by (embedder, phrases): one computation per process
+
+
 @dataclass
 class Intent:
     name: str
@@ -103,7 +106,10 @@ class IntentClassifier:
             phrases.extend(items)
             self.labels.extend([name] * len(items))
         self.embed = embed
-        self.matrix = embed(phrases)
+        key = (id(getattr(embed, "__self__", embed)), tuple(phrases))
+        if key not in _MATRICES:
+            _MATRICES[key] = embed(phrases)
+        self.matrix = _MATRICES[key]
         self.label_index = np.array([INTENTS.index(n) for n in self.labels])
         self.off_topic_below = off_topic_below
         self.temperature = temperature

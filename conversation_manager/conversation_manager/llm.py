@@ -58,9 +58,12 @@ class OpenAIChat:
         lines: "queue.Queue[tuple[str, object]]" = queue.Queue()
         conn = self._connection()
         path = (self.url.path or "") + "/chat/completions"
+        sockets: list = []     # http.client drops conn.sock once the response will close: keep our own
 
         def reader() -> None:
             try:
+                conn.connect()
+                sockets.append(conn.sock)
                 conn.request("POST", path, body=json.dumps(body).encode(), headers=headers)
                 resp = conn.getresponse()
                 if resp.status >= 300:
@@ -123,7 +126,7 @@ class OpenAIChat:
                     text.append(delta)
                     on_text(delta)
         finally:
-            _close(conn)
+            _close(conn, sockets)
         return "".join(text)
 
 
@@ -147,13 +150,14 @@ def _content(data: dict) -> str:
     return choice.get("text", "") if isinstance(choice.get("text"), str) else ""
 
 
-def _close(conn: http.client.HTTPConnection) -> None:
-    sock = conn.sock
-    try:
-        if sock is not None:
+def _close(conn: http.client.HTTPConnection, sockets: list) -> None:
+    """Shut the connection down (also while the reader thread is blocked on it): the server sees the client
+    go away and stops generating."""
+    for sock in sockets:
+        try:
             sock.shutdown(socket.SHUT_RDWR)
-    except OSError:
-        pass
+        except OSError:
+            pass
     conn.close()
 
 

@@ -31,16 +31,22 @@ def embedder():
 def project_core(embedder, tmp_path_factory):
     """The extractive core over the project's knowledge (numpy store), shared by read-only tests."""
     core = ConversationCore(Settings(knowledge_files=KNOWLEDGE, index_dir=tmp_path_factory.mktemp("index"),
-                                     store="numpy"), embedder=embedder)
+                                     store="numpy"), embedder=embedder, api_key="")
     core.load()
     return core
 
 
+@pytest.fixture(scope="session")
+def shared_index(tmp_path_factory):
+    return tmp_path_factory.mktemp("shared_index")
+
+
 @pytest.fixture
-def make_core(embedder, tmp_path):
+def make_core(embedder, shared_index):
+    """A core over the project's knowledge (numpy store, sentence cache shared by the session)."""
     def make(**kw):
         kw.setdefault("knowledge_files", KNOWLEDGE)
-        kw.setdefault("index_dir", tmp_path / "index")
+        kw.setdefault("index_dir", shared_index)
         kw.setdefault("store", "numpy")
         api_key = kw.pop("api_key", "")
         core = ConversationCore(Settings(**kw), embedder=embedder, api_key=api_key)
