@@ -16,6 +16,7 @@ conversation_manager:
     stream_to_tts: false
     language: "english"
     venue: "the Digital Experience Center"
+    load_wait: 60.0                  # s a goal waits for the index (built in the background after configure)
     max_prompt_length: 1000
     llm:
       backend: "extractive"          # extractive (offline) | openai (any OpenAI-compatible endpoint)

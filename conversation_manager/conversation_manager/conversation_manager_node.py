@@ -56,6 +56,8 @@ class ConversationManagerNode(DecLifecycleNode):
                   "stream field overrides this). Off by default: the DEC mission speaks {answer} itself."),
         ParamSpec("language", "english", "Answer language (other than English needs llm.backend openai)."),
         ParamSpec("venue", "the Digital Experience Center", "The place the robot guides visitors through."),
+        ParamSpec("load_wait", 60.0, "How long a goal waits for the index still loading after configure (s).",
+                  minimum=0.0, maximum=600.0),
         ParamSpec("max_prompt_length", 1000, "Longer prompts are refused (characters).", minimum=1, maximum=100000),
         ParamSpec("llm.backend", "extractive", "extractive: offline answers from the passages; openai: any "
                   "OpenAI-compatible chat endpoint (falls back to extractive on errors).",
@@ -78,9 +80,12 @@ class ConversationManagerNode(DecLifecycleNode):
         self.core: Optional[ConversationCore] = None
         self.server: Optional[DecActionServer] = None
         self.tts_pub = None
-        self.services: list = []
+        self.our_services: list = []
         self.active = False
         self._core_lock = threading.Lock()
+        self.ready = threading.Event()    # set when the background load finished (load_error says how)
+        self.load_error = ""
+        self.loader: Optional[threading.Thread] = None
 
     # ------------------------------------------------------------------ lifecycle
     def _settings(self, p: dict[str, Any]) -> Settings:
@@ -111,8 +116,12 @@ class ConversationManagerNode(DecLifecycleNode):
         reason = core.set_language(params["language"])
         if reason is not None:
             raise ValueError(f"parameter 'language': {reason}")
-        info = core.load()
+        core.read_knowledge()      # a bad knowledge file fails configure; the index is built in the background
         self.core = core
+        self.ready.clear()
+        self.load_error = ""
+        self.loader = threading.Thread(target=self._load, args=(core,), name="knowledge-loader", daemon=True)
+        self.loader.start()
         if settings.backend == "openai" and not core.api_key:
             self.get_logger().warning(f"${settings.api_key_env} is not set: calling {settings.base_url} without "
                                       f"an API key")
@@ -120,16 +129,31 @@ class ConversationManagerNode(DecLifecycleNode):
         self.tts_pub = self.create_lifecycle_publisher(String, INTERFACES["tts_input"], COMMAND_QOS)
         self.server = DecActionServer(self, ConversationManager, INTERFACES["action"], self._execute,
                                       validate=self._validate, callback_group=group)
-        self.services = [
+        self.our_services = [
             self.create_service(Trigger, INTERFACES["clear_history"], self._clear_history, callback_group=group),
             self.create_service(Trigger, INTERFACES["reload_knowledge"], self._reload, callback_group=group),
             self.create_service(SetLanguage, INTERFACES["set_language"], self._set_language,
                                 callback_group=group),
         ]
-        self.get_logger().info(
-            f"{info['passages']} passages ({info['sentences']} sentences) from {len(info['files'])} file(s), index "
-            f"{'built' if info['rebuilt'] else 'reused'} in {info['seconds']:.2f} s; backend {settings.backend}"
-            + (f" ({settings.model} at {settings.base_url})" if settings.backend == "openai" else ""))
+        self.get_logger().info(f"backend {settings.backend}" + (
+            f" ({settings.model} at {settings.base_url})" if settings.backend == "openai" else "")
+            + "; loading the knowledge index in the background")
+
+    def _load(self, core: ConversationCore) -> None:
+        """The embedder, intent examples and the index (seconds on a cold cache): after configure, so the
+        launch does not wait; goals wait for it (load_wait)."""
+        try:
+            with self._core_lock:
+                info = core.load()
+        except Exception as exc:   # reported to every goal and in the log; the node keeps running
+            self.load_error = f"{type(exc).__name__}: {exc}"
+            self.get_logger().error(f"loading the knowledge failed: {self.load_error}")
+        else:
+            self.get_logger().info(
+                f"{info['passages']} passages ({info['sentences']} sentences) from {len(info['files'])} file(s), "
+                f"index {'built' if info['rebuilt'] else 'reused'}, ready {info['seconds']:.2f} s after configure")
+        finally:
+            self.ready.set()
 
     def start(self) -> None:
         self.active = True
@@ -141,12 +165,15 @@ class ConversationManagerNode(DecLifecycleNode):
 
     def release(self) -> None:
         self.active = False
+        if self.loader is not None:
+            self.loader.join(timeout=60.0)
+            self.loader = None
         if self.server is not None:
             self.server.destroy()
             self.server = None
-        for srv in self.services:
+        for srv in self.our_services:
             self.destroy_service(srv)
-        self.services = []
+        self.our_services = []
         if self.tts_pub is not None:
             self.destroy_lifecycle_publisher(self.tts_pub)
             self.tts_pub = None
@@ -170,6 +197,17 @@ class ConversationManagerNode(DecLifecycleNode):
         stream = {ConversationManager.Goal.STREAM_ON: True, ConversationManager.Goal.STREAM_OFF: False}.get(
             goal.stream, self.params["stream_to_tts"])
         pub = self.tts_pub
+        if not self.ready.is_set():
+            ctx.feedback(force=True, status="searching")
+            waited = 0.0
+            while not self.ready.wait(0.05):
+                waited += 0.05
+                if ctx.stop_requested:
+                    return False, "cancelled while the knowledge was loading", {}
+                if waited > self.params["load_wait"]:
+                    return False, f"the knowledge index is still loading after {self.params['load_wait']:g} s", {}
+        if self.load_error:
+            return False, f"the knowledge could not be loaded: {self.load_error}", {}
 
         def on_sentence(sentence: str) -> None:
             if pub is not None and not ctx.stop_requested:
@@ -201,6 +239,9 @@ class ConversationManagerNode(DecLifecycleNode):
         core = self.core
         if core is None:
             response.success, response.message = False, "conversation_manager is not configured"
+            return response
+        if not self.ready.is_set() or self.load_error:
+            response.success, response.message = False, self.load_error or "the knowledge is still loading"
             return response
         try:
             with self._core_lock:

@@ -14,6 +14,7 @@ from typing import Callable, Optional, Sequence
 
 import numpy as np
 
+from .embedding import CachedEmbed
 from .intents import INTENTS, Intent, IntentClassifier, is_injection, words
 from .knowledge import KnowledgeBase, Passage
 from .llm import AnswerFieldStream, LLMCancelled, LLMError, LLMTimeout, OpenAIChat
@@ -89,6 +90,7 @@ class Settings:
     context_turns: int = 10
     language: str = "english"
     model_dir: str = ""
+    embedding_cache: str = ""     # folder of cached embeddings; "" = ~/.cache/pepper-tour/...; "none" = off
 
 
 @dataclass
@@ -130,20 +132,25 @@ def default_index_dir() -> Path:
     return base / "pepper-tour" / "conversation_manager"
 
 
+def embedding_cache_dir(settings: "Settings") -> Optional[Path]:
+    """Content-addressed embeddings shared by every run (empty setting: the user's cache folder)."""
+    if settings.embedding_cache == "none":
+        return None
+    return Path(settings.embedding_cache) if settings.embedding_cache else default_index_dir() / "embeddings"
+
+
 class ConversationCore:
     """Load with ``load()``, then ``answer(prompt, ...)``; thread-safe for one answer at a time."""
 
     def __init__(self, settings: Settings, embedder=None, api_key: Optional[str] = None):
         self.settings = settings
-        if embedder is None:
-            from .embedding import shared_embedder
-            embedder = shared_embedder(settings.model_dir)
-        self.embedder = embedder
+        self.embedder = embedder     # None: the shared MiniLM, loaded by load()
         self.api_key = api_key if api_key is not None else os.environ.get(settings.api_key_env, "")
         self.history: deque = deque(maxlen=max(1, settings.max_history_turns))
         self.kb: Optional[KnowledgeBase] = None
         self.store = None
-        self.intents = IntentClassifier(self.embedder.embed)
+        self.cached_embed: Optional[CachedEmbed] = None
+        self.intents: Optional[IntentClassifier] = None
         self.sentence_rows: list[tuple[str, int, str]] = []    # (passage id, position, sentence)
         self.sentence_matrix = np.zeros((0, 1), np.float32)
         self.passage_index: dict[str, Passage] = {}
@@ -161,36 +168,32 @@ class ConversationCore:
         """(Re)read the knowledge files; the index is rebuilt only when their content changed."""
         t0 = time.monotonic()
         s = self.settings
-        kb = KnowledgeBase.load([Path(f) for f in s.knowledge_files], extra_hash="all-MiniLM-L6-v2 numpy")
+        kb = self.read_knowledge()
+        if self.embedder is None:
+            from .embedding import shared_embedder
+            self.embedder = shared_embedder(s.model_dir)
+        if self.intents is None:
+            self.cached_embed = CachedEmbed(self.embedder.embed, embedding_cache_dir(s))
+            self.intents = IntentClassifier(self.cached_embed)
         index_dir = Path(s.index_dir) if s.index_dir else default_index_dir()
         if self.store is None:
-            self.store = make_store(s.store, index_dir / "chroma", self.embedder.embed)
+            self.store = make_store(s.store, index_dir / "chroma", self.cached_embed)
         self.store.sync(kb.passages, kb.content_hash)
         rows = [(p.id, i, sent) for p in kb.passages for i, sent in enumerate(split_sentences(p.text))]
-        cache = index_dir / f"sentences_{kb.content_hash[:32]}.npy"
-        matrix = None
-        if cache.is_file():
-            try:
-                matrix = np.load(cache)
-                if matrix.shape[0] != len(rows):
-                    matrix = None
-            except (OSError, ValueError):
-                matrix = None
-        sentences_rebuilt = matrix is None
-        if matrix is None:
-            matrix = self.embedder.embed([r[2] for r in rows])
-            index_dir.mkdir(parents=True, exist_ok=True)
-            for old in index_dir.glob("sentences_*.npy"):
-                old.unlink(missing_ok=True)
-            tmp = index_dir / f".{cache.name}.{os.getpid()}.tmp.npy"
-            np.save(tmp, matrix)
-            os.replace(tmp, cache)
+        misses = self.cached_embed.misses
+        matrix = self.cached_embed([r[2] for r in rows])
+        sentences_rebuilt = self.cached_embed.misses > misses
         self.kb, self.passage_index = kb, kb.by_id()
         self.sentence_rows, self.sentence_matrix = rows, matrix
         self.last_load = {"passages": len(kb.passages), "sentences": len(rows), "files": [str(f) for f in kb.files],
                           "rebuilt": bool(self.store.rebuilt or sentences_rebuilt), "hash": kb.content_hash[:12],
                           "seconds": round(time.monotonic() - t0, 3)}
         return self.last_load
+
+    def read_knowledge(self) -> KnowledgeBase:
+        """Parse the knowledge files (fast; raises KnowledgeError naming a bad file)."""
+        return KnowledgeBase.load([Path(f) for f in self.settings.knowledge_files],
+                                  extra_hash="all-MiniLM-L6-v2 numpy")
 
     def clear_history(self) -> int:
         n = len(self.history)

@@ -162,6 +162,41 @@ class MiniLMEmbedder:
         return self.embed([text])[0]
 
 
+class CachedEmbed:
+    """``embed`` with its results for a batch of texts kept in ``folder`` (content-addressed .npy files, written
+    atomically, so processes can share the folder): the index of knowledge that did not change is not
+    recomputed at the next start, wherever the vector store lives."""
+
+    def __init__(self, embed, folder: Optional[Path], model_id: str = MODEL_NAME, min_batch: int = 4):
+        self.embed, self.folder, self.model_id, self.min_batch = embed, folder, model_id, min_batch
+        self.hits = self.misses = 0
+
+    def __call__(self, texts: Sequence[str]) -> np.ndarray:
+        import hashlib
+        texts = list(texts)
+        if self.folder is None or len(texts) < self.min_batch:
+            return self.embed(texts)
+        key = hashlib.sha256("\0".join([self.model_id, *texts]).encode()).hexdigest()[:40]
+        path = Path(self.folder) / f"emb_{key}.npy"
+        try:
+            cached = np.load(path)
+            if cached.shape[0] == len(texts):
+                self.hits += 1
+                return cached
+        except (OSError, ValueError):
+            pass
+        self.misses += 1
+        vectors = self.embed(texts)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_name(f".{path.stem}.{os.getpid()}.{threading.get_ident()}.npy")
+            np.save(tmp, vectors)
+            os.replace(tmp, path)
+        except OSError:
+            pass     # a read-only cache only costs time
+        return vectors
+
+
 _shared: dict[str, MiniLMEmbedder] = {}
 _shared_lock = threading.Lock()
 

@@ -72,9 +72,6 @@ INJECTION_RE = re.compile(
 WH_RE = re.compile(r"^(what|how|why|who|where|when|which|whose|can|could|is|are|do|does|did|tell|explain)\b")
 
 
-_MATRICES: dict = {}    # example phrase embeddings by (embedder, phrases): one computation per process
-
-
 @dataclass
 class Intent:
     name: str
@@ -106,10 +103,7 @@ class IntentClassifier:
             phrases.extend(items)
             self.labels.extend([name] * len(items))
         self.embed = embed
-        key = (id(getattr(embed, "__self__", embed)), tuple(phrases))
-        if key not in _MATRICES:
-            _MATRICES[key] = embed(phrases)
-        self.matrix = _MATRICES[key]
+        self.matrix = embed(phrases)
         self.label_index = np.array([INTENTS.index(n) for n in self.labels])
         self.off_topic_below = off_topic_below
         self.temperature = temperature

@@ -27,9 +27,6 @@ class VectorStore(Protocol):
         """The ``k`` nearest passages as (passage id, cosine similarity), best first."""
 
 
-_NUMPY_CACHE: dict = {}   # the latest passage embeddings by (embedder, content hash), within one process
-
-
 class NumpyStore:
     """Brute-force cosine search over an in-memory matrix (no persistence)."""
 
@@ -43,12 +40,8 @@ class NumpyStore:
     def sync(self, passages: Sequence[Passage], content_hash: str) -> None:
         self.rebuilt = content_hash != self.content_hash
         if self.rebuilt:
-            key = (id(getattr(self.embed, "__self__", self.embed)), content_hash)
-            if key not in _NUMPY_CACHE:
-                _NUMPY_CACHE.clear()
-                _NUMPY_CACHE[key] = self.embed([p.document() for p in passages])
             self.ids = [p.id for p in passages]
-            self.matrix = _NUMPY_CACHE[key]
+            self.matrix = self.embed([p.document() for p in passages])
             self.content_hash = content_hash
 
     def query(self, vector: np.ndarray, k: int) -> list[tuple[str, float]]:
