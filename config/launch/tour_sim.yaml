@@ -1,7 +1,7 @@
 description: >
   The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
-  naoqi_bridge (sim backend), animate_behavior, gesture_execution, overt_attention and text_to_speech now;
-  behavior_controller, then perception, speech, conversation and navigation.
+  naoqi_bridge (sim backend), animate_behavior, gesture_execution, overt_attention, text_to_speech,
+  conversation_manager and behavior_controller now; then perception, speech and navigation.
 nodes:
   - name: naoqi_bridge
     package: naoqi_bridge
@@ -41,6 +41,13 @@ nodes:
     package: text_to_speech
     executable: text_to_speech
     params_files: [text_to_speech_configuration.yaml]
+    respawn: true
+  - name: conversation_manager
+    package: conversation_manager
+    executable: conversation_manager
+    params_files: [conversation_manager_configuration.yaml]
+    # configure takes well under a second; the knowledge index then loads in the background (its first goal
+    # waits for it). Offline extractive answers unless --set conversation_manager.llm.backend=openai
     respawn: true
   - name: behavior_controller
     package: behavior_controller

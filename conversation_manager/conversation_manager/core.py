@@ -360,13 +360,23 @@ class ConversationCore:
     def _answer_llm(self, prompt: str, hits: list[Hit], intent: Intent, on_sentence, should_stop) -> Answer:
         said: list[str] = []
         splitter = SentenceSplitter()
+        leaked = []
+
+        def say(sent: str) -> None:
+            """Each sentence is checked before it is spoken: a leak is never said, the refusal is, once."""
+            if leaked:
+                return
+            sent = spoken(sent)
+            if self._guard(sent) != sent:
+                leaked.append(sent)
+                sent = REFUSAL_INJECTION
+            said.append(sent)
+            if on_sentence is not None:
+                on_sentence(sent)
 
         def emit_text(text: str) -> None:
             for sent in splitter.feed(text):
-                sent = spoken(sent)
-                said.append(sent)
-                if on_sentence is not None:
-                    on_sentence(sent)
+                say(sent)
 
         extractor = AnswerFieldStream(emit_text)
         try:
@@ -377,10 +387,10 @@ class ConversationCore:
         except (LLMTimeout, LLMError) as exc:
             return self._fallback(prompt, hits, intent, said, on_sentence, str(exc))
         for sent in splitter.flush():
-            sent = spoken(sent)
-            said.append(sent)
-            if on_sentence is not None:
-                on_sentence(sent)
+            say(sent)
+        if leaked:
+            return Answer(True, "refused: the model's answer carried the key or the instructions",
+                          REFUSAL_INJECTION, intent.name, intent.confidence, sentences=said)
         reply = extractor.result()
         answer_text = join_sentences(said) or str(reply.get("answer", "")).strip()
         if not answer_text:
