@@ -3,25 +3,22 @@ sentence streaming. The node, the command line and the benchmarks all use this."
 from __future__ import annotations
 
 import json
-import logging
 import os
 import re
 import time
 from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Optional, Sequence
+from typing import Callable, Optional
 
 import numpy as np
 
 from .embedding import CachedEmbed
-from .intents import INTENTS, Intent, IntentClassifier, is_injection, words
+from .intents import INTENTS, Intent, IntentClassifier, words
 from .knowledge import KnowledgeBase, Passage
 from .llm import AnswerFieldStream, LLMCancelled, LLMError, LLMTimeout, OpenAIChat
 from .sentences import SentenceSplitter, join_sentences, split_sentences
 from .store import make_store
-
-log = logging.getLogger(__name__)
 
 STOPWORDS = frozenset("""a an the is are was were be been am do does did of to in on at for with by from and or
 but it its this that these those what which who whom how why when where there here can could would should will
@@ -58,7 +55,8 @@ REPLIES = {
     "AFFIRMATIVE": "Wonderful!",
     "NEGATIVE": "No problem.",
 }
-SPOKEN = ((re.compile(r"\s*\([^)]*\)"), ""), (re.compile(r"[*_#`>|]+"), ""), (re.compile(r"\be\.g\.", re.I), "for example"),
+SPOKEN = ((re.compile(r"\s*\([^)]*\)"), ""), (re.compile(r"[*_#`>|]+"), ""),
+          (re.compile(r"\be\.g\.", re.I), "for example"),
           (re.compile(r"\bi\.e\.", re.I), "that is"), (re.compile(r"\betc\."), "and so on."),
           (re.compile(r"\s*&\s*"), " and "), (re.compile(r"(\d)\s*%"), r"\1 percent"),
           (re.compile(r"\bapprox\.", re.I), "about"), (re.compile(r"\s{2,}"), " "))

@@ -103,7 +103,8 @@ class MiniLMEmbedder:
             qkv_b = np.concatenate([w[p + f"attention.self.{n}.bias"] for n in ("query", "key", "value")])
             self.blocks.append(dict(
                 qkv=(np.ascontiguousarray(qkv_w), qkv_b),
-                out=(np.ascontiguousarray(w[p + "attention.output.dense.weight"].T), w[p + "attention.output.dense.bias"]),
+                out=(np.ascontiguousarray(w[p + "attention.output.dense.weight"].T),
+                     w[p + "attention.output.dense.bias"]),
                 ln1=(w[p + "attention.output.LayerNorm.weight"], w[p + "attention.output.LayerNorm.bias"]),
                 ff1=(np.ascontiguousarray(w[p + "intermediate.dense.weight"].T), w[p + "intermediate.dense.bias"]),
                 ff2=(np.ascontiguousarray(w[p + "output.dense.weight"].T), w[p + "output.dense.bias"]),

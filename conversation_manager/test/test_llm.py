@@ -58,7 +58,8 @@ def test_reply_variants_plain_text_non_streaming_and_bad_intent(make_core, serve
     a = core.answer("yes please")
     assert a.response == "It is a yes. Great." and a.intent == "AFFIRMATIVE"      # MAYBE is not allowed
     assert "its intent MAYBE" in a.message
-    server.behaviour = Behaviour(reply='```json\n{"intent": "NEGATIVE", "confidence": 2, "answer": "Say \\"no\\"."}\n```')
+    fenced = '```json\n{"intent": "NEGATIVE", "confidence": 2, "answer": "Say \\"no\\"."}\n```'
+    server.behaviour = Behaviour(reply=fenced)
     a = core.answer("no")
     assert a.intent == "NEGATIVE" and a.confidence == 1.0 and a.response == 'Say "no".'
 
