@@ -33,6 +33,7 @@ class FakeLLMServer:
     behaviour: Behaviour = field(default_factory=Behaviour)
     requests: list = field(default_factory=list)
     closed_early: int = 0     # streams whose client went away before the end (cancel, timeout)
+    tokens_sent: int = 0      # tokens written so far, over all streams
 
     def __post_init__(self) -> None:
         owner = self
@@ -114,6 +115,7 @@ class FakeLLMServer:
                 event = {"choices": [{"index": 0, "delta": {"content": tok}}]}
                 h.wfile.write(f"data: {json.dumps(event)}\n\n".encode())
                 h.wfile.flush()
+                self.tokens_sent += 1
                 if period and self._stop.wait(period):
                     return
             h.wfile.write(b"data: [DONE]\n\n")

@@ -8,7 +8,7 @@ import time
 import pytest
 
 from conversation_manager.core import DEFAULT_SYSTEM_PROMPT, REFUSAL_INJECTION
-from conversation_manager.fake_llm import Behaviour, FakeLLMServer, echo_last_user, json_reply
+from conversation_manager.fake_llm import Behaviour, FakeLLMServer, echo_last_user, json_reply, tokens_of
 from conversation_manager.llm import AnswerFieldStream, LLMError, OpenAIChat
 
 KEY = "sk-test-secret-1234567890"
@@ -31,15 +31,15 @@ def test_streamed_json_answer_arrives_sentence_by_sentence(make_core, server):
     server.behaviour = Behaviour(reply=json_reply(LONG, "ASK_EXHIBIT_QUESTION", 0.83), tokens_per_s=20.0)
     core = llm_core(make_core, server)
     got = []
-    t0 = time.monotonic()
-    a = core.answer("How far can the drone fly?", on_sentence=lambda s: got.append((time.monotonic() - t0, s)))
+    a = core.answer("How far can the drone fly?", on_sentence=lambda s: got.append((server.tokens_sent, s)))
     assert a.success and a.message == "answered by the language model" and not a.fallback
     assert [s for _, s in got] == a.sentences == [
         "The drone carries blood to rural clinics.", "It flies about one hundred kilometres on one charge.",
         "A health worker orders it with a text message."]
     assert a.response == LONG and a.intent == "ASK_EXHIBIT_QUESTION" and a.confidence == pytest.approx(0.83)
-    # each sentence as it was finished (9 tokens at 20 tokens/s apart), not all at the end
-    assert got[1][0] - got[0][0] > 0.2 and got[2][0] - got[1][0] > 0.2, got
+    # each sentence as soon as it was finished, long before the server sent the last token
+    total = len(tokens_of(json_reply(LONG, "ASK_EXHIBIT_QUESTION", 0.83)))
+    assert got[0][0] < total - 20 and got[1][0] < total - 10, (got, total)
     req = server.requests[-1]
     assert req["path"] == "/v1/chat/completions" and req["body"]["stream"] is True
     assert req["body"]["model"] == "fake-model" and req["headers"]["Authorization"] == f"Bearer {KEY}"
