@@ -27,6 +27,17 @@ def parameter_table(node_name: str):
     return {spec.name: spec for spec in with_common(tables[0])}
 
 
+def flat(params: dict, prefix: str = "") -> dict:
+    """Nested parameter groups (llm: {model: ...}) as ROS names them (llm.model)."""
+    out = {}
+    for key, value in (params or {}).items():
+        if isinstance(value, dict):
+            out.update(flat(value, f"{prefix}{key}."))
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
 def equal(spec_default, value) -> bool:
     if isinstance(spec_default, (list, tuple)):
         return list(spec_default) == list(value or [])
@@ -38,7 +49,7 @@ def equal(spec_default, value) -> bool:
 @pytest.mark.parametrize("path", CONFIG_FILES, ids=lambda p: p.parent.parent.name)
 def test_package_yaml_matches_the_parameter_table(path):
     data = yaml.safe_load(path.read_text())
-    shared = (data.get("/**") or {}).get("ros__parameters", {})
+    shared = flat((data.get("/**") or {}).get("ros__parameters", {}))
     nodes = [n for n in data if n != "/**"]
     assert nodes, f"{path}: no node section"
     problems = []
@@ -46,7 +57,7 @@ def test_package_yaml_matches_the_parameter_table(path):
     for node in nodes:
         specs = parameter_table(node)
         declared_anywhere |= set(specs)
-        own = (data[node] or {}).get("ros__parameters", {})
+        own = flat((data[node] or {}).get("ros__parameters", {}))
         values = {**shared, **own}
         problems += [f"{node}: '{k}' is not a parameter of the node" for k in own if k not in specs]
         problems += [f"{node}: '{k}' = {v!r} in the file, {specs[k].default!r} in the table"

@@ -18,11 +18,14 @@ conversation_manager:
     venue: "the Digital Experience Center"
     load_wait: 60.0                  # s a goal waits for the index (built in the background after configure)
     max_prompt_length: 1000
+    interfaces_file: ""
+    interface_overrides: []
     llm:
       backend: "extractive"          # extractive (offline) | openai (any OpenAI-compatible endpoint)
       base_url: "http://127.0.0.1:8000/v1"
       model: "gpt-4o-mini"
       api_key_env: "OPENAI_API_KEY"
+      api_key_file: ""               # the key: $OPENAI_API_KEY (api_key_env), else this file
       timeout: 10.0
       max_duration: 60.0
       temperature: 0.2

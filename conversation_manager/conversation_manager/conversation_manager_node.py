@@ -16,21 +16,11 @@ from dec_common.action_server import DecActionServer
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import config_dir, resolve_config_path
-from dec_common.qos import COMMAND_QOS
 from dec_interfaces.action import ConversationManager
 from dec_interfaces.srv import SetLanguage
 
 from .core import ConversationCore, Settings
 from .knowledge import KnowledgeError
-
-#: cross-node ROS names (relative: they resolve in the node's namespace)
-INTERFACES = {
-    "action": "conversation_manager",
-    "tts_input": "text_to_speech/input",
-    "clear_history": "conversation_manager/clear_history",
-    "reload_knowledge": "conversation_manager/reload_knowledge",
-    "set_language": "conversation_manager/set_language",
-}
 
 DEFAULT_KNOWLEDGE = ["knowledge/dec_exhibition.json", "tour/dec_environment.yaml"]
 
@@ -65,6 +55,8 @@ class ConversationManagerNode(DecLifecycleNode):
         ParamSpec("llm.base_url", "http://127.0.0.1:8000/v1", "OpenAI-compatible API base URL."),
         ParamSpec("llm.model", "gpt-4o-mini", "Model name sent to the endpoint."),
         ParamSpec("llm.api_key_env", "OPENAI_API_KEY", "Environment variable holding the API key (never logged)."),
+        ParamSpec("llm.api_key_file", "", "File whose first line is the API key, used when llm.api_key_env is "
+                  "unset (keys are never parameters: they would show in parameter dumps)."),
         ParamSpec("llm.timeout", 10.0, "Longest wait for the connection, the first token and each next one (s).",
                   minimum=0.1, maximum=300.0),
         ParamSpec("llm.max_duration", 60.0, "Longest whole answer (s).", minimum=1.0, maximum=600.0),
@@ -105,6 +97,7 @@ class ConversationManagerNode(DecLifecycleNode):
                         retrieval_mode=p["retrieval_mode"], max_response_sentences=p["max_response_sentences"],
                         answer_threshold=p["answer_threshold"], backend=p["llm.backend"],
                         base_url=p["llm.base_url"], model=p["llm.model"], api_key_env=p["llm.api_key_env"],
+                        api_key_file=p["llm.api_key_file"],
                         timeout=p["llm.timeout"], max_duration=p["llm.max_duration"],
                         temperature=p["llm.temperature"], max_tokens=p["llm.max_tokens"],
                         json_mode=p["llm.json_mode"], system_prompt=p["llm.system_prompt"], venue=p["venue"],
@@ -126,13 +119,15 @@ class ConversationManagerNode(DecLifecycleNode):
             self.get_logger().warning(f"${settings.api_key_env} is not set: calling {settings.base_url} without "
                                       f"an API key")
         group = ReentrantCallbackGroup()
-        self.tts_pub = self.create_lifecycle_publisher(String, INTERFACES["tts_input"], COMMAND_QOS)
-        self.server = DecActionServer(self, ConversationManager, INTERFACES["action"], self._execute,
+        self.tts_pub = self.create_lifecycle_publisher(String, self.interface("tts_input"), self.interface_qos("tts_input"))
+        self.server = DecActionServer(self, ConversationManager, self.interface("conversation_action"), self._execute,
                                       validate=self._validate, callback_group=group)
         self.our_services = [
-            self.create_service(Trigger, INTERFACES["clear_history"], self._clear_history, callback_group=group),
-            self.create_service(Trigger, INTERFACES["reload_knowledge"], self._reload, callback_group=group),
-            self.create_service(SetLanguage, INTERFACES["set_language"], self._set_language,
+            self.create_service(Trigger, self.interface("conversation_clear_history"), self._clear_history,
+                                callback_group=group),
+            self.create_service(Trigger, self.interface("conversation_reload_knowledge"), self._reload,
+                                callback_group=group),
+            self.create_service(SetLanguage, self.interface("conversation_set_language"), self._set_language,
                                 callback_group=group),
         ]
         self.get_logger().info(f"backend {settings.backend}" + (

@@ -13,6 +13,8 @@ from typing import Callable, Optional
 
 import numpy as np
 
+from dec_common.secrets import read_secret
+
 from .embedding import CachedEmbed
 from .intents import INTENTS, Intent, IntentClassifier, words
 from .knowledge import KnowledgeBase, Passage
@@ -77,6 +79,7 @@ class Settings:
     base_url: str = "http://127.0.0.1:8000/v1"
     model: str = "gpt-4o-mini"
     api_key_env: str = "OPENAI_API_KEY"
+    api_key_file: str = ""
     timeout: float = 10.0
     max_duration: float = 60.0
     temperature: float = 0.2
@@ -143,7 +146,8 @@ class ConversationCore:
     def __init__(self, settings: Settings, embedder=None, api_key: Optional[str] = None):
         self.settings = settings
         self.embedder = embedder     # None: the shared MiniLM, loaded by load()
-        self.api_key = api_key if api_key is not None else os.environ.get(settings.api_key_env, "")
+        self.api_key = api_key if api_key is not None else read_secret("LLM API key", settings.api_key_env,
+                                                                       settings.api_key_file)
         self.history: deque = deque(maxlen=max(1, settings.max_history_turns))
         self.kb: Optional[KnowledgeBase] = None
         self.store = None
