@@ -3,7 +3,7 @@
 <package format="3">
   <name>animate_behavior</name>
   <version>0.1.0</version>
-  <description>Lifelike idle animation of Pepper (WP5 Animate Behavior): random smoothed arm, hand and leg motion, base turns, eye LED cascade.</description>
+  <description>Lifelike idle animation of Pepper: random smoothed arm, hand and leg motion, base turns, eye LED cascade.</description>
   <maintainer email="maintainers@pepper-tour.dev">pepper-tour maintainers</maintainer>
   <license>Apache-2.0</license>
 

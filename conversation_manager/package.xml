@@ -3,7 +3,7 @@
 <package format="3">
   <name>conversation_manager</name>
   <version>0.1.0</version>
-  <description>Conversation manager (DEC D3.1 section 5.2): retrieval over the exhibition's knowledge (ChromaDB, all-MiniLM-L6-v2 in numpy), offline extractive answers or any OpenAI-compatible LLM, intents, answer sentences streamed to text_to_speech.</description>
+  <description>Conversation manager: retrieval over the exhibition's knowledge (ChromaDB, all-MiniLM-L6-v2 in numpy), offline extractive answers or any OpenAI-compatible LLM, intents, answer sentences streamed to text_to_speech.</description>
   <maintainer email="maintainers@pepper-tour.dev">pepper-tour maintainers</maintainer>
   <license>Apache-2.0</license>
 

@@ -3,7 +3,7 @@
 <package format="3">
   <name>gesture_execution</name>
   <version>0.1.0</version>
-  <description>Gesture execution for Pepper (WP5): named gestures on Bezier trajectories, deictic pointing with pinocchio inverse kinematics, bow and nod.</description>
+  <description>Gesture execution for Pepper: named gestures on Bezier trajectories, deictic pointing with pinocchio inverse kinematics, bow and nod.</description>
   <maintainer email="maintainers@pepper-tour.dev">pepper-tour maintainers</maintainer>
   <license>Apache-2.0</license>
 

@@ -3,7 +3,7 @@
 <package format="3">
   <name>overt_attention</name>
   <version>0.1.0</version>
-  <description>Overt attention for Pepper (WP5): Boolean Map Saliency, attention arbitration with inhibition of return. In progress: the saliency core.</description>
+  <description>Overt attention for Pepper: Boolean Map Saliency, attention arbitration with inhibition of return.</description>
   <maintainer email="maintainers@pepper-tour.dev">pepper-tour maintainers</maintainer>
   <license>Apache-2.0</license>
 

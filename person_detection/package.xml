@@ -3,7 +3,7 @@
 <package format="3">
   <name>person_detection</name>
   <version>0.1.0</version>
-  <description>Person detection (WP4): people in the camera image, tracked with stable identities (ByteTrack) and metric depth.</description>
+  <description>Person detection: people in the camera image, tracked with stable identities (ByteTrack) and metric depth.</description>
   <maintainer email="maintainers@pepper-tour.dev">pepper-tour maintainers</maintainer>
   <license>Apache-2.0</license>
 

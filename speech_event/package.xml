@@ -3,7 +3,7 @@
 <package format="3">
   <name>speech_event</name>
   <version>0.1.0</version>
-  <description>Pepper listens (DEC D3.1 section 4.3): voice activity with silero VAD, speech recognition with faster-whisper (Whisper tiny.en ships), muting while the robot speaks, barge-in and the sound direction from the four head microphones.</description>
+  <description>Pepper listens: voice activity with silero VAD, speech recognition with faster-whisper (Whisper tiny.en ships), muting while the robot speaks, barge-in and the sound direction from the four head microphones.</description>
   <maintainer email="maintainers@pepper-tour.dev">pepper-tour maintainers</maintainer>
   <license>Apache-2.0</license>
 

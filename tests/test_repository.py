@@ -74,3 +74,15 @@ def test_the_licence_file_matches_the_packages():
     assert declared == {"Apache-2.0"}, declared
     text = (ROOT / "LICENSE").read_text()
     assert "Apache License" in text and "Version 2.0, January 2004" in text
+
+
+def test_no_project_management_words_in_code_and_configs():
+    """Parameters and code say what things mean, not where a document defined them."""
+    import re
+    words = re.compile("|".join([r"\bWP ?\d\b", "deliver" + "able", r"\bD[35]\.\d\b", "work " + "package",
+                                 r"\bTable \d+"]), re.IGNORECASE)   # spelled apart: this file must not match
+    offenders = [f"{path.relative_to(ROOT)}:{n}" for path, text in tracked_text_files()
+                 if path.suffix in (".py", ".yaml", ".xml", ".md", ".cfg", ".msg", ".srv", ".action")
+                 and path.parts[len(ROOT.parts)] != "bench"
+                 for n, line in enumerate(text.splitlines(), 1) if words.search(line)]
+    assert not offenders, offenders

@@ -3,7 +3,7 @@
 <package format="3">
   <name>text_to_speech</name>
   <version>0.1.0</version>
-  <description>Pepper's speech (WP5 Text-to-Speech): espeak-ng, Kokoro-82M (kokoro-onnx), ElevenLabs or NAOqi engines, local or on-robot playback (file or stream), sentence pipelining, microphone muting and barge-in.</description>
+  <description>Pepper's speech: espeak-ng, Kokoro-82M (kokoro-onnx), ElevenLabs or NAOqi engines, local or on-robot playback (file or stream), sentence pipelining, microphone muting and barge-in.</description>
   <maintainer email="maintainers@pepper-tour.dev">pepper-tour maintainers</maintainer>
   <license>Apache-2.0</license>
 

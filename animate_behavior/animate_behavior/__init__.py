@@ -1,1 +1,1 @@
-"""animate_behavior: lifelike idle animation for Pepper (WP5)."""
+"""animate_behavior: lifelike idle animation for Pepper."""

@@ -1,4 +1,4 @@
-# Defaults of the animate_behavior node (ROS 2 params-file format): every key of the WP5 deliverable's
+# Defaults of the animate_behavior node (ROS 2 params-file format): every key of DEC's
 # table (with its DEC default) plus the base-turn and housekeeping keys.
 animate_behavior:
   ros__parameters:

@@ -1,4 +1,4 @@
-# Defaults of the gesture_execution node (ROS 2 params-file format). verbose_mode is the deliverable's
+# Defaults of the gesture_execution node (ROS 2 params-file format). verbose_mode is DEC's
 # single key (verboseMode in DEC); the rest replace what DEC hard-coded.
 gesture_execution:
   ros__parameters:

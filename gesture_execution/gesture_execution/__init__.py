@@ -1,1 +1,1 @@
-"""gesture_execution: named gestures, deictic pointing with IK, bows and nods (WP5)."""
+"""gesture_execution: named gestures, deictic pointing with IK, bows and nods."""

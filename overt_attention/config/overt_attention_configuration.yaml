@@ -1,4 +1,4 @@
-# Overt attention: one file for its three nodes (the deliverable's tables with their DEC defaults).
+# Overt attention: one file for its three nodes (DEC's keys with their defaults).
 /**:
   ros__parameters:
     verbose_mode: false

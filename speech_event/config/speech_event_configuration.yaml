@@ -1,4 +1,4 @@
-# speech_event: DEC's VAD values (D3.1 section 4.3), then this package's additions.
+# speech_event: DEC's VAD values , then this package's additions.
 speech_event:
   ros__parameters:
     speech_threshold: 0.7            # VAD probability that starts an utterance (and keeps it going)

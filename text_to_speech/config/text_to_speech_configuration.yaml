@@ -1,4 +1,4 @@
-# text_to_speech: the deliverable's table (Table 15) with its defaults, then this package's additions.
+# text_to_speech: DEC's keys with their defaults, then this package's additions.
 # engine: the offline default espeak_pepper speaks through the (simulated) robot; the DEC deployment used
 # kokoro_pepper or elevenlabs_pepper.
 text_to_speech:

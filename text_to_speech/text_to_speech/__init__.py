@@ -1,1 +1,1 @@
-"""text_to_speech: speech synthesis engines, playback sinks and the sentence pipeline (WP5)."""
+"""text_to_speech: speech synthesis engines, playback sinks and the sentence pipeline."""

@@ -32,7 +32,7 @@ ENGINES = ("naoqi_ros", "espeak_local", "espeak_pepper", "kokoro_local", "kokoro
 
 class TextToSpeechNode(DecLifecycleNode):
     PARAMETERS = (
-        # the deliverable's table
+        # DEC's keys
         ParamSpec("engine", "espeak_pepper", "Synthesis engine and where it plays (*_local: this computer, "
                   "*_pepper: the robot's speakers through the bridge).", choices=ENGINES),
         ParamSpec("playback_method", "stream", "How *_pepper engines deliver audio.", choices=("stream", "file")),
