@@ -30,6 +30,24 @@ class CallState(enum.Enum):
         return self not in (CallState.WAITING_FOR_SERVER, CallState.PENDING)
 
 
+#: seconds a just-discovered server gets to match a client's reply reader: a request sent before the
+#: server knows the reader is answered into the void (Fast DDS: "client will not receive response")
+MATCH_SETTLE = 0.3
+
+
+def settled(client: Any) -> bool:
+    """Whether a service client's server has been ready for MATCH_SETTLE seconds (first sight is noted
+    on the client; readiness lost starts the wait again)."""
+    now = time.monotonic()
+    if not client.service_is_ready():
+        client._dec_ready_since = None
+        return False
+    since = getattr(client, "_dec_ready_since", None)
+    if since is None:
+        client._dec_ready_since = since = now
+    return now - since >= MATCH_SETTLE
+
+
 class ServiceCall:
     """One request to a service: waits for the server up to ``server_timeout``, then for the answer."""
 
@@ -49,10 +67,10 @@ class ServiceCall:
         """Advance the call; returns its state."""
         now = time.monotonic()
         if self.state is CallState.WAITING_FOR_SERVER:
-            if self.client.service_is_ready():
+            if settled(self.client):
                 self._future = self.client.call_async(self.request)
                 self.state, self._t0 = CallState.PENDING, now
-            elif now - self._t0 > self.server_timeout:
+            elif not self.client.service_is_ready() and now - self._t0 > self.server_timeout:
                 self.state = CallState.UNAVAILABLE
                 self.error = f"service {self.client.srv_name} not available within {self.server_timeout:.1f} s"
         if self.state is CallState.PENDING:

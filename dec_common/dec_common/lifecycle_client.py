@@ -8,6 +8,8 @@ from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetAvailableTransitions, GetState
 from rclpy.node import Node
 
+from .calls import MATCH_SETTLE
+
 #: transition labels accepted by change_state, as ros2 lifecycle set names them
 TRANSITIONS = {
     "configure": Transition.TRANSITION_CONFIGURE,
@@ -49,6 +51,7 @@ class LifecycleClient:
         if not (self._change.wait_for_service(timeout_sec=timeout) and
                 self._get.wait_for_service(timeout_sec=max(0.0, end - time.monotonic()))):
             return False
+        time.sleep(MATCH_SETTLE)    # the node's side of the match: a reply to a reader it does not know is lost
         try:
             self.get_state(timeout=max(0.1, end - time.monotonic()))
         except TimeoutError:
