@@ -38,11 +38,11 @@ def main() -> int:
     import numpy as np
     from sensor_msgs.msg import CompressedImage, Image
 
+    from dec_common.images import encode_compressed_depth
     from dec_common.lifecycle_client import LifecycleClient
     from dec_common.qos import SENSOR_QOS
     from dec_common.testing import NodeProcess, RosHarness, wait_for
     from dec_launch.bag import BagRecorder
-    from person_detection.imaging import encode_compressed_depth
 
     out = Path(args.out)
     if out.exists():

@@ -18,13 +18,14 @@ from geometry_msgs.msg import Point
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from sensor_msgs.msg import CompressedImage, Image
 
+from dec_common.images import compressed_depth_to_m, compressed_to_rgb, depth_to_m, image_to_rgb
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.tracking import TrackerSettings
 from dec_interfaces.msg import Face, FaceDetection, PersonDetection
 
 from .headpose import GAZE_MODES, PITCH_BIAS_DEG
-from .imaging import compressed_depth_to_m, compressed_to_rgb, depth_to_m, draw_depth, draw_faces, image_to_rgb
+from .imaging import draw_depth, draw_faces
 from .matching import PersonBox
 from .pipeline import ALGORITHMS, FacePipeline, PipelineSettings
 

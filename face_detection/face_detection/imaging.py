@@ -1,4 +1,4 @@
-"""Image message payloads to arrays and the debug drawings (numpy + OpenCV, no rclpy)."""
+"""The debug drawings of faces on the colour and depth images (numpy + OpenCV, no rclpy)."""
 from __future__ import annotations
 
 import math
@@ -6,53 +6,6 @@ from typing import Sequence
 
 import cv2
 import numpy as np
-
-COMPRESSED_DEPTH_HEADER = 12   # image_transport compressedDepth: int32 format + 2 float32 before the PNG
-
-
-def image_to_rgb(encoding: str, height: int, width: int, step: int, data) -> np.ndarray:
-    """RGB uint8 array of a raw image (rgb8, bgr8, mono8); ValueError naming other encodings."""
-    buf = np.frombuffer(bytes(data), np.uint8)
-    if encoding in ("rgb8", "bgr8"):
-        if buf.size < height * step or step < width * 3:
-            raise ValueError(f"image data of {buf.size} bytes does not fit {width}x{height} step {step}")
-        img = buf[:height * step].reshape(height, step)[:, :width * 3].reshape(height, width, 3)
-        return img if encoding == "rgb8" else np.ascontiguousarray(img[:, :, ::-1])
-    if encoding == "mono8":
-        img = buf[:height * step].reshape(height, step)[:, :width]
-        return np.repeat(img[:, :, None], 3, axis=2)
-    raise ValueError(f"unsupported image encoding '{encoding}' (rgb8, bgr8, mono8)")
-
-
-def compressed_to_rgb(data) -> np.ndarray:
-    """RGB array of a JPEG or PNG CompressedImage payload."""
-    bgr = cv2.imdecode(np.frombuffer(bytes(data), np.uint8), cv2.IMREAD_COLOR)
-    if bgr is None:
-        raise ValueError("compressed image could not be decoded")
-    return np.ascontiguousarray(bgr[:, :, ::-1])
-
-
-def depth_to_m(encoding: str, height: int, width: int, step: int, data) -> np.ndarray:
-    """Depth in metres (float32) of a 16UC1 (mm) or 32FC1 (m) image."""
-    if encoding in ("16UC1", "mono16"):
-        row = np.frombuffer(bytes(data), "<u2")[: height * step // 2].reshape(height, step // 2)
-        return row[:, :width].astype(np.float32) / 1000.0
-    if encoding == "32FC1":
-        row = np.frombuffer(bytes(data), "<f4")[: height * step // 4].reshape(height, step // 4)
-        return np.ascontiguousarray(row[:, :width])
-    raise ValueError(f"unsupported depth encoding '{encoding}' (16UC1 mm, 32FC1 m)")
-
-
-def compressed_depth_to_m(fmt: str, data) -> np.ndarray:
-    """Depth in metres of an image_transport compressedDepth payload (16UC1 PNG after a 12-byte header)."""
-    raw = bytes(data)
-    if "16UC1" not in fmt and "mono16" not in fmt:
-        raise ValueError(f"unsupported compressedDepth format '{fmt}' (16UC1 PNG)")
-    png = raw[COMPRESSED_DEPTH_HEADER:] if raw[:8] != b"\x89PNG\r\n\x1a\n" else raw
-    mm = cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_UNCHANGED)
-    if mm is None or mm.dtype != np.uint16:
-        raise ValueError("compressedDepth payload is not a 16-bit PNG")
-    return mm.astype(np.float32) / 1000.0
 
 
 def draw_faces(rgb: np.ndarray, faces: Sequence) -> np.ndarray:

@@ -7,9 +7,17 @@ import cv2
 import numpy as np
 import pytest
 
-from face_detection.headpose import (HeadPose, euler_from_rotation, head_pose_from_6d, head_pose_from_landmarks,
-                                     iris_position, mutual_gaze, rotation_from_6d, rotation_from_euler,
-                                     rotation_to_6d)
+from face_detection.headpose import (
+    HeadPose,
+    euler_from_rotation,
+    head_pose_from_6d,
+    head_pose_from_landmarks,
+    iris_position,
+    mutual_gaze,
+    rotation_from_6d,
+    rotation_from_euler,
+    rotation_to_6d,
+)
 
 #: a frontal face in pixels (x right, y down, z away from the camera): eye corners, forehead, chin, irises
 FACE = {33: (-45, 0, 0), 133: (-15, 0, 5), 362: (15, 0, 5), 263: (45, 0, 0), 10: (0, -60, -5),
@@ -98,8 +106,8 @@ def test_sixdrep_rotation_round_trip():
 
 # ---------------------------------------------------------------------- real photos through mediapipe
 def photos():
-    from skimage import data
     import matplotlib
+    from skimage import data
     hopper = cv2.imread(str(Path(matplotlib.get_data_path()) / "sample_data" / "grace_hopper.jpg"))
     return {"astronaut": data.astronaut(), "grace_hopper": np.ascontiguousarray(hopper[:, :, ::-1])}
 

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from face_detection.matching import FaceTracker, PersonBox, match_cost, person_face_ids
-from face_detection.pipeline import detect_tiled, region_depth
 from face_detection.mediapipe_backend import FaceBox
+from face_detection.pipeline import detect_tiled, region_depth
 
 
 def person(pid, x1, y1, x2, y2, depth=math.nan):
@@ -115,8 +115,8 @@ def bag_frames(count):
     """The first colour frames of the committed simulator bag (RGB arrays), read without ROS."""
     from pathlib import Path
 
+    from dec_common.images import compressed_to_rgb
     from dec_launch.bag import ensure_type, make_typestore, open_reader
-    from face_detection.imaging import compressed_to_rgb
     reader = open_reader(Path(__file__).parent / "data" / "sim_faces_bag")
     store, frames = make_typestore(), []
     try:

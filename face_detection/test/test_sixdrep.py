@@ -3,15 +3,20 @@ ship: a deployment brings SixDRepNet360 and a face detector)."""
 import math
 
 import numpy as np
-import pytest
-
 import onnx
+import pytest
 from onnx import TensorProto, helper
 
 from face_detection.headpose import rotation_from_euler, rotation_to_6d
 from face_detection.pipeline import FacePipeline, PipelineSettings
-from face_detection.sixdrep_backend import (IMAGENET_MEAN, IMAGENET_STD, OnnxFaceDetector,
-                                            SixDRepHeadPose, letterbox, sixdrep_input)
+from face_detection.sixdrep_backend import (
+    IMAGENET_MEAN,
+    IMAGENET_STD,
+    OnnxFaceDetector,
+    SixDRepHeadPose,
+    letterbox,
+    sixdrep_input,
+)
 
 
 def save(graph, path):

@@ -17,6 +17,7 @@ from geometry_msgs.msg import Point
 from rclpy.callback_groups import ReentrantCallbackGroup
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
+from dec_common.images import ImageError, compressed_depth_to_m, compressed_to_rgb, depth_to_m, image_to_rgb
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
@@ -24,7 +25,6 @@ from dec_common.tracking import ByteTracker, TrackerSettings
 from dec_interfaces.msg import Person, PersonDetection
 
 from .detectors import load_detector
-from .imaging import (ImageError, compressed_depth_to_m, compressed_to_rgb, depth_to_m, image_to_rgb)
 from .pipeline import PersonPipeline, TrackedPerson, draw_depth, draw_persons
 from .sync import StampPairer
 

@@ -6,8 +6,16 @@ import cv2
 import numpy as np
 import pytest
 
-from person_detection.detectors import (DetectorError, Letterbox, SsdLiteDetector, YoloDetector, batched_nms,
-                                        letterbox, load_detector, nms)
+from person_detection.detectors import (
+    DetectorError,
+    Letterbox,
+    SsdLiteDetector,
+    YoloDetector,
+    batched_nms,
+    letterbox,
+    load_detector,
+    nms,
+)
 
 DATA = Path(__file__).parent / "data"
 SHIPPED = Path(__file__).resolve().parents[1] / "models" / "ssdlite_mobilenet_v2_person.onnx"

@@ -6,8 +6,15 @@ import cv2
 import numpy as np
 import pytest
 
-from person_detection.imaging import (ImageError, back_project, box_depth, compressed_depth_to_m,
-                                      compressed_to_rgb, depth_to_m, encode_compressed_depth, image_to_rgb)
+from dec_common.images import (
+    ImageError,
+    compressed_depth_to_m,
+    compressed_to_rgb,
+    depth_to_m,
+    encode_compressed_depth,
+    image_to_rgb,
+)
+from person_detection.imaging import back_project, box_depth
 from person_detection.sync import StampPairer
 
 

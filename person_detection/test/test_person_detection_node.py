@@ -11,10 +11,10 @@ from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
+from dec_common.images import encode_compressed_depth
 from dec_common.qos import SENSOR_QOS
 from dec_common.testing import RosHarness, wait_for
 from dec_interfaces.msg import PersonDetection
-from person_detection.imaging import encode_compressed_depth
 from person_detection.person_detection_node import PersonDetectionNode
 
 FRAME = Path(__file__).parent / "data" / "sim_two_visitors.jpg"
