@@ -1,7 +1,8 @@
 """Occupancy maps in the Nav2 map_server format (YAML + image), as a numpy grid (no rclpy).
 
-Trinary interpretation as map_server does it: p = gray / 255 (1 - p unless negate); p >= occupied_thresh
--> 100, p <= free_thresh -> 0, else -1 (unknown); a transparent pixel is unknown. Image row 0 is the top
+Interpretation as map_server does it (``interpret_image``): p = gray / 255 (1 - p unless negate); trinary:
+p >= occupied_thresh -> 100, p <= free_thresh -> 0, else -1 (unknown); scale: in between -> 0..100 in
+proportion; raw: the grey value when 0..100; a transparent pixel is unknown. Image row 0 is the top
 of the map (largest y); the grid here is stored bottom-up so grid[row, col] is at y = origin_y + row * res.
 """
 from __future__ import annotations
@@ -69,9 +70,44 @@ def _disc_offsets(radius: float, resolution: float) -> tuple[np.ndarray, np.ndar
     return dx[inside], dy[inside]
 
 
-def load_map(path: str | Path) -> OccupancyMap:
-    """Load a Nav2 map YAML and its image; MapError names what is wrong."""
-    import cv2
+def _flag(value, key: str, path: Path) -> bool:
+    """A YAML boolean given as bool, 0/1 or a word (map_server accepts all three)."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, (int, float)):
+        return bool(value)
+    if isinstance(value, str) and value.strip().lower() in ("0", "1", "true", "false", "yes", "no"):
+        return value.strip().lower() in ("1", "true", "yes")
+    raise MapError(f"{path}: '{key}' must be 0/1 or true/false, got {value!r}")
+
+
+def interpret_image(gray: np.ndarray, alpha: np.ndarray | None, mode: str, negate: bool,
+                    occupied_thresh: float, free_thresh: float) -> np.ndarray:
+    """Occupancy values (top row first) of a grey image (0..255) as Nav2's map_server computes them.
+
+    trinary: occupied (100) / free (0) / unknown (-1); scale: values between the thresholds become
+    0..100 in proportion; raw: the grey value itself when it is 0..100, else unknown. A pixel that is not
+    fully opaque is unknown in trinary and scale mode.
+    """
+    if mode == "raw":
+        value = np.round(gray).astype(np.int16)
+        return np.where((value >= 0) & (value <= 100), value, UNKNOWN).astype(np.int16)
+    p = gray / 255.0
+    if not negate:
+        p = 1.0 - p
+    grid = np.full(p.shape, UNKNOWN, dtype=np.int16)
+    if mode == "scale":
+        between = (p > free_thresh) & (p < occupied_thresh)
+        grid[between] = np.rint(100.0 * (p[between] - free_thresh) / (occupied_thresh - free_thresh))
+    grid[p >= occupied_thresh] = OCCUPIED
+    grid[p <= free_thresh] = FREE
+    if alpha is not None:
+        grid[alpha < 255] = UNKNOWN
+    return grid
+
+
+def read_map_yaml(path: str | Path) -> dict:
+    """The validated keys of a Nav2 map YAML (image resolved against the YAML's folder)."""
     path = Path(path)
     try:
         meta = yaml.safe_load(path.read_text())
@@ -85,43 +121,51 @@ def load_map(path: str | Path) -> OccupancyMap:
     origin = meta["origin"]
     if not isinstance(origin, list) or len(origin) != 3:
         raise MapError(f"{path}: 'origin' must be [x, y, yaw] (exactly 3 values), got {origin!r}")
-    resolution = float(meta["resolution"])
+    try:
+        origin = tuple(float(v) for v in origin)
+        resolution = float(meta["resolution"])
+        occupied_thresh = float(meta.get("occupied_thresh", 0.65))
+        free_thresh = float(meta.get("free_thresh", 0.196))
+    except (TypeError, ValueError) as exc:
+        raise MapError(f"{path}: resolution, origin and thresholds must be numbers: {exc}") from exc
     if resolution <= 0:
         raise MapError(f"{path}: 'resolution' must be > 0")
-    occupied_thresh = float(meta.get("occupied_thresh", 0.65))
-    free_thresh = float(meta.get("free_thresh", 0.196))
-    negate = bool(int(meta.get("negate", 0))) if not isinstance(meta.get("negate"), bool) else meta["negate"]
+    if not 0.0 <= free_thresh < occupied_thresh <= 1.0:
+        raise MapError(f"{path}: need 0 <= free_thresh < occupied_thresh <= 1, got {free_thresh}, "
+                       f"{occupied_thresh}")
     mode = meta.get("mode", "trinary")
     if mode not in ("trinary", "scale", "raw"):
         raise MapError(f"{path}: 'mode' must be trinary, scale or raw, got {mode!r}")
-    image_path = (path.parent / meta["image"]) if not Path(meta["image"]).is_absolute() else Path(meta["image"])
-    image = cv2.imread(str(image_path), cv2.IMREAD_UNCHANGED)
+    image = Path(str(meta["image"]))
+    return {"image": image if image.is_absolute() else path.parent / image, "resolution": resolution,
+            "origin": origin, "occupied_thresh": occupied_thresh, "free_thresh": free_thresh, "mode": mode,
+            "negate": _flag(meta.get("negate", 0), "negate", path)}
+
+
+def load_map(path: str | Path) -> OccupancyMap:
+    """Load a Nav2 map YAML and its image (PGM, PNG, ...); MapError names what is wrong."""
+    import cv2
+    path = Path(path)
+    meta = read_map_yaml(path)
+    image = cv2.imread(str(meta["image"]), cv2.IMREAD_UNCHANGED)
     if image is None:
-        raise MapError(f"{path}: cannot read map image {image_path}")
+        raise MapError(f"{path}: cannot read map image {meta['image']}")
     alpha = None
+    if image.dtype == np.uint16:
+        image = (image / 257.0)
     if image.ndim == 3:
         if image.shape[2] == 4:
             alpha = image[:, :, 3]
-        gray = image[:, :, :3].mean(axis=2)
+        elif image.shape[2] == 2:   # grey + alpha
+            alpha = image[:, :, 1]
+            image = image[:, :, :1]
+        gray = image[:, :, :3].astype(float).mean(axis=2)
     else:
         gray = image.astype(float)
-    if mode == "raw":
-        grid = gray.astype(np.int16)
-    else:
-        p = gray / 255.0
-        if not negate:
-            p = 1.0 - p
-        grid = np.full(p.shape, UNKNOWN, dtype=np.int16)
-        grid[p >= occupied_thresh] = OCCUPIED
-        grid[p <= free_thresh] = FREE
-        if mode == "scale":
-            between = (p > free_thresh) & (p < occupied_thresh)
-            grid[between] = np.round(99 * (p[between] - free_thresh) / (occupied_thresh - free_thresh))
-    if alpha is not None:
-        grid[alpha < 255] = UNKNOWN
-    grid = np.flipud(grid).copy()
-    return OccupancyMap(grid=grid, resolution=resolution,
-                        origin=(float(origin[0]), float(origin[1]), float(origin[2])), source=str(path))
+    grid = interpret_image(gray, alpha, meta["mode"], meta["negate"], meta["occupied_thresh"],
+                           meta["free_thresh"])
+    return OccupancyMap(grid=np.flipud(grid).copy(), resolution=meta["resolution"], origin=meta["origin"],
+                        source=str(path))
 
 
 def save_map(occupancy: OccupancyMap, yaml_path: str | Path, image_name: str | None = None) -> Path:
