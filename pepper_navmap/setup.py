@@ -20,5 +20,6 @@ setup(
     description="Maps, particle-filter localization and navigation compatible with Nav2's formats and action.",
     license="Apache-2.0",
     entry_points={"console_scripts": [
+        "navmap_tool = pepper_navmap.navmap_tool:main",
     ]},
 )
