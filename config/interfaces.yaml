@@ -154,7 +154,7 @@ interfaces:
     type: tf2_msgs/msg/TFMessage
     qos: latched
     providers: [naoqi_bridge]
-    users: [navigator]
+    users: [localization, navigator]
     optional: true
     description: Fixed robot frames (sensor mounts)
 
@@ -567,6 +567,13 @@ interfaces:
     users: [navigator]
     optional: true
     description: Keep-out zones (Nav2's filter-mask convention)
+  load_map:
+    kind: service
+    name: map_server/load_map
+    type: dec_interfaces/srv/LoadMap
+    providers: [map_server]
+    users: []
+    description: Load another Nav2 map YAML and publish it (Nav2's LoadMap fields)
   localization:
     kind: topic
     name: localization

@@ -20,6 +20,9 @@ setup(
     description="Maps, particle-filter localization and navigation compatible with Nav2's formats and action.",
     license="Apache-2.0",
     entry_points={"console_scripts": [
+        "map_server = pepper_navmap.map_server_node:main",
+        "localization = pepper_navmap.localization_node:main",
+        "navigator = pepper_navmap.navigator_node:main",
         "navmap_tool = pepper_navmap.navmap_tool:main",
     ]},
 )

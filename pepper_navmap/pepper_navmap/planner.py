@@ -177,8 +177,8 @@ def _smooth(cost, blocked, path, cost_limit):
             seg = _segment_max_cost(cost, blocked, path[i, 0], path[i, 1], path[j, 0], path[j, 1])
             if seg <= max(worst_along, cost_limit):
                 best = j
-            elif seg >= 1000 and j - best > 40:
-                break   # long past the last line of sight: stop looking further
+            elif j - best > 40:
+                break   # long past the last usable shortcut: stop looking further
             j += 1
         keep.append(best)
         i = best
@@ -290,6 +290,13 @@ class GlobalPlanner:
         return Plan(points=points, length=path_length(points), planning_time=time.perf_counter() - t0,
                     min_clearance=self.clearance_of(points),
                     grid_path=grid_path)
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the planning kernels, so the first goal is not slow."""
+    from .costmap import Costmap
+    grid = np.zeros((8, 8), dtype=np.uint8)
+    GlobalPlanner(Costmap(grid, 0.1, (0.0, 0.0))).plan((0.15, 0.15), (0.65, 0.55))
 
 
 def densify(points: np.ndarray, spacing: float) -> np.ndarray:
