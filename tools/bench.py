@@ -25,6 +25,17 @@ def find_benchmarks(pattern: str) -> list[Path]:
     return [p for p in found if pattern in str(p.relative_to(ROOT))]
 
 
+def script_timeout(path: Path, default: float) -> float:
+    """A script may need longer than the default: a line ``BENCH_TIMEOUT_S = <seconds>`` in it says so."""
+    for line in path.read_text().splitlines():
+        if line.startswith("BENCH_TIMEOUT_S"):
+            try:
+                return max(default, float(line.split("=", 1)[1].split("#")[0]))
+            except ValueError:
+                break
+    return default
+
+
 def run_one(path: Path, domain: int, timeout: float) -> tuple[list[dict], str]:
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
                PYTHONUNBUFFERED="1")
@@ -68,7 +79,7 @@ def main() -> int:
         rel = str(path.relative_to(ROOT))
         print(f"[bench] {rel} ...", flush=True)
         t0 = time.monotonic()
-        results, error = run_one(path, 30 + i % 60, args.timeout)
+        results, error = run_one(path, 30 + i % 60, script_timeout(path, args.timeout))
         if error:
             failures.append(f"{rel}: {error}")
             print(f"[bench]   FAILED: {error}", flush=True)

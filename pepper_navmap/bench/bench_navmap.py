@@ -24,6 +24,7 @@ from pepper_navmap.costmap import global_costmap
 from pepper_navmap.planner import GlobalPlanner, PlanningError, grid_shortest_length, warm_up
 
 MAP = config_dir() / "maps" / "dec_exhibition.yaml"
+BENCH_TIMEOUT_S = 2400   # tools/bench.py: 50 goals of about 25 s each
 
 
 def result(name, value, unit, target, ok):

@@ -31,7 +31,7 @@ localization:
     sigma_hit: 0.2
     laser_likelihood_max_dist: 2.0
     beam_model: "product"
-    beam_temperature: 2.0
+    beam_temperature: 1.0
     update_min_d: 0.25
     update_min_a: 0.2
     resample_interval: 1

@@ -56,7 +56,8 @@ class LocalizationNode(DecLifecycleNode):
         ParamSpec("laser_likelihood_max_dist", 2.0, "Distance field cap (m).", minimum=0.1, maximum=20.0),
         ParamSpec("beam_model", "product", "How beams combine: product (tempered) or amcl (1 + sum pz^3).",
                   choices=["product", "amcl"]),
-        ParamSpec("beam_temperature", 2.0, "Tempering of the product beam model.", minimum=1.0, maximum=100.0),
+        ParamSpec("beam_temperature", 1.0, "Tempering of the product beam model (1: plain product).", minimum=0.5,
+                  maximum=100.0),
         ParamSpec("update_min_d", 0.25, "Translation before a filter update (m).", minimum=0.0, maximum=5.0),
         ParamSpec("update_min_a", 0.2, "Rotation before a filter update (rad).", minimum=0.0, maximum=6.3),
         ParamSpec("resample_interval", 1, "Filter updates per resampling.", minimum=1, maximum=100),
@@ -285,3 +286,7 @@ class LocalizationNode(DecLifecycleNode):
 
 def main(args: Optional[list[str]] = None) -> None:
     spin_node(LocalizationNode, args, threads=2)
+
+
+if __name__ == "__main__":
+    main()

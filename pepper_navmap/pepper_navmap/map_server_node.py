@@ -115,3 +115,7 @@ def main(args: Optional[list[str]] = None) -> None:
 
 
 __all__ = ["MapServerNode", "main", "config_dir"]
+
+
+if __name__ == "__main__":
+    main()

@@ -425,3 +425,7 @@ class NavigatorNode(DecLifecycleNode):
 
 def main(args: Optional[list[str]] = None) -> None:
     spin_node(NavigatorNode, args, threads=6)
+
+
+if __name__ == "__main__":
+    main()

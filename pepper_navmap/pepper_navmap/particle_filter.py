@@ -48,7 +48,7 @@ class FilterParams:
     bin_xy: float = 0.5
     bin_yaw: float = math.radians(10.0)
     beam_model: str = "product"       # "product": weight *= prod pz ^ (1/T); "amcl": weight *= 1 + sum pz^3
-    beam_temperature: float = 2.0
+    beam_temperature: float = 1.0
     seed: Optional[int] = None
 
 
@@ -84,27 +84,43 @@ def omni_motion(particles: np.ndarray, old: tuple[float, float, float], new: tup
 
 
 class LikelihoodField:
-    """Distance (m) from every map cell to the nearest occupied cell, capped at ``max_dist``."""
+    """Distance (m) from any point to the nearest wall surface, capped at ``max_dist``.
+
+    Cell-centre distances (as AMCL keeps them) give a point 1 mm in front of a wall the distance of the
+    whole cell (5 cm) and one anywhere inside the wall 0, which pulls the estimate toward the walls the
+    laser sees (about 3 cm in simulation). Here distances are to the cells' edges, also inside walls
+    (so an end point past the surface costs as much as one short of it), and interpolated bilinearly.
+    """
 
     def __init__(self, occupancy: OccupancyMap, max_dist: float):
         occupied = occupancy.grid >= OCCUPIED
-        self.resolution = occupancy.resolution
+        res = occupancy.resolution
+        self.resolution = res
         self.origin = occupancy.origin
         self.max_dist = max_dist
-        if occupied.any():
-            dist = ndimage.distance_transform_edt(~occupied) * occupancy.resolution
+        if occupied.any() and not occupied.all():
+            outside = ndimage.distance_transform_edt(~occupied) * res - res / 2
+            inside = ndimage.distance_transform_edt(occupied) * res - res / 2
+            dist = np.where(occupied, inside, outside)
         else:
             dist = np.full(occupied.shape, max_dist)
         self.distance = np.minimum(dist, max_dist).astype(np.float32)
-        self.free = occupancy.grid == 0
+        # one cell of padding at max_dist, so the interpolation never indexes outside
+        self._padded = np.pad(self.distance, 1, constant_values=max_dist)
 
     def lookup(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-        col = np.floor((x - self.origin[0]) / self.resolution).astype(np.int64)
-        row = np.floor((y - self.origin[1]) / self.resolution).astype(np.int64)
-        h, w = self.distance.shape
-        inside = (row >= 0) & (row < h) & (col >= 0) & (col < w)
-        out = np.full(x.shape, self.max_dist, dtype=np.float32)
-        out[inside] = self.distance[row[inside], col[inside]]
+        u = (x - self.origin[0]) / self.resolution - 0.5 + 1.0     # column, in padded cell centres
+        v = (y - self.origin[1]) / self.resolution - 0.5 + 1.0
+        h, w = self._padded.shape
+        inside = (u >= 0) & (u < w - 1) & (v >= 0) & (v < h - 1)
+        out = np.full(np.shape(x), self.max_dist, dtype=np.float32)
+        u, v = u[inside], v[inside]
+        c0, r0 = np.floor(u).astype(np.int64), np.floor(v).astype(np.int64)
+        fu, fv = (u - c0).astype(np.float32), (v - r0).astype(np.float32)
+        d = self._padded
+        top = d[r0, c0] * (1 - fu) + d[r0, c0 + 1] * fu
+        bottom = d[r0 + 1, c0] * (1 - fu) + d[r0 + 1, c0 + 1] * fu
+        out[inside] = top * (1 - fv) + bottom * fv
         return out
 
 

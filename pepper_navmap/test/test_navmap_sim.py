@@ -1,0 +1,76 @@
+"""The navigation stack against the simulated Pepper (bridge process, sim backend, odometry drift on): two
+goals reached within tolerance, localization within 0.10 m and 3 degrees of the true pose throughout, no
+contact with a wall. The 50-goal statistic is in bench/bench_navmap.py."""
+import math
+
+import pytest
+from nav_msgs.msg import Odometry
+
+from dec_common.calls import ActionCall, CallState, DecActionClient
+from dec_common.geometry import yaw_of, yaw_quaternion
+from dec_common.occupancy_map import load_map
+from dec_common.paths import config_dir
+from dec_common.qos import RELIABLE_SENSOR_QOS
+from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
+from dec_common.transforms import stamp_seconds
+from dec_interfaces.action import NavigateToPose
+from pepper_navmap.evaluation import PoseTrack, pose_error
+
+pytestmark = pytest.mark.process
+
+
+def test_goals_in_the_simulator_with_odometry_drift(tmp_path):
+    room = load_map(config_dir() / "maps" / "dec_exhibition.yaml")
+    bridge_args = ["-p", "camera_fps:=0.0", "-p", "scenario:=empty_room", "-p", f"output_dir:={tmp_path}",
+                   "-p", "odom_scale_error:=0.02", "-p", "odom_yaw_drift:=0.01", "-p", "odom_noise:=0.01"]
+    with NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=bridge_args) as bridge, \
+            NodeProcess.module("pepper_navmap.map_server_node") as map_server, \
+            NodeProcess.module("pepper_navmap.localization_node", ros_args=["-p", "seed:=5"]) as localization, \
+            NodeProcess.module("pepper_navmap.navigator_node") as navigator, \
+            RosHarness() as harness:
+        procs = (bridge, map_server, localization, navigator)
+        node = harness.make_node("navmap_sim_probe")
+        state = {"truth": None, "loc": None}
+        contacts = []
+
+        track = PoseTrack(keep=100000)
+        estimates = []
+
+        def on_truth(msg):
+            state["truth"] = msg
+            p = msg.pose.pose.position
+            track.add(stamp_seconds(msg.header.stamp), p.x, p.y, yaw_of(msg.pose.pose.orientation))
+            if not room.disc_is_free(p.x, p.y, 0.25 - 0.03):
+                contacts.append((p.x, p.y))
+
+        def on_loc(msg):
+            # compared with the true pose at the same instant (the truth comes at 10 Hz, the estimate at 15)
+            state["loc"] = msg
+            p = msg.pose.pose
+            estimates.append((stamp_seconds(msg.header.stamp), (p.position.x, p.position.y, yaw_of(p.orientation))))
+        node.create_subscription(Odometry, "/sim/robot_pose", on_truth, RELIABLE_SENSOR_QOS)
+        node.create_subscription(Odometry, "/localization", on_loc, RELIABLE_SENSOR_QOS)
+        for name in ("/naoqi_bridge", "/map_server", "/localization", "/navigator"):
+            bring_up(node, name)
+        assert wait_for(lambda: state["loc"] is not None and state["truth"] is not None, 30.0), \
+            "\n".join(p.output()[-2000:] for p in procs)
+        client = DecActionClient(node, NavigateToPose, "/navigate_to_pose")
+        for x, y, theta in [(9.5, 6.5, 1.57), (3.0, 7.6, math.pi)]:
+            goal = NavigateToPose.Goal()
+            goal.pose.header.frame_id = "map"
+            goal.pose.pose.position.x, goal.pose.pose.position.y = x, y
+            q = yaw_quaternion(theta)
+            goal.pose.pose.orientation.z, goal.pose.pose.orientation.w = q[2], q[3]
+            call = ActionCall(client, goal, server_timeout=15.0)
+            assert wait_for(lambda: call.poll().done, 150.0), navigator.output()[-3000:]
+            assert call.state is CallState.SUCCEEDED, (call.result, navigator.output()[-3000:])
+            assert call.result.error_code == 0
+            truth = state["truth"].pose.pose
+            assert math.hypot(truth.position.x - x, truth.position.y - y) <= 0.15 + 0.05
+            assert abs(math.remainder(yaw_of(truth.orientation) - theta, 2 * math.pi)) <= 0.15 + 0.05
+        assert not contacts, contacts[:5]
+        errors = [pose_error(pose, track.at(t)) for t, pose in estimates if track.at(t) is not None]
+        assert len(errors) > 100
+        worst = max(e[0] for e in errors), math.degrees(max(e[1] for e in errors))
+        print(f"localization error max {worst[0]:.3f} m, {worst[1]:.2f} deg over {len(errors)} estimates")
+        assert worst[0] < 0.10 and worst[1] < 3.0, worst
