@@ -40,6 +40,7 @@ VERBS = (
     "param",
     "interface",
     "bag",
+    "tf",
 )
 
 DESCRIPTION = __doc__.split("\n\n")[0]

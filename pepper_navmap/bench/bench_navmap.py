@@ -103,7 +103,9 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
     from dec_common.geometry import yaw_of, yaw_quaternion
     from dec_common.qos import RELIABLE_SENSOR_QOS
     from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
+    from dec_common.transforms import stamp_seconds
     from dec_interfaces.action import NavigateToPose
+    from pepper_navmap.evaluation import PoseTrack, pose_error
 
     room = load_map(MAP)
     planner = GlobalPlanner(global_costmap(room))
@@ -122,22 +124,20 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
         with RosHarness() as harness:
             node = harness.make_node("bench_navmap")
             state = {"truth": None, "loc": None}
-            errors, contacts = [], [0]
+            track, estimates, contacts = PoseTrack(keep=1_000_000), [], [0]
 
             def on_truth(msg):
                 state["truth"] = msg
                 p = msg.pose.pose.position
+                track.add(stamp_seconds(msg.header.stamp), p.x, p.y, yaw_of(msg.pose.pose.orientation))
                 if not room.disc_is_free(p.x, p.y, 0.25 - 0.03):
                     contacts[0] += 1
 
             def on_loc(msg):
                 state["loc"] = msg
-                t = state["truth"]
-                if t is None:
-                    return
-                a, b = msg.pose.pose, t.pose.pose
-                errors.append((math.hypot(a.position.x - b.position.x, a.position.y - b.position.y),
-                               abs(math.remainder(yaw_of(a.orientation) - yaw_of(b.orientation), 2 * math.pi))))
+                p = msg.pose.pose
+                estimates.append((stamp_seconds(msg.header.stamp),
+                                  (p.position.x, p.position.y, yaw_of(p.orientation))))
             node.create_subscription(Odometry, "/sim/robot_pose", on_truth, RELIABLE_SENSOR_QOS)
             node.create_subscription(Odometry, "/localization", on_loc, RELIABLE_SENSOR_QOS)
             for name in ("/naoqi_bridge", "/map_server", "/localization", "/navigator"):
@@ -157,7 +157,7 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
                 goal.pose.pose.orientation.z, goal.pose.pose.orientation.w = q[2], q[3]
                 t0 = time.monotonic()
                 call = ActionCall(client, goal, server_timeout=10.0)
-                done = call.state if wait_for(lambda: call.poll().done, 180.0) else CallState.TIMEOUT
+                done = call.state if wait_for(lambda c=call: c.poll().done, 180.0) else CallState.TIMEOUT
                 truth = state["truth"].pose.pose
                 d = math.hypot(truth.position.x - x, truth.position.y - y)
                 dth = abs(math.remainder(yaw_of(truth.orientation) - theta, 2 * math.pi))
@@ -168,7 +168,7 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
                       f"{math.degrees(dth):.1f} deg, {times[-1]:.1f} s", file=sys.stderr)
             driving = time.monotonic() - t_start
             cpu = {k: (cpu_seconds(p.pid) - cpu0[k]) / driving * 100 for k, p in procs.items()}
-            err = np.array(errors)
+            err = np.array([pose_error(pose, track.at(t)) for t, pose in estimates if track.at(t) is not None])
             out += [result(f"sim goals reached ({n_goals})", 100.0 * reached / n_goals, "%", ">= 95",
                         reached >= 0.95 * n_goals),
                     result("sim contacts with walls", contacts[0], "samples", "0", contacts[0] == 0),

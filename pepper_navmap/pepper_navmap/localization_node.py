@@ -83,6 +83,7 @@ class LocalizationNode(DecLifecycleNode):
         self._lock = threading.Lock()
         self._pending_pose: Optional[tuple[float, float, float]] = None
         self._last_odom: Optional[Odometry] = None
+        self._waiting_scan: Optional[LaserScan] = None
         self._occupancy = None
         self.scan_updates = 0
 
@@ -117,7 +118,8 @@ class LocalizationNode(DecLifecycleNode):
         ]
         if self.params["use_laser"]:
             self.subs_ += [
-                sub(OccupancyGrid, self.interface("map"), self._on_map, self.interface_qos("map"), callback_group=group),
+                sub(OccupancyGrid, self.interface("map"), self._on_map, self.interface_qos("map"),
+                    callback_group=group),
                 sub(LaserScan, self.interface("laser"), self._on_scan, self.interface_qos("laser"),
                     callback_group=group)]
             if TFMessage is not None:
@@ -215,6 +217,10 @@ class LocalizationNode(DecLifecycleNode):
         stamp = stamp_seconds(msg.header.stamp)
         self.buffer.set_transform(self.params["odom_frame"], self.params["base_frame"],
                                   Transform.planar(ox, oy, oth), stamp)
+        waiting = self._waiting_scan
+        if waiting is not None and stamp_seconds(waiting.header.stamp) <= stamp:
+            self._waiting_scan = None
+            self._update_with(waiting)
         with self._lock:
             self._last_odom = msg
             if self._pending_pose is not None:
@@ -226,6 +232,15 @@ class LocalizationNode(DecLifecycleNode):
         self._publish(msg, map_T_odom, cov)
 
     def _on_scan(self, msg: LaserScan) -> None:
+        """A scan newer than the newest odometry waits for the next odometry message: matched with the
+        odometry of an older instant it would turn the estimate by the robot's motion in between."""
+        newest = self.buffer.latest_time(self.params["base_frame"])
+        if newest is not None and stamp_seconds(msg.header.stamp) > newest:
+            self._waiting_scan = msg
+            return
+        self._update_with(msg)
+
+    def _update_with(self, msg: LaserScan) -> None:
         with self._lock:
             pf = self.filter
             if pf is None:

@@ -22,7 +22,7 @@ from dec_common.occupancy_map import OccupancyMap
 from .controller import Command, ControllerParams, ProgressChecker, RegulatedPurePursuit
 from .costmap import Costmap, CostmapParams, combine, global_costmap, rolling_costmap
 from .planner import GlobalPlanner, Plan, PlannerParams, PlanningError
-from .recoveries import FAILED, RUNNING, Recovery, RecoverySequence
+from .recoveries import RUNNING, Recovery, RecoverySequence
 
 RUNNING_STATUS, SUCCEEDED_STATUS, FAILED_STATUS = "running", "succeeded", "failed"
 
@@ -164,7 +164,6 @@ class Navigation:
         self._last_update = now
         self.local = self._local(pose, obstacles, people)
         new_plan = None
-        recoveries = self.recoveries.count
 
         if self._recovery is not None:
             step = self._recovery.step(now, pose, self.local)

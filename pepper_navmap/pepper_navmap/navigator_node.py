@@ -28,7 +28,7 @@ from dec_interfaces.action import NavigateToPose
 from dec_interfaces.msg import PersonDetection
 
 from .controller import ControllerParams
-from .navigation import (FAILED_STATUS, SUCCEEDED_STATUS, Navigation, NavigatorParams, Person, scan_points)
+from .navigation import FAILED_STATUS, SUCCEEDED_STATUS, Navigation, NavigatorParams, Person, scan_points
 from .planner import PlannerParams, PlanningError, warm_up
 from .ros_convert import fill_pose, grid_from_msg, path_to_msg, pose_xy_yaw, quaternion_problem
 

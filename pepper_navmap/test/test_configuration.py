@@ -1,11 +1,12 @@
 """The package's configuration file holds every parameter of the three nodes with its default."""
+from pathlib import Path
+
 import yaml
 
 from dec_common.parameters import with_common
 from pepper_navmap.localization_node import LocalizationNode
 from pepper_navmap.map_server_node import MapServerNode
 from pepper_navmap.navigator_node import NavigatorNode
-from pathlib import Path
 
 CONFIG = Path(__file__).resolve().parents[1] / "config" / "pepper_navmap_configuration.yaml"
 

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from dec_common.occupancy_map import OCCUPIED, OccupancyMap
+from dec_common.occupancy_map import OccupancyMap
 from pepper_navmap.controller import ControllerParams, ProgressChecker, RegulatedPurePursuit
 from pepper_navmap.costmap import CostmapParams, global_costmap, rolling_costmap
 from pepper_navmap.planner import densify

@@ -2,11 +2,20 @@
 import math
 
 import numpy as np
-import pytest
 
 from dec_common.occupancy_map import FREE, OCCUPIED, UNKNOWN, OccupancyMap
-from pepper_navmap.costmap import (INSCRIBED, LETHAL, NO_INFORMATION, CostmapParams, combine, global_costmap,
-                                   inflation_cost, keepout_costs, rolling_costmap, static_costs)
+from pepper_navmap.costmap import (
+    INSCRIBED,
+    LETHAL,
+    NO_INFORMATION,
+    CostmapParams,
+    combine,
+    global_costmap,
+    inflation_cost,
+    keepout_costs,
+    rolling_costmap,
+    static_costs,
+)
 
 
 def test_inflation_follows_nav2_formula():

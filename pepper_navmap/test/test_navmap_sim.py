@@ -62,7 +62,7 @@ def test_goals_in_the_simulator_with_odometry_drift(tmp_path):
             q = yaw_quaternion(theta)
             goal.pose.pose.orientation.z, goal.pose.pose.orientation.w = q[2], q[3]
             call = ActionCall(client, goal, server_timeout=15.0)
-            assert wait_for(lambda: call.poll().done, 150.0), navigator.output()[-3000:]
+            assert wait_for(lambda c=call: c.poll().done, 150.0), navigator.output()[-3000:]
             assert call.state is CallState.SUCCEEDED, (call.result, navigator.output()[-3000:])
             assert call.result.error_code == 0
             truth = state["truth"].pose.pose

@@ -1,15 +1,16 @@
 """The three nodes in one process against the toy robot: map server (map, mask, load_map), localization
 (set_pose, map -> odom), navigator (goal reached, feedback, plan, bad goals refused, cancel, pre-emption)."""
 import math
+import subprocess
+import sys
 import threading
 import time
 
 import numpy as np
 import pytest
-from geometry_msgs.msg import PoseStamped, Twist
+from geometry_msgs.msg import TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from sensor_msgs.msg import LaserScan
-from tf2_msgs.msg import TFMessage
 
 from dec_common.calls import ActionCall, CallState, DecActionClient
 from dec_common.geometry import yaw_of, yaw_quaternion
@@ -23,6 +24,7 @@ from pepper_navmap.localization_node import LocalizationNode
 from pepper_navmap.map_server_node import MapServerNode
 from pepper_navmap.navigator_node import NavigatorNode
 from pepper_navmap.toy_sim import ToyRobot, cast_rays
+from tf2_msgs.msg import TFMessage
 
 pytestmark = pytest.mark.process
 ANGLES = np.linspace(-2.0944, 2.0944, 121)
@@ -38,6 +40,7 @@ class ToyBridge:
         self.cmd = (0.0, 0.0)
         self.odom_pub = node.create_publisher(Odometry, "/naoqi_driver/odom", RELIABLE_SENSOR_QOS)
         self.scan_pub = node.create_publisher(LaserScan, "/naoqi_driver/laser", SENSOR_QOS)
+        self.tf_pub = node.create_publisher(TFMessage, "/tf", 10)
         node.create_subscription(Twist, "/cmd_vel", lambda m: setattr(self, "cmd", (m.linear.x, m.angular.z)), 10)
         self._stop = threading.Event()
         self.thread = threading.Thread(target=self._run, daemon=True)
@@ -56,6 +59,11 @@ class ToyBridge:
                 q = yaw_quaternion(self.robot.odom[2])
                 o.pose.pose.orientation.z, o.pose.pose.orientation.w = q[2], q[3]
                 self.odom_pub.publish(o)
+                ts = TransformStamped(child_frame_id="base_footprint")
+                ts.header = o.header
+                ts.transform.translation.x, ts.transform.translation.y = o.pose.pose.position.x, o.pose.pose.position.y
+                ts.transform.rotation = o.pose.pose.orientation
+                self.tf_pub.publish(TFMessage(transforms=[ts]))
             if k % 5 == 0:
                 r = cast_rays(self.room, self.robot.x, self.robot.y, self.robot.theta, ANGLES, 5.0)
                 s = LaserScan()
@@ -95,9 +103,8 @@ def test_map_server_localization_and_navigator(tmp_path):
                       "localization:\n  ros__parameters:\n    seed: 3\n")
     args = ["--ros-args", "--params-file", str(params)]
     with RosHarness(args=args, threads=8) as harness:
-        ms = harness.add_node(MapServerNode(context=harness.context))
-        loc = harness.add_node(LocalizationNode(context=harness.context))
-        nav = harness.add_node(NavigatorNode(context=harness.context))
+        for cls in (MapServerNode, LocalizationNode, NavigatorNode):
+            harness.add_node(cls(context=harness.context))
         probe = harness.make_node("nav_probe")
         got = {"map": None, "mask": None, "loc": None, "tf": None, "plan": None}
         probe.create_subscription(OccupancyGrid, "/map", lambda m: got.__setitem__("map", m), LATCHED_QOS)
@@ -176,5 +183,12 @@ def test_map_server_localization_and_navigator(tmp_path):
             future = load.call_async(LoadMap.Request(map_url=str(tmp_path / "nothing.yaml")))
             assert wait_for(future.done, 10.0)
             assert future.result().result == LoadMap.Response.RESULT_MAP_DOES_NOT_EXIST
+
+            # dec tf echo chains map -> odom (localization) and odom -> base_footprint (the robot)
+            echo = subprocess.run([sys.executable, "-m", "dec_launch.cli", "tf", "echo", "map", "base_footprint",
+                                   "--times", "1", "--timeout", "10"], capture_output=True, text=True, timeout=60)
+            assert echo.returncode == 0, echo.stderr
+            x, y, _ = (float(v) for v in echo.stdout.split("Translation: [")[1].split("]")[0].split(","))
+            assert math.hypot(x - r.x, y - r.y) < 0.1
         finally:
             bridge.close()

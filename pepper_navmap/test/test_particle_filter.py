@@ -83,7 +83,7 @@ def test_converges_from_a_wrong_initial_pose(room):
     pf.initialise(3.4, 1.7, 0.25, sd_xy=0.5, sd_theta=0.3, odom=tuple(robot.odom))
     ranges = cast_rays(room, robot.x, robot.y, robot.theta, ANGLES, 5.0)
     assert pf.scan(ranges, ANGLES, 0.1, 5.0)      # the first scan updates without motion
-    for k in range(30):                           # turning on the spot gives fresh views
+    for _ in range(30):                           # turning on the spot gives fresh views
         robot.odom[2] += 0.21
         robot.theta += 0.21
         pf.odometry(tuple(robot.odom))

@@ -4,7 +4,7 @@ import pytest
 from scipy import ndimage
 
 from dec_common.occupancy_map import OCCUPIED, OccupancyMap
-from pepper_navmap.costmap import INSCRIBED, NO_INFORMATION, CostmapParams, global_costmap
+from pepper_navmap.costmap import global_costmap
 from pepper_navmap.planner import GlobalPlanner, PlannerParams, PlanningError, densify, grid_shortest_length
 
 
