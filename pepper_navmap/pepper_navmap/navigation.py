@@ -15,12 +15,13 @@ from dataclasses import dataclass, field, replace
 from typing import Optional, Sequence
 
 import numpy as np
+from scipy import ndimage
 
 from dec_common.geometry import wrap_angle
 from dec_common.occupancy_map import OccupancyMap
 
 from .controller import Command, ControllerParams, ProgressChecker, RegulatedPurePursuit
-from .costmap import Costmap, CostmapParams, combine, global_costmap, rolling_costmap
+from .costmap import LETHAL, Costmap, CostmapParams, combine, global_costmap, rolling_costmap
 from .planner import GlobalPlanner, Plan, PlannerParams, PlanningError
 from .recoveries import RUNNING, Recovery, RecoverySequence
 
@@ -101,6 +102,7 @@ class Navigation:
                                 cost_scaling_factor=p.cost_scaling_factor)
         self.global_costmap = global_costmap(occupancy, gparams, keepout)
         self.planner = GlobalPlanner(self.global_costmap, self.planner_params)
+        self._local_planner = GlobalPlanner(self.global_costmap, self.planner_params)
 
     def _reset_goal_state(self) -> None:
         self._last_plan_time = -math.inf
@@ -136,12 +138,25 @@ class Navigation:
                                circles, self.local_params)
 
     def _plan(self, pose) -> Plan:
-        if self.local is not None:
-            self.planner.set_costmap(combine(self.global_costmap, self.local))
-        try:
-            return self.planner.plan((pose[0], pose[1]), (self.goal[0], self.goal[1]))
-        finally:
-            self.planner.set_costmap(self.global_costmap)
+        """A plan on the global costmap with the local obstacles laid over it. Local obstacles only add
+        obstacles, so the obstacle distances are the global ones lowered by those to the local window's
+        obstacles (computed in the window: the planner's clearance is far smaller than the window)."""
+        start, goal = (pose[0], pose[1]), (self.goal[0], self.goal[1])
+        if self.local is None:
+            return self.planner.plan(start, goal)
+        combined = combine(self.global_costmap, self.local)
+        distance = self.planner.distance.copy()
+        local = self.local
+        lethal = local.cost == LETHAL
+        if lethal.any():
+            near = ndimage.distance_transform_edt(~lethal) * local.resolution
+            rows, cols = np.indices(local.cost.shape)
+            x, y = local.cell_to_world(rows, cols)
+            r, c = combined.world_to_cell(x, y)
+            inside = combined.inside(r, c)
+            distance[r[inside], c[inside]] = np.minimum(distance[r[inside], c[inside]], near[inside])
+        self._local_planner.set_costmap(combined, distance)
+        return self._local_planner.plan(start, goal)
 
     def _speed_limit(self, pose, people: Sequence[Person]) -> float:
         p = self.params

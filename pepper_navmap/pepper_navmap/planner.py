@@ -231,14 +231,17 @@ class GlobalPlanner:
         self.params = params or PlannerParams()
         self.set_costmap(costmap)
 
-    def set_costmap(self, costmap: Costmap) -> None:
+    def set_costmap(self, costmap: Costmap, distance: Optional[np.ndarray] = None) -> None:
+        """Plan on ``costmap``; ``distance`` (m to the nearest obstacle per cell) when already known."""
         self.costmap = costmap
         self.blocked = blocked_cells(costmap, self.params.allow_unknown)
-        obstacles = costmap.cost == LETHAL
-        if not self.params.allow_unknown:
-            obstacles |= costmap.cost == NO_INFORMATION
-        self.distance = (ndimage.distance_transform_edt(~obstacles) * costmap.resolution if obstacles.any()
-                         else np.full(costmap.cost.shape, np.inf))
+        if distance is None:
+            obstacles = costmap.cost == LETHAL
+            if not self.params.allow_unknown:
+                obstacles |= costmap.cost == NO_INFORMATION
+            distance = (ndimage.distance_transform_edt(~obstacles) * costmap.resolution if obstacles.any()
+                        else np.full(costmap.cost.shape, np.inf))
+        self.distance = distance
         r = costmap.params.robot_radius
         extra = np.where(self.distance <= self.params.clearance_radius + 1e-9,
                          np.floor(MAX_NON_OBSTACLE * np.exp(-costmap.params.cost_scaling_factor
