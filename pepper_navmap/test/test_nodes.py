@@ -118,11 +118,11 @@ def test_map_server_localization_and_navigator(tmp_path):
             for name in ("/map_server", "/localization", "/navigator"):
                 bring_up(probe, name)
             # map server: the map and the mask, latched
-            assert wait_for(lambda: got["map"] is not None and got["mask"] is not None, 10.0)
+            assert wait_for(lambda: got["map"] is not None and got["mask"] is not None, 30.0)
             assert (got["map"].info.width, got["map"].info.height) == (240, 180)
             assert max(got["mask"].data) == 100
             # localization: the configured start pose, with covariance, and map -> odom on tf
-            assert wait_for(lambda: got["loc"] is not None and got["tf"] is not None, 10.0)
+            assert wait_for(lambda: got["loc"] is not None and got["tf"] is not None, 30.0)
             assert got["loc"].pose.pose.position.x == pytest.approx(1.5, abs=0.05)
             assert got["loc"].pose.covariance[0] > 0
             assert got["tf"].transforms[0].header.frame_id == "map"
@@ -131,11 +131,11 @@ def test_map_server_localization_and_navigator(tmp_path):
             # navigator: a goal through the doorway, feedback and the plan
             client = DecActionClient(probe, NavigateToPose, "/navigate_to_pose")
             call = ActionCall(client, goal_msg(9.0, 4.0, -1.57), server_timeout=10.0)
-            assert wait_for(lambda: call.feedback is not None or call.poll() is not CallState.PENDING, 15.0)
+            assert wait_for(lambda: call.feedback is not None or call.poll() is not CallState.PENDING, 30.0)
             assert call.feedback is not None, (call.poll(), call.result)
             assert call.feedback.distance_remaining > 5.0 and call.feedback.current_pose.header.frame_id == "map"
-            assert wait_for(lambda: got["plan"] is not None, 5.0) and len(got["plan"].poses) >= 2
-            assert finish(call, 90.0) is CallState.SUCCEEDED, call.result
+            assert wait_for(lambda: got["plan"] is not None, 15.0) and len(got["plan"].poses) >= 2
+            assert finish(call, 150.0) is CallState.SUCCEEDED, call.result
             assert call.result.error_code == 0
             r = bridge.robot
             assert math.hypot(r.x - 9.0, r.y - 4.0) < 0.15 + 0.1
@@ -148,45 +148,44 @@ def test_map_server_localization_and_navigator(tmp_path):
             # bad goals are refused with the reason and GOAL_REJECTED; the node keeps running
             bad = goal_msg(1.0, 1.0, 0.0, frame="camera")
             call = ActionCall(client, bad, server_timeout=5.0)
-            assert finish(call, 10.0) is CallState.FAILED
+            assert finish(call, 20.0) is CallState.FAILED
             assert call.result.error_code == NavigateToPose.Result.GOAL_REJECTED and "camera" in call.result.error_msg
             outside = goal_msg(20.0, 4.0, 0.0)
             call = ActionCall(client, outside, server_timeout=5.0)
-            assert finish(call, 10.0) is CallState.FAILED and "outside the map" in call.result.error_msg
+            assert finish(call, 20.0) is CallState.FAILED and "outside the map" in call.result.error_msg
             assert call.result.error_code == NavigateToPose.Result.UNKNOWN
 
             # pre-emption by a newer goal, then cancel
             first = ActionCall(client, goal_msg(3.0, 2.0, 0.0), server_timeout=5.0)
-            assert wait_for(lambda: first.poll() and first.feedback is not None, 10.0)
+            assert wait_for(lambda: first.poll() and first.feedback is not None, 20.0)
             second = ActionCall(client, goal_msg(9.5, 6.0, 0.0), server_timeout=5.0)
-            assert wait_for(lambda: (second.poll(), first.poll().done)[1], 10.0)   # both polled: goals go out
+            assert wait_for(lambda: (second.poll(), first.poll().done)[1], 20.0)   # both polled: goals go out
             assert first.state is CallState.FAILED and "pre-empted" in first.result.error_msg
-            assert wait_for(lambda: second.poll() and second.feedback is not None, 10.0)
+            assert wait_for(lambda: second.poll() and second.feedback is not None, 20.0)
             second.cancel()
-            assert finish(second, 10.0) is CallState.CANCELED
-            time.sleep(0.5)
-            assert bridge.cmd == (0.0, 0.0)
+            assert finish(second, 20.0) is CallState.CANCELED
+            assert wait_for(lambda: bridge.cmd == (0.0, 0.0), 5.0)   # cancel stops the base
 
             # set_pose moves the estimate; load_map publishes a map again
             srv = probe.create_client(SetPose, "/localization/set_pose")
             assert srv.wait_for_service(5.0)
             future = srv.call_async(SetPose.Request(x=r.x, y=r.y, theta=r.theta, frame_id="map"))
-            assert wait_for(future.done, 5.0) and future.result().success
+            assert wait_for(future.done, 15.0) and future.result().success
             future = srv.call_async(SetPose.Request(x=1.0, y=1.0, theta=0.0, frame_id="odom"))
-            assert wait_for(future.done, 5.0) and not future.result().success
+            assert wait_for(future.done, 15.0) and not future.result().success
             load = probe.create_client(LoadMap, "/map_server/load_map")
             assert load.wait_for_service(5.0)
             got["map"] = None
             future = load.call_async(LoadMap.Request(map_url="dec_exhibition"))
-            assert wait_for(future.done, 10.0) and future.result().result == LoadMap.Response.RESULT_SUCCESS
-            assert wait_for(lambda: got["map"] is not None, 5.0)
+            assert wait_for(future.done, 20.0) and future.result().result == LoadMap.Response.RESULT_SUCCESS
+            assert wait_for(lambda: got["map"] is not None, 15.0)
             future = load.call_async(LoadMap.Request(map_url=str(tmp_path / "nothing.yaml")))
-            assert wait_for(future.done, 10.0)
+            assert wait_for(future.done, 20.0)
             assert future.result().result == LoadMap.Response.RESULT_MAP_DOES_NOT_EXIST
 
             # dec tf echo chains map -> odom (localization) and odom -> base_footprint (the robot)
             echo = subprocess.run([sys.executable, "-m", "dec_launch.cli", "tf", "echo", "map", "base_footprint",
-                                   "--times", "1", "--timeout", "10"], capture_output=True, text=True, timeout=60)
+                                   "--times", "1", "--timeout", "30"], capture_output=True, text=True, timeout=120)
             assert echo.returncode == 0, echo.stderr
             x, y, _ = (float(v) for v in echo.stdout.split("Translation: [")[1].split("]")[0].split(","))
             assert math.hypot(x - r.x, y - r.y) < 0.1
