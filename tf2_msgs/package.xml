@@ -5,7 +5,7 @@
   <version>0.36.0</version>
   <description>tf2_msgs/TFMessage for the pure-Python workspace (ROS 2's tf2_msgs has no PyPI wheel); same definition as ROS 2 Jazzy's. Ignore this package (COLCON_IGNORE) where a ROS install provides tf2_msgs.</description>
   <maintainer email="maintainers@pepper-tour.dev">pepper-tour maintainers</maintainer>
-  <license>BSD-3-Clause</license>
+  <license>Apache-2.0</license>
 
   <buildtool_depend>ament_cmake</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>

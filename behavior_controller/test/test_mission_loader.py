@@ -1,6 +1,5 @@
 """Loading BT.CPP v4 missions: the shipped ones load (under 200 ms), SubTree remapping and _autoremap,
 include, TreeNodesModel defaults; broken missions are refused with file, line and node path."""
-import time
 from pathlib import Path
 
 import pytest
@@ -26,10 +25,9 @@ def write(tmp_path, body, name="m.xml", main="Main"):
 
 
 @pytest.mark.parametrize("mission", ["first_tour.xml", "dec_tour.xml"])
-def test_shipped_missions_load_quickly(mission):
-    t0 = time.perf_counter()
+def test_shipped_missions_load(mission):
+    """(How fast they load is the benchmark's: bench_behavior_controller.py.)"""
     m = loader().load(TOUR / mission)
-    assert time.perf_counter() - t0 < 0.2
     ids = {getattr(n, "node_id", "") for n in m.nodes()}
     assert {"Parallel", "SubTree", "TTS", "Gesture"} <= ids
     if mission == "dec_tour.xml":
