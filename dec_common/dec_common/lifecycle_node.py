@@ -283,16 +283,19 @@ def declare_parameter_table(node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
 
 def spin_node(node_factory: Callable[[], LifecycleNode], args: Optional[list[str]] = None,
               threads: int = 0) -> Optional[LifecycleNode]:
-    """main() body of every node: init, spin on a multi-threaded executor, shut down cleanly on Ctrl-C
-    (or when the node shuts its context down itself); returns the node, destroyed."""
+    """main() body of every node: init, spin on a :class:`~dec_common.executor.DecExecutor` (a thread pool
+    for blocking work, cheap subscriptions inline), shut down cleanly on Ctrl-C (or when the node shuts its
+    context down itself); returns the node, destroyed."""
     import rclpy
-    from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+    from rclpy.executors import ExternalShutdownException
+
+    from .executor import DecExecutor
 
     rclpy.init(args=args)
     node = None
     try:
         node = node_factory()
-        executor = MultiThreadedExecutor(num_threads=threads or None)
+        executor = DecExecutor(num_threads=threads or None)
         executor.add_node(node)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -1,0 +1,54 @@
+"""The executor every pepper-tour node spins on: a thread pool for work that may block, with cheap
+subscription callbacks run in the spinning thread itself.
+
+rclpy's MultiThreadedExecutor hands every ready entity to a pool thread. For a subscription that costs a
+thread hand-off and two extra wake-ups of the spinning thread (one when the message is taken, one when the
+callback ends), each rebuilding the wait set in Python: at 50 Hz joint states that alone was 10-16 % of a
+core on the 2-core machine, four times a single-threaded executor's cost. Here a subscription in a mutually
+exclusive callback group (the node's default group included) runs inline, as the single-threaded executor
+would run it; such callbacks already exclude each other within their group, and by the house rules they
+only store or queue. Everything else (timers, services, action goals and their execute callbacks, and any
+subscription in a reentrant group) still goes to the pool, so blocking work keeps its own threads.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable, Optional
+
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.executors import (ConditionReachedException, ExternalShutdownException, MultiThreadedExecutor,
+                             ShutdownException, TimeoutException)
+from rclpy.subscription import Subscription
+
+
+def runs_inline(entity: Any) -> bool:
+    """Whether the executor runs this entity's callback in the spinning thread."""
+    return isinstance(entity, Subscription) and isinstance(entity.callback_group, MutuallyExclusiveCallbackGroup)
+
+
+class DecExecutor(MultiThreadedExecutor):
+    """A MultiThreadedExecutor that runs subscriptions of mutually exclusive groups inline."""
+
+    def __init__(self, num_threads: Optional[int] = None, **kwargs: Any):
+        super().__init__(num_threads=num_threads, **kwargs)
+        self.inline_calls = 0
+        self.pool_calls = 0
+
+    def _spin_once_impl(self, timeout_sec: Any = None,
+                        wait_condition: Callable[[], bool] = lambda: False) -> None:
+        try:
+            handler, entity, _node = self.wait_for_ready_callbacks(timeout_sec, None, wait_condition)
+        except (ExternalShutdownException, ShutdownException, TimeoutException, ConditionReachedException):
+            return
+        if runs_inline(entity):
+            self.inline_calls += 1
+            handler()
+            if handler.exception() is not None:
+                raise handler.exception()
+        else:
+            self.pool_calls += 1
+            self._executor.submit(handler)
+            self._futures.append(handler)
+        for future in self._futures[:]:
+            if future.done():
+                self._futures.remove(future)
+                future.result()  # raise any exceptions
