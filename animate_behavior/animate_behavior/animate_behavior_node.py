@@ -13,6 +13,7 @@ from std_srvs.srv import Trigger
 from dec_common.action_server import DecActionServer
 from dec_common.calls import ActionCall, DecActionClient
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
+from dec_common.on_demand import OnDemandSubscription
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
 from dec_common.periodic import PeriodicThread
@@ -88,8 +89,10 @@ class AnimateBehaviorNode(DecLifecycleNode):
             rotation_angle=params["rotation_angle_deg"] * 3.141592653589793 / 180.0)
 
     def start(self) -> None:
-        self.joint_sub = self.create_subscription(JointState, self.interface("joint_states"), self._on_joints,
-                                                  self.interface_qos("joint_states"))
+        # the joints only while a goal runs (the animator starts from them): an idle 50 Hz subscription
+        # costs more than the node
+        self.joint_sub = OnDemandSubscription(self, JointState, self.interface("joint_states"), self._on_joints,
+                                              self.interface_qos("joint_states"))
         self.loop = PeriodicThread(self.params["gesture_update_rate"], self._tick, "animate_behavior",
                                    on_error=lambda e: self.get_logger().error(f"animation tick: {e}")).start()
 
@@ -100,7 +103,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
             self.loop.stop()
             self.loop = None
         if self.joint_sub is not None:
-            self.destroy_subscription(self.joint_sub)
+            self.joint_sub.close()
             self.joint_sub = None
 
     def release(self) -> None:
@@ -132,6 +135,13 @@ class AnimateBehaviorNode(DecLifecycleNode):
 
     # ------------------------------------------------------------------ animation
     def _execute(self, ctx):
+        joints = self.joint_sub
+        if joints is None:
+            return self._execute_goal(ctx)
+        with joints.held(first_within=0.5):
+            return self._execute_goal(ctx)
+
+    def _execute_goal(self, ctx):
         goal = ctx.goal
         mode = goal.behavior_type.strip().lower()
         seed = self.params["seed"] if self.params["seed"] >= 0 else None

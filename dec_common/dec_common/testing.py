@@ -14,14 +14,14 @@ from typing import Any, Callable, Iterable, Optional, Sequence
 import rclpy
 from lifecycle_msgs.msg import State
 from rclpy.context import Context
-from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 
+from .executor import DecExecutor
 from .lifecycle_client import TRANSITIONS, LifecycleClient, wait_for  # noqa: F401 (re-exported for tests)
 
 
 class RosHarness:
-    """An rclpy context with a multi-threaded executor spinning in a background thread.
+    """An rclpy context with the nodes' executor (DecExecutor) spinning in a background thread.
 
     Use as a context manager; nodes created with ``make_node`` or passed to ``add_node`` are spun and
     destroyed on exit.
@@ -30,7 +30,7 @@ class RosHarness:
     def __init__(self, args: Optional[list[str]] = None, threads: int = 4):
         self.context = Context()
         rclpy.init(args=args, context=self.context)
-        self.executor = MultiThreadedExecutor(num_threads=threads, context=self.context)
+        self.executor = DecExecutor(num_threads=threads, context=self.context)
         self.nodes: list[Node] = []
         self._thread = threading.Thread(target=self._spin, daemon=True)
         self._thread.start()

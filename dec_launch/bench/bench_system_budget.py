@@ -3,8 +3,14 @@ and in total, CPU (user + system, children included, as cores averaged over the 
 memory. Every node the profile starts appears, so modules added later join the table by themselves.
 
 Beside each node runs its floor: an empty rclpy lifecycle node with the same subscriptions (topics, types
-and QoS read from the live graph) and callbacks that do nothing, spun the same way. Its CPU is what the
-middleware alone costs for that node's inputs on this machine.
+and QoS read from the live graph) and callbacks that do nothing, spun the same way (dec_common's
+DecExecutor). Its CPU is what the middleware alone costs for that node's inputs on this machine, its RSS what
+an rclpy process costs before any module code. The table puts each node's floor beside its target; a node
+over its target but near its floor is bound by the middleware, not by its own work.
+
+Peak RSS summed over the nodes counts the shared libraries (Python, rclpy, the DDS) once per process; the
+proportional set size (PSS, shared pages split between their users) is reported beside it as the memory the
+system really holds.
 
 Run alone: ``./dec python dec_launch/bench/bench_system_budget.py [--profile tour_sim] [--json-out F]``.
 """
@@ -58,6 +64,17 @@ def rss_mb(pid: int) -> tuple[Optional[float], Optional[float]]:
     return values.get("VmRSS"), values.get("VmHWM")
 
 
+def pss_mb(pid: int) -> Optional[float]:
+    """Proportional set size (MB): private pages plus this process's share of shared ones."""
+    try:
+        for line in Path(f"/proc/{pid}/smaps_rollup").read_text().splitlines():
+            if line.startswith("Pss:"):
+                return int(line.split()[1]) / 1024.0
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
 def children_by_node(parent: int) -> dict[str, int]:
     """Node name (from ``__node:=``) -> pid, for the launcher's child processes."""
     out = {}
@@ -84,6 +101,7 @@ class Tracked:
 
     pids: dict[int, tuple[float, float]] = field(default_factory=dict)   # pid -> (cpu at start, last cpu)
     peak_mb: float = 0.0
+    peak_pss_mb: float = 0.0
 
     def sample(self, pid: int, window_open: bool) -> None:
         cpu = cpu_seconds(pid)
@@ -94,6 +112,9 @@ class Tracked:
         _, peak = rss_mb(pid)
         if peak:
             self.peak_mb = max(self.peak_mb, peak)
+        pss = pss_mb(pid)
+        if pss:
+            self.peak_pss_mb = max(self.peak_pss_mb, pss)
 
     def cpu(self) -> float:
         return sum(last - start for start, last in self.pids.values())
@@ -103,10 +124,11 @@ class Tracked:
 def floor_node(name: str, subscriptions_json: str) -> None:
     """An empty lifecycle node with the given subscriptions, spun as every pepper-tour node is."""
     import rclpy
-    from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+    from rclpy.executors import ExternalShutdownException
     from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+    from dec_common.executor import DecExecutor
     from dec_common.messages import get_interface
 
     subscriptions = json.loads(subscriptions_json)
@@ -125,7 +147,7 @@ def floor_node(name: str, subscriptions_json: str) -> None:
     node = FloorNode(name)
     node.trigger_configure()
     node.trigger_activate()
-    executor = MultiThreadedExecutor()
+    executor = DecExecutor()
     executor.add_node(node)
     try:
         executor.spin()
@@ -226,9 +248,9 @@ def run_tour(profile: str, duration: float, sample_period: float = 0.5) -> dict:
         window, floor_window = t_close - t_open, t_close - t_floor
         return {
             "window_s": window,
-            "nodes": {n: {"cores": t.cpu() / window, "cpu_s": t.cpu(), "peak_rss_mb": t.peak_mb}
-                      for n, t in sorted(nodes.items())},
-            "floors": {n: {"cores": t.cpu() / floor_window, "peak_rss_mb": t.peak_mb}
+            "nodes": {n: {"cores": t.cpu() / window, "cpu_s": t.cpu(), "peak_rss_mb": t.peak_mb,
+                          "peak_pss_mb": t.peak_pss_mb} for n, t in sorted(nodes.items())},
+            "floors": {n: {"cores": t.cpu() / floor_window, "peak_rss_mb": t.peak_mb, "peak_pss_mb": t.peak_pss_mb}
                        for n, t in sorted(floors.items())},
         }
 
@@ -242,8 +264,14 @@ def results(budget: dict) -> list[dict]:
                  "target": f"< {TOTAL_CORES_TARGET}", "ok": bool(total_cores < TOTAL_CORES_TARGET)})
     rows.append({"name": "system budget: whole tour_sim peak RSS (sum of nodes)", "value": total_rss, "unit": "MB",
                  "target": f"< {TOTAL_RSS_TARGET_MB:.0f}", "ok": bool(total_rss < TOTAL_RSS_TARGET_MB)})
+    rows.append({"name": "system budget: whole tour_sim PSS (shared pages split)",
+                 "value": sum(n.get("peak_pss_mb", 0.0) for n in budget["nodes"].values()), "unit": "MB",
+                 "target": "-", "ok": True})
     rows.append({"name": "system budget: middleware floor, all nodes' empty twins", "value": floor_cores,
                  "unit": "cores", "target": "-", "ok": True})
+    rows.append({"name": "system budget: middleware floor, all nodes' empty twins peak RSS",
+                 "value": sum(f["peak_rss_mb"] for f in budget["floors"].values()), "unit": "MB",
+                 "target": "-", "ok": True})
     for name, node in budget["nodes"].items():
         target = TARGETS_CORES.get(name)
         rows.append({"name": f"system budget: {name} CPU", "value": node["cores"], "unit": "cores",
@@ -258,14 +286,22 @@ def results(budget: dict) -> list[dict]:
 
 
 def table(budget: dict) -> str:
-    lines = [f"tour window {budget['window_s']:.0f} s", f"{'node':<26} {'cores':>7} {'floor':>7} {'peak MB':>8}"]
+    """Per node: cores, its floor (empty twin) and target side by side, peak RSS (floor RSS) and PSS."""
+    nan = float("nan")
+    lines = [f"tour window {budget['window_s']:.0f} s",
+             f"{'node':<26} {'cores':>7} {'floor':>7} {'target':>7} {'peak MB':>8} {'floor MB':>8} {'PSS MB':>7}"]
     for name, node in budget["nodes"].items():
-        floor = budget["floors"].get(name, {}).get("cores")
-        lines.append(f"{name:<26} {node['cores']:7.3f} {floor if floor is not None else float('nan'):7.3f} "
-                     f"{node['peak_rss_mb']:8.0f}")
-    lines.append(f"{'total':<26} {sum(n['cores'] for n in budget['nodes'].values()):7.3f} "
-                 f"{sum(f['cores'] for f in budget['floors'].values()):7.3f} "
-                 f"{sum(n['peak_rss_mb'] for n in budget['nodes'].values()):8.0f}")
+        floor = budget["floors"].get(name, {})
+        target = TARGETS_CORES.get(name)
+        lines.append(f"{name:<26} {node['cores']:7.3f} {floor.get('cores', nan):7.3f} "
+                     f"{(f'< {target:.2f}' if target else '-'):>7} {node['peak_rss_mb']:8.0f} "
+                     f"{floor.get('peak_rss_mb', nan):8.0f} {node.get('peak_pss_mb', nan):7.0f}")
+    nodes, floors = budget["nodes"].values(), budget["floors"].values()
+    lines.append(f"{'total':<26} {sum(n['cores'] for n in nodes):7.3f} {sum(f['cores'] for f in floors):7.3f} "
+                 f"{f'< {TOTAL_CORES_TARGET}':>7} {sum(n['peak_rss_mb'] for n in nodes):8.0f} "
+                 f"{sum(f['peak_rss_mb'] for f in floors):8.0f} {sum(n.get('peak_pss_mb', 0.0) for n in nodes):7.0f}")
+    lines.append(f"(RSS target < {TOTAL_RSS_TARGET_MB:.0f} MB summed; 'floor' = an empty lifecycle node with the "
+                 "same subscriptions: the middleware's share of each figure)")
     return "\n".join(lines)
 
 

@@ -16,6 +16,7 @@ from visualization_msgs.msg import Marker
 from dec_common.action_server import DecActionServer
 from dec_common.geometry import wrap_angle, yaw_of
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
+from dec_common.on_demand import OnDemandSubscription
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
 from dec_common.pepper import REST_POSE
@@ -91,18 +92,19 @@ class GestureExecutionNode(DecLifecycleNode):
                                       callback_group=ReentrantCallbackGroup())
 
     def start(self) -> None:
+        # joints and pose only while a goal runs: an idle 50 Hz subscription costs more than the node
         self.subs = [
-            self.create_subscription(JointState, self.interface("joint_states"),
-                                     lambda m: self.current.update(zip(m.name, m.position)),
-                                     self.interface_qos("joint_states")),
-            self.create_subscription(Odometry, self.interface("localization"),
-                                     lambda m: setattr(self, "pose", m), self.interface_qos("localization")),
+            OnDemandSubscription(self, JointState, self.interface("joint_states"),
+                                 lambda m: self.current.update(zip(m.name, m.position)),
+                                 self.interface_qos("joint_states")),
+            OnDemandSubscription(self, Odometry, self.interface("localization"),
+                                 lambda m: setattr(self, "pose", m), self.interface_qos("localization")),
         ]
 
     def stop(self) -> None:
         self.server.stop_active()
         for sub in self.subs:
-            self.destroy_subscription(sub)
+            sub.close()
         self.subs = []
 
     def release(self) -> None:
@@ -118,6 +120,18 @@ class GestureExecutionNode(DecLifecycleNode):
         return goal_error(goal, self.gestures)
 
     def _execute(self, ctx):
+        subs = list(self.subs)
+        for sub in subs:
+            sub.acquire()
+        try:
+            for sub in subs:
+                sub.wait_first(0.5)
+            return self._execute_goal(ctx)
+        finally:
+            for sub in subs:
+                sub.release()
+
+    def _execute_goal(self, ctx):
         kind, name = goal_kind(ctx.goal, self.gestures)
         duration = ctx.goal.gesture_duration / 1000.0 if ctx.goal.gesture_duration else None
         try:

@@ -66,7 +66,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         else:
             from pepper_sim.backend import SimBackend as Backend
         self.backend = Backend.from_params(params, self._calls.log)
-        self._streams = SensorStreams(self.backend, self._calls.poll, self._publish, params)
+        self._streams = SensorStreams(self.backend, self._calls.poll, self._publish, params, self._wanted)
         self.backend.set_microphone_callback(lambda *block: self._gate.run(self._streams.microphones, *block))
         self.backend.start()
         self._audio.max_bytes = params["max_audio_file_bytes"]
@@ -192,6 +192,11 @@ class NaoqiBridgeNode(DecLifecycleNode):
             self.backend.robot_said(msg.message)
 
     # ================================================================== publishers
+    def _wanted(self, key: str) -> bool:
+        """Whether the publisher of this key has a subscriber."""
+        pub = self._pubs.get(key)
+        return pub is not None and pub.get_subscription_count() > 0
+
     def _publish(self, messages: dict) -> None:
         """Each message on the publisher of its key (keys without a publisher are not wanted)."""
         for key, msg in messages.items():

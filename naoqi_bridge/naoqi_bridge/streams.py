@@ -10,6 +10,7 @@ from dec_common.robot_backend import RobotBackend
 
 from . import conversions as convert
 
+CAMERA_KEYS = ("color", "color_info", "compressed", "depth", "depth_info", "sim_faces")
 OPTICAL_FRAMES = {"pepper": "CameraTop_optical_frame", "realsense": "camera_color_optical_frame"}
 
 
@@ -18,8 +19,11 @@ class SensorStreams:
     ``publish(messages)`` sends each message on the publisher of its key."""
 
     def __init__(self, backend: RobotBackend, poll: Callable[[Callable[[], Any], str], Any],
-                 publish: Callable[[dict], None], params: dict[str, Any]):
-        self.backend, self._poll, self._publish = backend, poll, publish
+                 publish: Callable[[dict], None], params: dict[str, Any],
+                 wanted: Callable[[str], bool] = lambda key: True):
+        """``wanted(key)``: whether anyone subscribes to that key's topic (a frame nobody takes is not read,
+        a JPEG or depth image nobody takes is not encoded)."""
+        self.backend, self._poll, self._publish, self._wanted = backend, poll, publish, wanted
         self.laser_rate = params["laser_rate"]
         self.optical_frame = OPTICAL_FRAMES[params["camera_type"]]
         self.jpeg_quality: Optional[int] = params["jpeg_quality"] if params["publish_compressed"] else None
@@ -41,10 +45,15 @@ class SensorStreams:
             self._publish({"laser": convert.laser_scan(ranges, self.backend.laser_geometry(), self.laser_rate)})
 
     def camera(self) -> None:
+        wanted = self._wanted
+        if not any(wanted(key) for key in CAMERA_KEYS):
+            return
         frame = self._poll(lambda: self.backend.camera("front"), "camera")
         if frame is not None:
+            jpeg = self.jpeg_quality if wanted("compressed") else None
+            depth = self.depth and (wanted("depth") or wanted("depth_info"))
             self._publish(convert.camera_messages(frame, self.optical_frame, self.backend.camera_model,
-                                                  self.jpeg_quality, self.depth))
+                                                  jpeg, depth))
 
     def microphones(self, samples: np.ndarray, rate: int, channel_map: list) -> None:
         self._publish({"audio": convert.audio_buffer(samples, rate, channel_map)})

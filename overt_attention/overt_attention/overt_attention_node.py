@@ -14,6 +14,7 @@ from std_srvs.srv import SetBool
 
 from dec_common.geometry import yaw_of
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
+from dec_common.on_demand import OnDemandSubscription
 from dec_common.parameters import ParamSpec
 from dec_common.periodic import PeriodicThread
 from dec_common.time_stamps import stamp_seconds
@@ -27,6 +28,7 @@ from .location import location_angles, location_error
 from .seeking import Seeking
 
 MODES = ("social", "scanning", "seeking", "location", "disabled")
+INFO_REFRESH = 5.0   # s between camera_info refreshes
 
 
 class OvertAttentionNode(DecLifecycleNode):
@@ -80,6 +82,8 @@ class OvertAttentionNode(DecLifecycleNode):
         self.info: Optional[CameraInfo] = None
         self.head_history = HeadHistory()
         self.pose: Optional[Odometry] = None
+        self.info_sub: Optional[OnDemandSubscription] = None
+        self.info_t = -math.inf
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
@@ -102,10 +106,15 @@ class OvertAttentionNode(DecLifecycleNode):
         self.subs = [
             self._subscribe(FaceDetection, "faces", self._on_faces),
             self._subscribe(SaliencyPeaks, "saliency_peaks", lambda m: setattr(self, "peaks", m)),
-            self._subscribe(CameraInfo, "color_info", lambda m: setattr(self, "info", m)),
             self._subscribe(JointState, "joint_states", self._on_joints),
             self._subscribe(Odometry, "localization", lambda m: setattr(self, "pose", m)),
         ]
+        # the intrinsics do not change from frame to frame: camera_info (15 Hz) is taken once, then
+        # refreshed every INFO_REFRESH s, instead of costing a subscription all the time
+        self.info_sub = OnDemandSubscription(self, CameraInfo, self.interface("color_info"), self._on_info,
+                                             self.interface_qos("color_info"))
+        self.info_t = -math.inf
+        self.info_sub.acquire()
         self.seeking.resume(time.monotonic())
         self.loop = PeriodicThread(self.params["control_rate"], self._tick, "overt_attention",
                                    on_error=lambda e: self.get_logger().error(f"attention tick: {e}")).start()
@@ -120,6 +129,9 @@ class OvertAttentionNode(DecLifecycleNode):
         for sub in self.subs:
             self.destroy_subscription(sub)
         self.subs = []
+        if self.info_sub is not None:
+            self.info_sub.close()
+            self.info_sub = None
 
     def release(self) -> None:
         for srv in self.srvs:
@@ -130,6 +142,20 @@ class OvertAttentionNode(DecLifecycleNode):
         self.srvs, self.head_pub, self.target_pub, self.state_pub = [], None, None, None
 
     # ------------------------------------------------------------------ inputs
+    def _on_info(self, msg: CameraInfo) -> None:
+        self.info, self.info_t = msg, time.monotonic()
+
+    def _refresh_info(self, now: float) -> None:
+        """Hold camera_info until a fresh one came, then let it go until the next refresh."""
+        sub = self.info_sub
+        if sub is None:
+            return
+        fresh = now - self.info_t < INFO_REFRESH
+        if fresh and sub.subscribed:
+            sub.release()
+        elif not fresh and not sub.subscribed:
+            sub.acquire()
+
     def _on_faces(self, msg: FaceDetection) -> None:
         self.faces, self.faces_t = msg, time.monotonic()
 
@@ -164,6 +190,7 @@ class OvertAttentionNode(DecLifecycleNode):
     # ------------------------------------------------------------------ loop
     def _tick(self) -> None:
         now = time.monotonic()
+        self._refresh_info(now)
         with self._lock:
             mode = self.mode
         state = AttentionState(mode=mode, target_kind="none")

@@ -48,6 +48,7 @@ class SimBackend(RobotBackend):
         self.camera_type = camera_type
         self.front_camera = colour_camera(camera_type, width, height)
         self.renderer = Renderer(scene, self.front_camera, background_scale=render_scale)
+        self._last_render: Optional[tuple] = None   # (camera pose and billboards, (rgb, depth))
         self.mic = MicrophoneSim(noise_rms=scenario.room_noise, seed=scenario.seed, chunk_frames=mic_chunk_frames)
         self.speakers = SpeakerSim(Path(run_dir) / "robot_audio" if run_dir else None,
                                    on_sound=self._echo if speaker_echo_gain > 0 else None)
@@ -120,7 +121,7 @@ class SimBackend(RobotBackend):
         while not self._stop.is_set():
             now = time.monotonic()
             if now < next_t:
-                time.sleep(min(next_t - now, 0.005))
+                self._stop.wait(next_t - now)   # one wake-up per step, not a 5 ms poll
                 continue
             next_t += self.physics_dt
             if now - next_t > 0.5:  # far behind (suspended): skip instead of catching up
@@ -269,7 +270,14 @@ class SimBackend(RobotBackend):
             billboards = self._billboards()
             position, rot = camera_pose(b.x, b.y, b.theta, yaw, pitch)
             faces = self._face_truths(position)
-        rgb, depth = self.renderer.render(position, rot, billboards)
+        key = (position.tobytes(), rot.tobytes(),
+               tuple((b.x, b.y, b.height, b.width, id(b.texture)) for b in billboards))
+        cached = self._last_render
+        if cached is not None and cached[0] == key:
+            rgb, depth = cached[1]     # nothing moved: the same picture (consumers only read it)
+        else:
+            rgb, depth = self.renderer.render(position, rot, billboards)
+            self._last_render = (key, (rgb, depth))
         return CameraFrame(rgb=rgb, depth_m=depth, stamp=stamp,
                            faces=project_faces(self.front_camera, position, rot, depth, faces))
 

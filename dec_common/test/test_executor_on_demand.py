@@ -1,0 +1,71 @@
+"""DecExecutor (inline subscriptions, pooled blocking work) and OnDemandSubscription (held while needed)."""
+import threading
+import time
+
+from rclpy.callback_groups import ReentrantCallbackGroup
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from dec_common.calls import ServiceCall
+from dec_common.on_demand import OnDemandSubscription
+from dec_common.testing import RosHarness, wait_for
+
+
+def test_subscriptions_run_inline_and_blocking_services_do_not_stall_them():
+    with RosHarness() as harness:
+        node = harness.make_node("exec_test")
+        got, threads = [], set()
+        release = threading.Event()
+
+        def on_msg(msg):
+            got.append(msg.data)
+            threads.add(threading.current_thread().name)
+
+        def slow(_req, resp):          # blocks a pool thread, never the spinning one
+            release.wait(10.0)
+            resp.success = True
+            return resp
+
+        node.create_subscription(String, "/exec_test/topic", on_msg, 10)
+        node.create_service(Trigger, "/exec_test/slow", slow, callback_group=ReentrantCallbackGroup())
+        pub = node.create_publisher(String, "/exec_test/topic", 10)
+        call = ServiceCall(node.create_client(Trigger, "/exec_test/slow"), Trigger.Request(), server_timeout=10.0)
+        assert wait_for(lambda: call.poll() is not None and call._future is not None, 15.0)
+        assert wait_for(lambda: (pub.publish(String(data="x")), len(got) >= 3)[1], 15.0, period=0.05), \
+            "subscriptions stalled while a service callback blocked"
+        release.set()
+        assert wait_for(lambda: call.poll().done, 15.0)
+        assert call.response.success
+        assert harness.executor.inline_calls >= 3 and harness.executor.pool_calls >= 1
+        assert threads == {harness._thread.name}, f"subscription ran in {threads}, not the spinning thread"
+
+
+def test_on_demand_subscription_exists_only_while_held():
+    with RosHarness() as harness:
+        node = harness.make_node("on_demand_test")
+        pub = node.create_publisher(String, "/on_demand_test/topic", 10)
+        latest = {}
+        sub = OnDemandSubscription(node, String, "/on_demand_test/topic", 10, lambda m: latest.update(v=m.data))
+        assert not sub.subscribed and pub.get_subscription_count() == 0
+        stop = threading.Event()
+
+        def publish():
+            while not stop.is_set():
+                pub.publish(String(data=str(time.monotonic())))
+                time.sleep(0.02)
+
+        feeder = threading.Thread(target=publish, daemon=True)
+        feeder.start()
+        try:
+            with sub.held():
+                with sub.held(first_within=10.0):       # nested holds share the subscription
+                    assert "v" in latest, "no first message within the wait"
+                assert sub.subscribed
+            assert not sub.subscribed
+            assert wait_for(lambda: pub.get_subscription_count() == 0, 10.0)
+            sub.acquire()
+            sub.close()
+            assert not sub.subscribed
+        finally:
+            stop.set()
+            feeder.join(2.0)
