@@ -3,7 +3,7 @@
 An rclpy subscription to the 50 Hz joint states costs a few per cent of a core in every node even when its
 callback does nothing, so a node that needs the joints only while it executes a goal holds them only then:
 
-    self.joints = OnDemandSubscription(self, JointState, topic, qos, self._on_joints)
+    self.joints = OnDemandSubscription(self, JointState, topic, self._on_joints, qos)
     ...
     def _execute(self, ctx):
         with self.joints.held(first_within=0.5):   # subscribed; the first message is in (or 0.5 s passed)
@@ -23,7 +23,8 @@ from typing import Any, Callable, Iterator
 class OnDemandSubscription:
     """Subscribe on the first hold, unsubscribe on the last release."""
 
-    def __init__(self, node: Any, msg_type: Any, topic: str, qos: Any, callback: Callable[[Any], None]):
+    def __init__(self, node: Any, msg_type: Any, topic: str, callback: Callable[[Any], None], qos: Any):
+        """Arguments in the order of ``node.create_subscription``."""
         self.node, self.msg_type, self.topic, self.qos, self.callback = node, msg_type, topic, qos, callback
         self._lock = threading.Lock()
         self._holds = 0
@@ -55,7 +56,12 @@ class OnDemandSubscription:
                 self._sub = None
 
     def wait_first(self, timeout: float) -> bool:
-        """Wait (bounded) until a message has arrived since subscribing; False when none came in time."""
+        """Wait (bounded) until a message has arrived since subscribing; False when none came in time, at
+        once when the topic has no publisher (nothing would come)."""
+        if self._received.is_set():
+            return True
+        if self.node.count_publishers(self.topic) == 0:
+            return False
         return self._received.wait(timeout)
 
     @contextlib.contextmanager

@@ -45,7 +45,7 @@ def test_on_demand_subscription_exists_only_while_held():
         node = harness.make_node("on_demand_test")
         pub = node.create_publisher(String, "/on_demand_test/topic", 10)
         latest = {}
-        sub = OnDemandSubscription(node, String, "/on_demand_test/topic", 10, lambda m: latest.update(v=m.data))
+        sub = OnDemandSubscription(node, String, "/on_demand_test/topic", lambda m: latest.update(v=m.data), 10)
         assert not sub.subscribed and pub.get_subscription_count() == 0
         stop = threading.Event()
 
