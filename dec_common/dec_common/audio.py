@@ -59,12 +59,52 @@ def to_int16(samples: np.ndarray) -> np.ndarray:
 
 
 def resample(samples: np.ndarray, rate_in: int, rate_out: int) -> np.ndarray:
-    """Polyphase resampling along the first axis."""
+    """Polyphase resampling along the first axis: the same filter and alignment as
+    ``scipy.signal.resample_poly`` (Kaiser window, beta 5, 10 zero crossings per side), in numpy (scipy.signal
+    costs about 50 MB of resident memory in every process that imports it)."""
     if rate_in == rate_out:
         return samples
-    from scipy.signal import resample_poly
     g = gcd(int(rate_in), int(rate_out))
-    return resample_poly(samples, rate_out // g, rate_in // g, axis=0).astype(np.float32)
+    return resample_poly(np.asarray(samples), int(rate_out) // g, int(rate_in) // g).astype(np.float32)
+
+
+_FILTERS: dict[tuple[int, int], tuple[np.ndarray, int]] = {}
+
+
+def _poly_filter(up: int, down: int) -> tuple[np.ndarray, int]:
+    """resample_poly's low-pass FIR (scaled by ``up``, padded in front) as a table of its polyphase branches
+    (row p: the taps h[p + j * up]), and the outputs to drop in front."""
+    key = (up, down)
+    if key not in _FILTERS:
+        max_rate = max(up, down)
+        half_len = 10 * max_rate
+        taps = 2 * half_len + 1
+        m = np.arange(taps) - half_len
+        h = np.sinc(m / max_rate) / max_rate * np.kaiser(taps, 5.0)
+        h *= up / h.sum()
+        pre_pad = down - half_len % down
+        h = np.concatenate((np.zeros(pre_pad), h))
+        branches = -(-len(h) // up)
+        table = np.zeros(branches * up)
+        table[:len(h)] = h
+        _FILTERS[key] = (table.reshape(branches, up).T.copy(), (half_len + pre_pad) // down)
+    return _FILTERS[key]
+
+
+def resample_poly(x: np.ndarray, up: int, down: int) -> np.ndarray:
+    """Upsample by ``up``, low-pass, downsample by ``down`` along axis 0 (float64 out)."""
+    table, pre_remove = _poly_filter(up, down)
+    branches = table.shape[1]
+    n_out = -(-x.shape[0] * up // down)
+    pad = np.zeros((branches,) + x.shape[1:])
+    xp = np.concatenate((pad, x.astype(np.float64), pad))   # inputs outside the signal read as zeros
+    t = (np.arange(n_out) + pre_remove) * down               # each output's index in the upsampled signal
+    k0, phase = t // up + branches, t % up
+    out = np.zeros((n_out,) + x.shape[1:])
+    for j in range(branches):                                 # one tap of every output's polyphase branch
+        coeff = table[phase, j]
+        out += (coeff if x.ndim == 1 else coeff.reshape((-1,) + (1,) * (x.ndim - 1))) * xp[k0 - j]
+    return out
 
 
 def espeak_available() -> bool:
