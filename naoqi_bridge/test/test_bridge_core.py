@@ -182,3 +182,38 @@ def test_guarded_calls_log_instead_of_raising():
     assert calls.poll(lambda: 42, "laser") is None                # no backend: nothing read
     calls.log("warn", "lost the NAOqi connection")
     assert logger.lines[-1] == ("warn", "lost the NAOqi connection")
+
+
+def test_camera_frames_nobody_takes_are_not_rendered_or_encoded(tmp_path):
+    params = dict(DEFAULTS, scenario=str(config_dir() / "sim" / "tour_default.yaml"), output_dir=str(tmp_path),
+                  camera_width=160, camera_height=120, publish_compressed=True)
+    backend = SimBackend.from_params(params, lambda level, text: None)
+    reads, published, subscribed = [], {}, set()
+
+    def poll(call, what):
+        reads.append(what)
+        return call()
+
+    streams = SensorStreams(backend, poll, published.update, params, wanted=lambda key: key in subscribed)
+    streams.camera()
+    assert reads == [] and published == {}          # no subscriber: no render
+    subscribed.add("color")
+    streams.camera()
+    assert reads == ["camera"] and "color" in published
+    assert "compressed" not in published and "depth" not in published   # nobody takes JPEG or depth
+    subscribed.update({"compressed", "depth"})
+    streams.camera()
+    assert published["compressed"].format == "jpeg" and published["depth"].encoding == "16UC1"
+    backend.stop()
+
+
+def test_simulator_reuses_the_frame_while_nothing_moves(tmp_path):
+    params = dict(DEFAULTS, scenario=str(config_dir() / "sim" / "tour_default.yaml"), output_dir=str(tmp_path),
+                  camera_width=160, camera_height=120)
+    backend = SimBackend.from_params(params, lambda level, text: None)
+    first, again = backend.camera("front"), backend.camera("front")
+    assert again.rgb is first.rgb and again.depth_m is first.depth_m and again.stamp >= first.stamp
+    backend.joints.angles["HeadYaw"] += 0.2          # the head turned: a new picture
+    turned = backend.camera("front")
+    assert turned.rgb is not first.rgb and not np.array_equal(turned.rgb, first.rgb)
+    backend.stop()
