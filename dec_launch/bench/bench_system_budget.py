@@ -158,7 +158,7 @@ def floor_node(name: str, subscriptions_json: str) -> None:
         rclpy.try_shutdown()
 
 
-def graph_subscriptions(node_names: list[str], settle: float = 3.0) -> dict[str, list]:
+def graph_subscriptions(node_names: list[str], settle: float = 6.0) -> dict[str, list]:
     """Each node's subscriptions from the live graph: [topic, type, reliable, transient_local, depth]."""
     from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 
@@ -212,13 +212,15 @@ def run_tour(profile: str, duration: float, sample_period: float = 0.5) -> dict:
         nodes: dict[str, Tracked] = {}
         floors: dict[str, Tracked] = {}
         floor_procs: dict[str, subprocess.Popen] = {}
+        floor_subs: dict[str, list] = {}
         try:
             if not up.wait(120):
                 raise RuntimeError("the profile did not come up: " + "".join(output)[-2000:])
             t_open = time.monotonic()
             for name, pid in children_by_node(launcher.pid).items():
                 nodes.setdefault(name, Tracked()).sample(pid, window_open=True)
-            for name, subs in graph_subscriptions(sorted(nodes)).items():
+            floor_subs = graph_subscriptions(sorted(nodes))
+            for name, subs in floor_subs.items():
                 floor_procs[name] = subprocess.Popen([sys.executable, __file__, "--floor-node", f"floor_{name}",
                                                       json.dumps(subs)])
             time.sleep(2.0)   # floors import and subscribe before their window opens
@@ -250,7 +252,8 @@ def run_tour(profile: str, duration: float, sample_period: float = 0.5) -> dict:
             "window_s": window,
             "nodes": {n: {"cores": t.cpu() / window, "cpu_s": t.cpu(), "peak_rss_mb": t.peak_mb,
                           "peak_pss_mb": t.peak_pss_mb} for n, t in sorted(nodes.items())},
-            "floors": {n: {"cores": t.cpu() / floor_window, "peak_rss_mb": t.peak_mb, "peak_pss_mb": t.peak_pss_mb}
+            "floors": {n: {"cores": t.cpu() / floor_window, "peak_rss_mb": t.peak_mb, "peak_pss_mb": t.peak_pss_mb,
+                           "subscriptions": [sub[0] for sub in floor_subs.get(n, [])]}
                        for n, t in sorted(floors.items())},
         }
 
