@@ -5,7 +5,9 @@ memory. Every node the profile starts appears, so modules added later join the t
 Beside each node runs its floor: an empty rclpy lifecycle node with the same subscriptions (topics, types
 and QoS read from the live graph) and callbacks that do nothing, spun the same way (dec_common's
 DecExecutor). Its CPU is what the middleware alone costs for that node's inputs on this machine, its RSS what
-an rclpy process costs before any module code. The table puts each node's floor beside its target; a node
+an rclpy process costs before any module code. The subscriptions are read from the graph once, when the
+window opens: a node that subscribes only during goals (OnDemandSubscription) gets a floor with them if a
+goal runs at that moment, so its floor can exceed its own average (each floor's topics are in the JSON). The table puts each node's floor beside its target; a node
 over its target but near its floor is bound by the middleware, not by its own work.
 
 Peak RSS summed over the nodes counts the shared libraries (Python, rclpy, the DDS) once per process; the
