@@ -41,9 +41,12 @@ class ImageFace:
 @dataclass
 class CameraFrame:
     rgb: np.ndarray              # H x W x 3 uint8
-    depth_m: Optional[np.ndarray]  # H x W float32 metres (0 = no return), aligned with rgb
-    stamp: float                 # time.time() of the capture
+    depth_m: Optional[np.ndarray]  # H x W float32 metres (0 = no return)
+    stamp: float                 # time.time() of the capture (a real robot's: of the reception)
     faces: Optional[list[ImageFace]] = None  # ground truth (a simulator): every visible face in this image
+    #: the depth image's own optical frame when it comes from a separate sensor (a real Pepper's depth camera,
+    #: with its own intrinsics and not registered to rgb); None: aligned with rgb, in the colour frame
+    depth_frame: Optional[str] = None
 
 
 @dataclass

@@ -41,6 +41,7 @@ VERBS = (
     "interface",
     "graph",
     "bag",
+    "doctor",
 )
 
 DESCRIPTION = __doc__.split("\n\n")[0]

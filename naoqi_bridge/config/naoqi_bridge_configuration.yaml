@@ -9,6 +9,10 @@ naoqi_bridge:
     password: ""
     call_timeout: 2.0
     reconnect_max_delay: 10.0
+    wake_up: true
+    rest_on_cleanup: true
+    autonomous_life: "keep"         # keep | disabled | solitary | safeguard
+    basic_awareness: "off"          # keep | on | off
     camera_type: "pepper"           # pepper | realsense (camera topic names from config/interfaces.yaml)
     joint_states_rate: 50.0
     odom_rate: 15.0

@@ -103,8 +103,9 @@ def camera_messages(frame: CameraFrame, optical_frame: str, model: Callable[[str
         out["compressed"] = jpeg
     if depth and frame.depth_m is not None:
         dh, dw = frame.depth_m.shape
-        out["depth"] = depth_image(hdr, frame.depth_m)
-        out["depth_info"] = camera_info(hdr, model("depth", dw, dh))
+        dhdr = header(frame.depth_frame, frame.stamp) if frame.depth_frame else hdr
+        out["depth"] = depth_image(dhdr, frame.depth_m)
+        out["depth_info"] = camera_info(dhdr, model("depth", dw, dh))
     return out
 
 

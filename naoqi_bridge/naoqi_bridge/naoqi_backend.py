@@ -1,5 +1,22 @@
 """The real robot through libqi (the `qi` wheel): ALMotion, ALTextToSpeech, ALAnimatedSpeech, ALAudioDevice,
-ALLeds, ALVideoDevice. A lost connection is reported and retried with back-off; the ROS side stays up."""
+ALLeds, ALVideoDevice, ALMemory (laser, IMU, sonar, bumpers, touch), ALRobotModel, ALAutonomousLife and
+ALBasicAwareness. A lost connection is reported and retried with back-off; the ROS side stays up.
+
+What the real API requires, and this backend does (each checked against pepper_sim's faithful fake_naoqi):
+- the session listens (``listen``) so ALAudioDevice can call back ``processRemote`` on the microphone client;
+- Bezier keys are ``[angle, [type, dTime, dAngle], [type, dTime, dAngle]]``; trajectory refusals are reported;
+- LED fades block for their duration, so their wait is the duration plus ``call_timeout``; LED names are
+  checked against the robot's ALLeds groups and LEDs (older names are translated);
+- the depth camera (ASUS Xtion heads only, colour space 17) is its own sensor: 320x240, its own optical frame
+  and field of view, not registered to the top camera;
+- every topic is stamped with the host's reception time (as naoqi_driver2), not the robot's clock;
+- ``outputSampleRate`` is set to 48000 before streaming to the speakers;
+- a reconnection unsubscribes the previous video subscribers first; a stream whose subscription fails is
+  disabled alone;
+- the microphone channel map follows the head (``ALRobotModel._getMicrophoneConfig``);
+- NAOqi 2.9 is ``tcps://ip:9503`` with a user and password;
+- the robot is woken up (stiff) on connection and put to rest on cleanup; autonomous life and basic awareness
+  are set by parameters."""
 from __future__ import annotations
 
 import math
@@ -10,14 +27,81 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 from dec_common.audio import resample, to_int16
-from dec_common.pepper import PEPPER_FRONT_FOV, CameraModel
+from dec_common.pepper import PEPPER_FRONT_FOV, CameraModel, LaserGeometry
 from dec_common.robot_backend import BackendError, CameraFrame, Log, Odometry, RobotBackend
 
 AUDIO_RATE = 48000
 MAX_BUFFER_FRAMES = 16384
 CAMERA_TOP, CAMERA_DEPTH = 0, 2
-RESOLUTIONS = {(160, 120): 0, (320, 240): 1, (640, 480): 2, (1280, 960): 3}
+#: ALVideoDevice resolution ids by image size
+RESOLUTIONS = {(40, 30): 8, (80, 60): 7, (160, 120): 0, (320, 240): 1, (640, 480): 2, (1280, 960): 3,
+               (2560, 1920): 4}
 COLORSPACE_RGB, COLORSPACE_DEPTH = 11, 17
+#: ALVideoDevice.getCameraModel of camera 2 on a head with the ASUS Xtion depth camera (a stereo head differs)
+CAMERA_MODEL_XTION = 4
+DEPTH_SIZE = (320, 240)
+DEPTH_FOV = (58.0, 45.0)                      # ASUS Xtion depth camera, degrees (not the top camera's)
+DEPTH_OPTICAL_FRAME = "CameraDepth_optical_frame"
+#: microphone channel order by ALRobotModel._getMicrophoneConfig (naoqi_driver2's map)
+MIC_CHANNEL_MAPS = {1: [3, 5, 0, 2], 0: [5, 3, 0, 2]}
+#: names older code used that are not ALLeds names
+LED_ALIASES = {"FaceLedsRight": "RightFaceLeds", "FaceLedsLeft": "LeftFaceLeds", "ChestLed": "ChestLeds",
+               "ChestLedRed": "ChestLeds", "ChestLedGreen": "ChestLeds", "ChestLedBlue": "ChestLeds"}
+LASER_KEY = "Device/SubDeviceList/Platform/LaserSensor/{side}/Horizontal/Seg{seg:02d}/{axis}/Sensor/Value"
+#: each laser's pose in base_footprint (x, y, yaw), as naoqi_driver2 places them
+LASER_MOUNTS = {"Right": (-0.018, -0.0899, -1.757), "Front": (0.0562, 0.0, 0.0), "Left": (-0.018, 0.0899, 1.757)}
+LASER_KEYS = [LASER_KEY.format(side=side, seg=seg, axis=axis)
+              for side in LASER_MOUNTS for seg in range(1, 16) for axis in "XY"]
+#: one scan over the three lasers, the blind sectors between them NaN
+NAOQI_LASER = LaserGeometry(-2.0944, 2.0944, 61, 0.1, 5.0)
+IMU_PREFIX = {"torso": "Device/SubDeviceList/InertialSensor", "base": "Device/SubDeviceList/InertialSensorBase"}
+SONAR_KEYS = {"front": "Device/SubDeviceList/Platform/Front/Sonar/Sensor/Value",
+              "back": "Device/SubDeviceList/Platform/Back/Sonar/Sensor/Value"}
+#: contact sensors: event name -> ALMemory key (1.0 while pressed)
+CONTACT_KEYS = {
+    "bumper_front_right": "Device/SubDeviceList/Platform/FrontRight/Bumper/Sensor/Value",
+    "bumper_front_left": "Device/SubDeviceList/Platform/FrontLeft/Bumper/Sensor/Value",
+    "bumper_back": "Device/SubDeviceList/Platform/Back/Bumper/Sensor/Value",
+    "head_front": "Device/SubDeviceList/Head/Touch/Front/Sensor/Value",
+    "head_middle": "Device/SubDeviceList/Head/Touch/Middle/Sensor/Value",
+    "head_rear": "Device/SubDeviceList/Head/Touch/Rear/Sensor/Value",
+    "hand_left": "Device/SubDeviceList/LHand/Touch/Back/Sensor/Value",
+    "hand_right": "Device/SubDeviceList/RHand/Touch/Back/Sensor/Value",
+}
+
+
+def naoqi_url(transport: str, ip: str, port: int) -> str:
+    """The NAOqi URL; NAOqi 2.9's TLS endpoint is port 9503 (9559 there is closed to tcps)."""
+    if transport == "tcps" and port == 9559:
+        port = 9503
+    return f"{transport}://{ip}:{port}"
+
+
+def bezier_keys(angles: list[float], times: list[float]) -> list:
+    """NAOqi Bezier keys ``[angle, [3, dTime, dAngle], [3, dTime, dAngle]]`` with flat handles a third of the
+    way to the neighbouring keys (as Choregraphe exports them)."""
+    keys = []
+    for i, (a, t) in enumerate(zip(angles, times)):
+        before = (t - (times[i - 1] if i else 0.0)) / 3.0
+        after = ((times[i + 1] - t) / 3.0) if i + 1 < len(times) else before
+        keys.append([float(a), [3, -float(before), 0.0], [3, float(after), 0.0]])
+    return keys
+
+
+def laser_ranges(values: list[float], geometry: LaserGeometry = NAOQI_LASER) -> np.ndarray:
+    """The 3 x 15 laser points (x, y per segment, each laser in its own frame, keys in LASER_KEYS order) as
+    ranges from base_footprint's origin over ``geometry``; beams no laser sees are NaN."""
+    ranges = np.full(geometry.beams, np.nan, dtype=np.float32)
+    points = np.asarray(values, dtype=np.float64).reshape(len(LASER_MOUNTS), 15, 2)
+    for (mx, my, yaw), pts in zip(LASER_MOUNTS.values(), points):
+        c, s = math.cos(yaw), math.sin(yaw)
+        bx, by = mx + c * pts[:, 0] - s * pts[:, 1], my + s * pts[:, 0] + c * pts[:, 1]
+        index = np.rint((np.arctan2(by, bx) - geometry.angle_min) / geometry.increment).astype(int)
+        ok = (index >= 0) & (index < geometry.beams)
+        r = np.hypot(bx, by)
+        r = np.where((r >= geometry.range_min) & (r <= geometry.range_max), r, np.inf)
+        ranges[index[ok]] = r[ok]
+    return ranges
 
 
 class _Authenticator:
@@ -61,21 +145,26 @@ def _make_audio_client(backend: "NaoqiBackend"):
             cb = backend._mic_callback
             if cb is not None:
                 samples = np.frombuffer(buffer_bytes(inputBuffer), dtype="<i2")
-                cb(samples, AUDIO_RATE, [3, 5, 0, 2][:nbOfChannels])
+                cb(samples, AUDIO_RATE, backend.channel_map[:nbOfChannels])
 
     return AudioClient()
 
 
 class NaoqiBackend(RobotBackend):
-    """Pepper over NAOqi. ``url`` is tcp://ip:9559, or tcps://ip:9503 with user and password (2.9)."""
+    """Pepper over NAOqi. ``url`` is tcp://ip:9559, or tcps://ip:9503 with user and password (2.9).
+    ``autonomous_life``: keep, disabled, solitary or safeguard; ``basic_awareness``: keep, on or off."""
 
     name = "naoqi"
-    SERVICES = ("ALMotion", "ALTextToSpeech", "ALAnimatedSpeech", "ALAudioDevice", "ALLeds", "ALVideoDevice")
+    SERVICES = ("ALMotion", "ALTextToSpeech", "ALAnimatedSpeech", "ALAudioDevice", "ALLeds", "ALVideoDevice",
+                "ALMemory", "ALRobotModel", "ALSystem", "ALAutonomousLife", "ALBasicAwareness")
     AUDIO_CLIENT = "PepperTourAudioClient"
+    LISTEN_URL = "tcp://0.0.0.0:0"   # where ALAudioDevice reaches the microphone client
 
     def __init__(self, url: str, user: str = "", password: str = "", log: Callable[[str, str], None] = None,
                  reconnect_max_delay: float = 10.0, camera_size: tuple[int, int] = (640, 480), camera_fps: int = 15,
-                 microphones: bool = True, cameras: bool = True, call_timeout: float = 2.0):
+                 microphones: bool = True, cameras: bool = True, call_timeout: float = 2.0, depth: bool = True,
+                 wake_up: bool = True, rest_on_cleanup: bool = True, autonomous_life: str = "keep",
+                 basic_awareness: str = "keep"):
         self.url = url
         self.user, self.password = user, password
         self.log = log or (lambda level, text: None)
@@ -85,6 +174,14 @@ class NaoqiBackend(RobotBackend):
         self.want_microphones = microphones
         self.want_cameras = cameras
         self.call_timeout = call_timeout
+        self.want_depth = depth
+        self.wake_up, self.rest_on_cleanup = wake_up, rest_on_cleanup
+        self.autonomous_life, self.basic_awareness = autonomous_life, basic_awareness
+        self.channel_map = list(MIC_CHANNEL_MAPS[1])
+        self.led_names: set[str] = set()
+        self.naoqi_version = ""
+        self.head = "unknown"
+        self.disabled_streams: dict[str, str] = {}
         self._session = None
         self._services: dict = {}
         self._connected = threading.Event()
@@ -101,13 +198,18 @@ class NaoqiBackend(RobotBackend):
 
     @classmethod
     def from_params(cls, params: dict[str, Any], log: Log) -> "NaoqiBackend":
-        url = f"{params['transport']}://{params['robot_ip']}:{params['port']}"
+        url = naoqi_url(params["transport"], params["robot_ip"], params["port"])
         log("info", f"naoqi backend: robot at {url}" + (f" as {params['user']}" if params["user"] else ""))
+        if params["transport"] == "tcps" and not params["user"]:
+            log("warn", "tcps (NAOqi 2.9) needs a user and password; the robot will refuse the connection")
         return cls(url, params["user"], params["password"], log=log,
                    reconnect_max_delay=params["reconnect_max_delay"],
                    camera_size=(params["camera_width"], params["camera_height"]),
                    camera_fps=int(params["camera_fps"] or 1), cameras=params["camera_fps"] > 0,
-                   call_timeout=params["call_timeout"])
+                   call_timeout=params["call_timeout"], depth=params["publish_depth"],
+                   wake_up=params.get("wake_up", True), rest_on_cleanup=params.get("rest_on_cleanup", True),
+                   autonomous_life=params.get("autonomous_life", "keep"),
+                   basic_awareness=params.get("basic_awareness", "off"))
 
     # ------------------------------------------------------------------ connection
     @property
@@ -155,22 +257,85 @@ class NaoqiBackend(RobotBackend):
         with self._lock:
             self._session, self._services = session, services
         session.disconnected.connect(lambda reason, s=session: self._on_disconnected(reason, s))
-        self._body_names = list(services["ALMotion"].getBodyNames("Body"))
+        self._describe_robot(services)
+        self._set_robot_state(services)
+        if "ALAudioDevice" in services:
+            # before any buffer is streamed: the output rate may be left at 16 kHz by another application
+            self._try(lambda: services["ALAudioDevice"].setParameter("outputSampleRate", AUDIO_RATE),
+                      "set the speakers' outputSampleRate to 48000")
         if self.want_microphones and "ALAudioDevice" in services:
+            session.listen(self.LISTEN_URL)   # NAOqi calls processRemote back through this endpoint
             session.registerService(self.AUDIO_CLIENT, _make_audio_client(self))
             audio = services["ALAudioDevice"]
             audio.setClientPreferences(self.AUDIO_CLIENT, AUDIO_RATE, 0, 0)  # all channels, not deinterleaved
             audio.subscribe(self.AUDIO_CLIENT)
         if self.want_cameras and "ALVideoDevice" in services:
-            video = services["ALVideoDevice"]
-            res = RESOLUTIONS.get(tuple(self.camera_size), 2)
-            self._camera_handles = {
-                "front": video.subscribeCamera("pepper_tour_front", CAMERA_TOP, res, COLORSPACE_RGB, self.camera_fps),
-                "depth": video.subscribeCamera("pepper_tour_depth", CAMERA_DEPTH, 1, COLORSPACE_DEPTH,
-                                               self.camera_fps)}
+            self._subscribe_cameras(services["ALVideoDevice"])
         self.connect_count += 1
         self._connected.set()
-        self.log("info", f"connected to NAOqi at {self.url} ({len(services)} services)")
+        self.log("info", f"connected to NAOqi at {self.url} (NAOqi {self.naoqi_version or '?'}, "
+                         f"{len(services)} services, {self.head} head)")
+
+    def _try(self, call: Callable[[], Any], what: str) -> Any:
+        """A setup call whose failure is reported and does not abort the connection."""
+        try:
+            return call()
+        except RuntimeError as exc:
+            self.log("warn", f"could not {what}: {exc}")
+            return None
+
+    def _describe_robot(self, services: dict) -> None:
+        """Body names, version, LED names, head type and microphone map of the robot just connected."""
+        self._body_names = list(services["ALMotion"].getBodyNames("Body"))
+        if "ALSystem" in services:
+            self.naoqi_version = str(self._try(services["ALSystem"].systemVersion, "read the NAOqi version") or "")
+        if "ALLeds" in services:
+            groups = self._try(services["ALLeds"].listGroups, "list the LED groups") or []
+            leds = self._try(services["ALLeds"].listLEDs, "list the LEDs") or []
+            self.led_names = set(groups) | set(leds)
+        if "ALRobotModel" in services:
+            config = self._try(services["ALRobotModel"]._getMicrophoneConfig, "read the microphone configuration")
+            self.channel_map = list(MIC_CHANNEL_MAPS.get(int(config) if config is not None else 1,
+                                                         MIC_CHANNEL_MAPS[1]))
+        if "ALVideoDevice" in services:
+            model = self._try(lambda: services["ALVideoDevice"].getCameraModel(CAMERA_DEPTH), "read the head type")
+            self.head = "xtion" if model == CAMERA_MODEL_XTION else "stereo" if model is not None else "unknown"
+
+    def _set_robot_state(self, services: dict) -> None:
+        """Autonomous life and basic awareness as the parameters say, then wake up (stiff, standing)."""
+        life = services.get("ALAutonomousLife")
+        if life is not None and self.autonomous_life != "keep":
+            if self._try(lambda: life.getState(), "read the autonomous life state") != self.autonomous_life:
+                self._try(lambda: life.setState(self.autonomous_life),
+                          f"set autonomous life to {self.autonomous_life}")
+        awareness = services.get("ALBasicAwareness")
+        if awareness is not None and self.basic_awareness != "keep":
+            # basic awareness turns the head towards people and sounds, against overt_attention
+            self._try(lambda: awareness.setEnabled(self.basic_awareness == "on"),
+                      f"turn basic awareness {self.basic_awareness}")
+        if self.wake_up:
+            self._try(services["ALMotion"].wakeUp, "wake the robot up (motion is refused while it rests)")
+
+    def _subscribe_cameras(self, video) -> None:
+        """Subscribe each stream on its own, after removing the previous connection's subscribers (NAOqi keeps
+        them and refuses new ones past its limit); a stream the robot refuses is disabled alone."""
+        for handle in self._camera_handles.values():
+            self._try(lambda h=handle: video.unsubscribe(h), f"unsubscribe the old video subscriber {handle}")
+        self._camera_handles, self.disabled_streams = {}, {}
+        res = RESOLUTIONS.get(tuple(self.camera_size), 2)
+        streams = {"front": ("pepper_tour_front", CAMERA_TOP, res, COLORSPACE_RGB)}
+        if self.want_depth and self.head == "xtion":
+            streams["depth"] = ("pepper_tour_depth", CAMERA_DEPTH, RESOLUTIONS[DEPTH_SIZE], COLORSPACE_DEPTH)
+        elif self.want_depth:
+            self.disabled_streams["depth"] = f"no depth camera on this {self.head} head"
+            self.log("warn", f"depth stream off: {self.disabled_streams['depth']}")
+        for which, (name, camera, resolution, colorspace) in streams.items():
+            try:
+                self._camera_handles[which] = video.subscribeCamera(name, camera, resolution, colorspace,
+                                                                    self.camera_fps)
+            except RuntimeError as exc:
+                self.disabled_streams[which] = str(exc)
+                self.log("warn", f"{which} camera stream off: ALVideoDevice refused it: {exc}")
 
     def _on_disconnected(self, reason, session=None) -> None:
         if session is not None and session is not self._session:
@@ -191,16 +356,17 @@ class NaoqiBackend(RobotBackend):
     def stop(self) -> None:
         self._stop.set()
         if self._connected.is_set():
-            try:
-                audio = self._services.get("ALAudioDevice")
-                if audio is not None and self.want_microphones:
-                    audio.unsubscribe(self.AUDIO_CLIENT)
-                video = self._services.get("ALVideoDevice")
-                for handle in self._camera_handles.values():
-                    video.unsubscribe(handle)
-                self._services["ALMotion"].move(0.0, 0.0, 0.0)
-            except Exception:
-                pass
+            audio = self._services.get("ALAudioDevice")
+            if audio is not None and self.want_microphones:
+                self._try(lambda: audio.unsubscribe(self.AUDIO_CLIENT), "unsubscribe the microphones")
+            video = self._services.get("ALVideoDevice")
+            for handle in self._camera_handles.values():
+                self._try(lambda h=handle: video.unsubscribe(h), f"unsubscribe {handle}")
+            self._camera_handles = {}
+            motion = self._services["ALMotion"]
+            self._try(lambda: motion.move(0.0, 0.0, 0.0), "stop the base")
+            if self.rest_on_cleanup:
+                self._try(motion.rest, "put the robot to rest")
         self._connected.clear()
         self._close_session()
         if self._thread is not None:
@@ -260,10 +426,29 @@ class NaoqiBackend(RobotBackend):
         keyframes = [[float(a) for a in k] for k in keyframes]
         times = [[float(t) for t in ts] for ts in times]
         if bezier:
-            self._call("ALMotion", "angleInterpolationBezier", names, times, keyframes, _async=True)
+            future = self._call("ALMotion", "angleInterpolationBezier", names, times,
+                                [bezier_keys(k, ts) for k, ts in zip(keyframes, times)], _async=True)
         else:
-            self._call("ALMotion", "angleInterpolation", names, keyframes, times, True, _async=True)
-        return max((ts[-1] for ts in times if ts), default=0.0)
+            future = self._call("ALMotion", "angleInterpolation", names, keyframes, times, True, _async=True)
+        duration = max((ts[-1] for ts in times if ts), default=0.0)
+        self._check_motion(future, "angleInterpolationBezier" if bezier else "angleInterpolation", duration)
+        return duration
+
+    def _check_motion(self, future, method: str, duration: float) -> None:
+        """A refusal comes back at once (raised); one later in the motion is logged when the call ends."""
+        try:
+            future.wait(int(1000 * min(self.call_timeout, 0.5, duration)))
+        except RuntimeError:
+            pass
+        if future.isFinished():
+            if future.hasError():
+                raise BackendError(f"ALMotion.{method} refused: {future.error()}")
+            return
+
+        def report(f):
+            if f.hasError():
+                self.log("error", f"ALMotion.{method} failed: {f.error()}")
+        future.addCallback(report)
 
     def move(self, vx, vy, wz) -> None:
         self._call("ALMotion", "move", float(vx), float(vy), float(wz))
@@ -289,18 +474,28 @@ class NaoqiBackend(RobotBackend):
             raise BackendError(f"speech failed: {future.error()}")
         return time.monotonic() - t0
 
+    def led_name(self, target: str) -> str:
+        """The robot's ALLeds name for ``target`` (older names translated); BackendError if it has none."""
+        name = LED_ALIASES.get(target, target)
+        if self.led_names and name not in self.led_names:
+            groups = sorted(n for n in self.led_names if n.endswith("Leds") or n.startswith("AllLeds"))
+            raise BackendError(f"'{target}' is not an LED or LED group of this robot (groups: {', '.join(groups)})")
+        return name
+
     def led(self, target, mode, rgb, intensity, duration) -> None:
         from naoqi_bridge_msgs.action import RunLed
         goal = RunLed.Goal
         r, g, b = (float(c) for c in rgb)
+        target = self.led_name(target)
+        fade_wait = float(duration) + self.call_timeout   # ALLeds returns when the fade is over
         if mode == goal.MODE_SET_INTENSITY:
             self._call("ALLeds", "setIntensity", target, float(intensity))
         elif mode == goal.MODE_FADE_INTENSITY:
-            self._call("ALLeds", "fade", target, float(intensity), float(duration))
+            self._call("ALLeds", "fade", target, float(intensity), float(duration), timeout=fade_wait)
         elif mode == goal.MODE_RGB:
             self._call("ALLeds", "fadeRGB", target, r, g, b, 0.0)
         elif mode == goal.MODE_RGB_FADE:
-            self._call("ALLeds", "fadeRGB", target, r, g, b, float(duration))
+            self._call("ALLeds", "fadeRGB", target, r, g, b, float(duration), timeout=fade_wait)
         elif mode == goal.MODE_ON:
             self._call("ALLeds", "on", target)
         elif mode == goal.MODE_OFF:
@@ -341,6 +536,7 @@ class NaoqiBackend(RobotBackend):
         if handle is None or not self._connected.is_set():
             return None
         image = self._call("ALVideoDevice", "getImageRemote", handle)
+        stamp = time.time()   # host reception time, as every other topic (the robot's clock is not the host's)
         if not image:
             return None
         width, height, layers = int(image[0]), int(image[1]), int(image[2])
@@ -353,9 +549,43 @@ class NaoqiBackend(RobotBackend):
             if raw:
                 mm = np.frombuffer(buffer_bytes(raw[6]), dtype="<u2").reshape(int(raw[1]), int(raw[0]))
                 depth = mm.astype(np.float32) / 1000.0
-        stamp = float(image[4]) + float(image[5]) * 1e-6
-        return CameraFrame(rgb=rgb, depth_m=depth, stamp=stamp)
+        return CameraFrame(rgb=rgb, depth_m=depth, stamp=stamp, depth_frame=DEPTH_OPTICAL_FRAME)
 
     def camera_model(self, which: str, width: int, height: int) -> CameraModel:
-        """Both images from the top camera's field of view (the depth camera's own is not modelled)."""
-        return CameraModel(width, height, *PEPPER_FRONT_FOV)
+        """The top camera's intrinsics, or the depth camera's own (a separate sensor, not aligned)."""
+        return CameraModel(width, height, *(DEPTH_FOV if which == "depth" else PEPPER_FRONT_FOV))
+
+    # ------------------------------------------------------------------ ALMemory sensors
+    def _memory(self, keys: list[str]) -> list:
+        return list(self._call("ALMemory", "getListData", keys))
+
+    def laser(self) -> Optional[np.ndarray]:
+        if "ALMemory" not in self._services:
+            return None
+        return laser_ranges(self._memory(LASER_KEYS))
+
+    def laser_geometry(self) -> LaserGeometry:
+        return NAOQI_LASER
+
+    def imu(self, which: str) -> tuple[list[float], list[float], list[float]]:
+        """(angular velocity rad/s, linear acceleration m/s^2, orientation angles rad) of the 'torso' or
+        'base' inertial unit (the base one has no angles: zeros)."""
+        prefix = IMU_PREFIX[which]
+        keys = [f"{prefix}/{kind}{axis}/Sensor/Value" for kind in ("Gyroscope", "Accelerometer") for axis in "XYZ"]
+        if which == "torso":
+            keys += [f"{prefix}/Angle{axis}/Sensor/Value" for axis in "XYZ"]
+        values = [float(v) for v in self._memory(keys)] + [0.0] * (9 - len(keys))
+        return values[0:3], values[3:6], values[6:9]
+
+    def sonars(self) -> dict[str, float]:
+        """Range (m) of the front and back sonars."""
+        return dict(zip(SONAR_KEYS, (float(v) for v in self._memory(list(SONAR_KEYS.values())))))
+
+    def contacts(self) -> dict[str, bool]:
+        """Whether each bumper and touch sensor is pressed now (CONTACT_KEYS' names)."""
+        return {name: float(v) > 0.5 for name, v in zip(CONTACT_KEYS, self._memory(list(CONTACT_KEYS.values())))}
+
+    def joint_efforts(self) -> dict[str, float]:
+        """Each joint's motor current (A), naoqi_driver2's effort."""
+        keys = [f"Device/SubDeviceList/{n}/ElectricCurrent/Sensor/Value" for n in self._body_names]
+        return dict(zip(self._body_names, (float(v) for v in self._memory(keys))))

@@ -16,6 +16,14 @@ PARAMETERS = (
               minimum=0.1, maximum=30.0),
     ParamSpec("reconnect_max_delay", 10.0, "Longest wait between reconnection attempts (s).",
               minimum=0.5, maximum=120.0),
+    ParamSpec("wake_up", True, "Wake the robot up (stiff, standing) on connection: NAOqi refuses motion "
+              "while it rests (naoqi backend)."),
+    ParamSpec("rest_on_cleanup", True, "Put the robot to rest (crouched, not stiff) on cleanup (naoqi backend)."),
+    ParamSpec("autonomous_life", "keep", "ALAutonomousLife state on connection: keep (leave it), disabled, "
+              "solitary or safeguard (disabled also puts the robot to rest before wake_up).",
+              choices=("keep", "disabled", "solitary", "safeguard")),
+    ParamSpec("basic_awareness", "off", "ALBasicAwareness on connection: off (it turns the head towards people "
+              "and sounds, against overt_attention), on, or keep.", choices=("keep", "on", "off")),
     ParamSpec("camera_type", "pepper", "Camera topic names of the interface registry: pepper or realsense.",
               choices=("pepper", "realsense")),
     ParamSpec("joint_states_rate", 50.0, "Rate of /joint_states (Hz).", minimum=1.0, maximum=200.0),

@@ -14,7 +14,7 @@ from naoqi_bridge import conversions as convert
 from naoqi_bridge.audio_files import AudioFiles, stream_frames
 from naoqi_bridge.commands import BaseWatchdog, CommandError, SpeechQueue, backend_call, joint_angles
 from naoqi_bridge.guarded import GuardedCalls
-from naoqi_bridge.naoqi_backend import NaoqiBackend
+from naoqi_bridge.naoqi_backend import DEPTH_FOV, DEPTH_OPTICAL_FRAME, NAOQI_LASER, NaoqiBackend
 from naoqi_bridge.parameters import PARAMETERS
 from naoqi_bridge.streams import SensorStreams
 from pepper_sim.backend import SimBackend
@@ -145,12 +145,25 @@ def test_sensor_streams_over_the_simulator(tmp_path):
     backend.stop()
 
 
+def test_a_separate_depth_camera_is_published_in_its_own_frame_with_its_own_info():
+    frame = CameraFrame(rgb=np.zeros((480, 640, 3), np.uint8), depth_m=np.ones((240, 320), np.float32),
+                        stamp=time.time(), depth_frame=DEPTH_OPTICAL_FRAME)
+    backend = NaoqiBackend("tcp://127.0.0.1:9559")
+    out = convert.camera_messages(frame, "CameraTop_optical_frame", backend.camera_model)
+    assert out["color"].header.frame_id == "CameraTop_optical_frame"
+    assert out["depth"].header.frame_id == out["depth_info"].header.frame_id == DEPTH_OPTICAL_FRAME
+    assert (out["depth_info"].width, out["depth_info"].height) == (320, 240)
+    assert out["depth_info"].k[0] != pytest.approx(out["color_info"].k[0] / 2)   # not the top camera's, scaled
+
+
 def test_naoqi_backend_has_no_ground_truth_and_the_top_camera_model():
     backend = NaoqiBackend.from_params(dict(DEFAULTS, backend="naoqi"), lambda level, text: None)
     assert backend.url == "tcp://127.0.0.1:9559" and not backend.has_ground_truth
-    assert backend.ground_truth() is None and backend.laser() is None and backend.laser_geometry() == PEPPER_LASER
-    depth = backend.camera_model("depth", 320, 240)
-    assert (depth.width, depth.hfov_deg) == (320, PEPPER_FRONT_FOV[0])
+    assert backend.ground_truth() is None and backend.laser() is None
+    assert backend.laser_geometry() == NAOQI_LASER and NAOQI_LASER.beams == 61   # three lasers, two blind gaps
+    depth = backend.camera_model("depth", 320, 240)   # the depth camera is its own sensor
+    assert (depth.width, depth.hfov_deg) == (320, DEPTH_FOV[0]) and DEPTH_FOV[0] != PEPPER_FRONT_FOV[0]
+    assert backend.camera_model("front", 640, 480).hfov_deg == PEPPER_FRONT_FOV[0]
     backend.robot_said("nothing to do on a robot")
 
 

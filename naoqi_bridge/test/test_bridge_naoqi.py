@@ -1,8 +1,6 @@
 """The naoqi backend against a fake Pepper over the real qi protocol: ROS commands become the right NAOqi
 calls, NAOqi state comes back as ROS messages, and a robot that disappears and returns is survived."""
-import json
 import socket
-import sys
 import time
 
 import numpy as np
@@ -18,6 +16,7 @@ from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_fo
 from naoqi_bridge_msgs.action import RunLed
 from naoqi_bridge_msgs.msg import AudioBuffer, JointAnglesTrajectory, JointAnglesWithSpeed
 from naoqi_bridge_msgs.srv import SendAudioBuffer
+from pepper_sim.fake_naoqi import FakeClient, spawn
 
 pytestmark = pytest.mark.process
 
@@ -26,29 +25,6 @@ def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
-
-
-def start_fake(port: int) -> NodeProcess:
-    fake = NodeProcess([sys.executable, "-m", "pepper_sim.fake_naoqi", "--port", str(port)])
-    assert wait_for(lambda: "fake Pepper listening" in fake.output(), 20.0), fake.output()
-    return fake
-
-
-class FakeCalls:
-    """Reads the fake robot's call log over qi."""
-
-    def __init__(self, port: int):
-        import qi
-        self.session = qi.Session()
-        self.session.connect(f"tcp://127.0.0.1:{port}")
-        self.recorder = self.session.service("FakeRecorder")
-
-    def calls(self, method=None):
-        calls = json.loads(self.recorder.getCalls())
-        return [c for c in calls if method is None or c[2] == method]
-
-    def close(self):
-        self.session.close()
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +40,7 @@ def isolated_ros_domain(monkeypatch, module_domain):
 
 def test_naoqi_backend_against_fake_naoqi(module_domain, tmp_path):
     port = free_port()
-    fake = start_fake(port)
+    fake = spawn(port)
     args = ["-p", "backend:=naoqi", "-p", "robot_ip:=127.0.0.1", "-p", f"port:={port}", "-p", "camera_fps:=5.0",
             "-p", "reconnect_max_delay:=1.0", "-p", "cmd_vel_timeout:=0.0"]
     try:
@@ -86,11 +62,11 @@ def test_naoqi_backend_against_fake_naoqi(module_domain, tmp_path):
             assert lifecycle.wait_for_services(20.0), bridge.output()
             assert lifecycle.change_state("configure", timeout=30.0) and lifecycle.change_state("activate")
             assert wait_for(lambda: "connected to NAOqi" in bridge.output(), 15.0), bridge.output()
-            calls = FakeCalls(port)
+            calls = FakeClient(port)
 
             # NAOqi state comes back as ROS messages
             assert wait_for(lambda: got["joints"] is not None and got["odom"] is not None, 10.0), bridge.output()
-            assert "HeadYaw" in got["joints"].name and len(got["joints"].name) == 17
+            assert "HeadYaw" in got["joints"].name and len(got["joints"].name) == 20   # with the wheels
             assert wait_for(lambda: got["audio"] >= 3, 10.0)
             assert wait_for(lambda: got["image"] is not None, 10.0) and got["image"].width == 640
             assert calls.calls("subscribe")[0][3] == ["PepperTourAudioClient"]
@@ -107,7 +83,10 @@ def test_naoqi_backend_against_fake_naoqi(module_domain, tmp_path):
             traj.publish(JointAnglesTrajectory(joint_names=["RElbowRoll"], joint_angles=[1.0, 0.5],
                                                times=[1.0, 2.0], use_bezier=True))
             assert wait_for(lambda: calls.calls("angleInterpolationBezier"), 5.0)
-            assert calls.calls("angleInterpolationBezier")[-1][3] == [["RElbowRoll"], [[1.0, 2.0]], [[1.0, 0.5]]]
+            names, times, keys = calls.calls("angleInterpolationBezier")[-1][3]
+            assert names == ["RElbowRoll"] and times == [[1.0, 2.0]] and [k[0] for k in keys[0]] == [1.0, 0.5]
+            assert wait_for(lambda: abs(got["joints"].position[list(got["joints"].name).index("RElbowRoll")] - 0.5)
+                            < 1e-3, 5.0)
             cmd.publish(Twist(linear=Vector3(x=0.2), angular=Vector3(z=0.1)))
             assert wait_for(lambda: calls.calls("move"), 5.0)
             assert calls.calls("move")[-1][3] == pytest.approx([0.2, 0.0, 0.1])
@@ -136,9 +115,9 @@ def test_naoqi_backend_against_fake_naoqi(module_domain, tmp_path):
             joints.publish(JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[0.2], speed=0.2))
             time.sleep(1.0)
             assert bridge.alive()
-            fake = start_fake(port)
+            fake = spawn(port)
             assert wait_for(lambda: bridge.output().count("connected to NAOqi at") >= 2, 20.0), bridge.output()
-            calls = FakeCalls(port)
+            calls = FakeClient(port)
             command = JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[-0.3], speed=0.2)
             # republished until it arrives: the first one may come while the new session is being set up
             assert wait_for(lambda: (joints.publish(command), calls.calls("setAngles"))[1], 15.0, period=0.5), \

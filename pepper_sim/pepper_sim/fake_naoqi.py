@@ -1,6 +1,25 @@
 """A fake Pepper for testing the naoqi backend without a robot: Python objects registered as ALMotion,
-ALTextToSpeech, ALAnimatedSpeech, ALAudioDevice, ALLeds and ALVideoDevice on a standalone libqi session,
-so the real qi protocol is exercised. Every call is recorded; ``FakeRecorder.getCalls()`` returns them.
+ALTextToSpeech, ALAnimatedSpeech, ALAudioDevice, ALLeds, ALVideoDevice, ALMemory, ALRobotModel, ALSystem,
+ALAutonomousLife and ALBasicAwareness on a standalone libqi session in its own process, so the real qi protocol
+is exercised. Every call is recorded; ``FakeRecorder.getCalls()`` returns them.
+
+It reproduces the robot's formats and refusals, so a client that only works against a lenient fake fails here:
+- motion (setAngles, trajectories, move) is refused until ``ALMotion.wakeUp()``; ``getBodyNames("Body")``
+  lists the 20 joints with the three wheels;
+- ``angleInterpolationBezier`` takes only Bezier keys ``[angle, [type, dTime, dAngle], [type, dTime, dAngle]]``
+  with increasing times;
+- ALLeds knows only the robot's LED and group names (``listGroups``, ``listLEDs``) and ``fade``/``fadeRGB``
+  block for their duration;
+- ALAudioDevice calls ``processRemote`` only on clients that listen (its callback reaches the client through
+  the endpoints the client listens on); ``sendRemoteBufferToOutput(int nbOfFrames, buffer)`` takes a binary
+  buffer of 16-bit stereo frames (its length must match nbOfFrames) and plays it at ``outputSampleRate``
+  (16000 until set), which the microphones hear back (a 1 kHz tone sent at 48 kHz is heard at 333 Hz until
+  the rate is set);
+- ALVideoDevice returns the 12-field image with raw bytes, knows every resolution id, renames a subscriber
+  whose name is taken (``name_0``), refuses more than 8 subscribers, and refuses depth (colour space 17) on
+  a stereo head (``--head stereo``);
+- ALMemory serves the laser segments, IMU, sonar, bumper, touch and joint current keys;
+- the robot's clock is ``--clock-offset`` seconds ahead of the host's (image timestamps are robot time).
 
 Run: python -m pepper_sim.fake_naoqi --port 9559
 """
@@ -10,16 +29,35 @@ import argparse
 import json
 import math
 import signal
+import socket
 import sys
 import threading
 import time
+from collections import deque
 
 import numpy as np
 import qi
 
 from dec_common.pepper import JOINTS, REST_POSE
 
-BODY = [n for n in REST_POSE if not n.startswith("Wheel")]
+BODY = list(REST_POSE)   # 17 joints then WheelFL, WheelFR, WheelB, as NAOqi lists them
+AUDIO_RATE = 48000
+MAX_VIDEO_SUBSCRIBERS = 8
+NAOQI_VERSION = "2.9.5.172"
+#: ALVideoDevice resolution ids (kQQQQVGA=8, kQQQVGA=7, kQQVGA=0, kQVGA=1, kVGA=2, k4VGA=3, k16VGA=4)
+RESOLUTIONS = {8: (40, 30), 7: (80, 60), 0: (160, 120), 1: (320, 240), 2: (640, 480), 3: (1280, 960),
+               4: (2560, 1920)}
+#: ALVideoDevice.getCameraModel ids of camera 2 by head: ASUS Xtion (depth) or the stereo head's camera
+CAMERA_MODEL = {"xtion": 4, "stereo": 5}
+LED_GROUPS = ("AllLeds", "AllLedsRed", "AllLedsGreen", "AllLedsBlue", "FaceLeds", "FaceLedsRed", "FaceLedsGreen",
+              "FaceLedsBlue", "RightFaceLeds", "LeftFaceLeds", "ChestLeds", "EarLeds", "RightEarLeds",
+              "LeftEarLeds")
+LEDS = tuple(f"FaceLed{side}{i}" for side in ("Right", "Left") for i in range(8)) + \
+    tuple(f"{side}EarLed{i}" for side in ("Right", "Left") for i in range(1, 11))
+LASER_KEY = "Device/SubDeviceList/Platform/LaserSensor/{side}/Horizontal/Seg{seg:02d}/{axis}/Sensor/Value"
+#: each laser's pose in base_footprint (x, y, yaw) and the bearings of its 15 segments in its own frame
+LASER_MOUNTS = {"Right": (-0.018, -0.0899, -1.757), "Front": (0.0562, 0.0, 0.0), "Left": (-0.018, 0.0899, 1.757)}
+ROOM_HALF_SIZE = 2.5   # the fake robot stands in the middle of a square room (m)
 
 
 class Recorder:
@@ -32,11 +70,21 @@ class Recorder:
             self.calls.append([time.time(), service, method, json.loads(json.dumps(args, default=repr))])
 
 
+class Sig:
+    """A return signature the qi binding has no class for (a tuple with a raw buffer)."""
+
+    def __init__(self, signature: str):
+        self.signature = signature
+
+    def __str__(self):
+        return self.signature
+
+
 class FakeRecorder:
     """Lets a test read what the fake robot was asked to do."""
 
-    def __init__(self, recorder: Recorder):
-        self._r = recorder
+    def __init__(self, recorder: Recorder, robot: "FakeRobot"):
+        self._r, self._robot = recorder, robot
 
     def getCalls(self):  # noqa: N802
         with self._r.lock:
@@ -46,14 +94,37 @@ class FakeRecorder:
         with self._r.lock:
             self._r.calls.clear()
 
+    def state(self):
+        """What a test checks: awake, output rate, video subscribers, autonomous life, basic awareness."""
+        r = self._robot
+        return json.dumps({"awake": r.motion.awake, "output_rate": r.audio.output_rate,
+                           "video_subscribers": sorted(r.video.subs), "life": r.life.state,
+                           "awareness": r.awareness.enabled, "audio_clients": sorted(r.audio.clients),
+                           "unreachable_clients": sorted(r.audio.unreachable)})
+
 
 class FakeALMotion:
     def __init__(self, rec: Recorder):
         self.rec = rec
         self.angles = {n: REST_POSE[n] for n in BODY}
+        self.stiff = False
+        self.awake = False
         self.pose = [0.0, 0.0, 0.0]
         self.velocity = [0.0, 0.0, 0.0]
         self._t = time.monotonic()
+
+    def _need_awake(self, method: str) -> None:
+        if not self.awake:
+            self.rec.add("ALMotion", "refused", method, "robot is not awake")
+            raise RuntimeError(f"ALMotion.{method}: the robot is resting (call wakeUp first)")
+
+    def _names(self, names) -> list:
+        if isinstance(names, str):
+            names = BODY if names == "Body" else [names]
+        unknown = [n for n in names if n not in self.angles]
+        if unknown:
+            raise RuntimeError(f"ALMotion: unknown joint names {unknown}")
+        return list(names)
 
     def _integrate(self):
         now = time.monotonic()
@@ -63,40 +134,89 @@ class FakeALMotion:
         self.pose = [self.pose[0] + (c * vx - s * vy) * dt, self.pose[1] + (s * vx + c * vy) * dt,
                      self.pose[2] + wz * dt]
 
+    def wakeUp(self):  # noqa: N802
+        self.rec.add("ALMotion", "wakeUp")
+        self.awake = self.stiff = True
+
+    def rest(self):
+        self.rec.add("ALMotion", "rest")
+        self.velocity = [0.0, 0.0, 0.0]
+        self.awake = self.stiff = False
+
+    def robotIsWakeUp(self):  # noqa: N802
+        return self.awake
+
+    def setStiffnesses(self, names, stiffness):  # noqa: N802
+        self.rec.add("ALMotion", "setStiffnesses", names, stiffness)
+        value = stiffness if isinstance(stiffness, (int, float)) else min(stiffness)
+        self.stiff = value > 0.5
+
     def getBodyNames(self, group):  # noqa: N802
         return list(BODY)
 
     def getAngles(self, names, use_sensors):  # noqa: N802
-        if names == "Body":
-            names = BODY
-        return [float(self.angles[n]) for n in names]
+        return [float(self.angles[n]) for n in self._names(names)]
 
     def setAngles(self, names, angles, speed):  # noqa: N802
-        self.rec.add("ALMotion", "setAngles", list(names), list(angles), speed)
+        self.rec.add("ALMotion", "setAngles", names, angles, speed)
+        self._need_awake("setAngles")
+        names = self._names(names)
+        angles = angles if isinstance(angles, list) else [angles] * len(names)
         for n, a in zip(names, angles):
             self.angles[n] = JOINTS[n].clamp(a)
 
     def changeAngles(self, names, angles, speed):  # noqa: N802
-        self.rec.add("ALMotion", "changeAngles", list(names), list(angles), speed)
+        self.rec.add("ALMotion", "changeAngles", names, angles, speed)
+        self._need_awake("changeAngles")
+        names = self._names(names)
+        angles = angles if isinstance(angles, list) else [angles] * len(names)
         for n, a in zip(names, angles):
             self.angles[n] = JOINTS[n].clamp(self.angles[n] + a)
 
-    def angleInterpolationBezier(self, names, times, angles):  # noqa: N802
-        self.rec.add("ALMotion", "angleInterpolationBezier", list(names), [list(t) for t in times],
-                     [list(a) for a in angles])
-        for n, a in zip(names, angles):
-            self.angles[n] = a[-1]
+    @staticmethod
+    def _check_times(times, count, name):
+        if len(times) != count:
+            raise RuntimeError(f"{name}: {count} keys but {len(times)} times")
+        if any(t <= 0 for t in times[:1]) or any(b <= a for a, b in zip(times, times[1:])):
+            raise RuntimeError(f"{name}: times must be positive and increasing, got {list(times)}")
+
+    def angleInterpolationBezier(self, names, times, keys):  # noqa: N802
+        self.rec.add("ALMotion", "angleInterpolationBezier", names, times, keys)
+        self._need_awake("angleInterpolationBezier")
+        names = self._names(names)
+        if len(times) != len(names) or len(keys) != len(names):
+            raise RuntimeError("ALMotion.angleInterpolationBezier: one times and one keys list per joint")
+        for name, ts, ks in zip(names, times, keys):
+            self._check_times(ts, len(ks), f"ALMotion.angleInterpolationBezier({name})")
+            for key in ks:
+                if not (isinstance(key, (list, tuple)) and len(key) == 3 and isinstance(key[0], float)
+                        and all(isinstance(h, (list, tuple)) and len(h) == 3 and h[0] in (1, 2, 3) for h in key[1:])):
+                    raise RuntimeError(f"ALMotion.angleInterpolationBezier({name}): a key is "
+                                       f"[angle, [type, dTime, dAngle], [type, dTime, dAngle]], got {key!r}")
+        for n, ks in zip(names, keys):
+            self.angles[n] = JOINTS[n].clamp(ks[-1][0])
 
     def angleInterpolation(self, names, angles, times, absolute):  # noqa: N802
-        self.rec.add("ALMotion", "angleInterpolation", list(names), [list(a) for a in angles],
-                     [list(t) for t in times], absolute)
+        self.rec.add("ALMotion", "angleInterpolation", names, angles, times, absolute)
+        self._need_awake("angleInterpolation")
+        names = self._names(names)
+        if len(angles) != len(names) or len(times) != len(names):
+            raise RuntimeError("ALMotion.angleInterpolation: one angle and one time list per joint")
+        for name, a, ts in zip(names, angles, times):
+            self._check_times(ts, len(a), f"ALMotion.angleInterpolation({name})")
         for n, a in zip(names, angles):
-            self.angles[n] = a[-1]
+            self.angles[n] = JOINTS[n].clamp(a[-1] if absolute else self.angles[n] + sum(a))
 
     def move(self, vx, vy, wz):
         self._integrate()
         self.rec.add("ALMotion", "move", vx, vy, wz)
+        if vx or vy or wz:
+            self._need_awake("move")
         self.velocity = [vx, vy, wz]
+
+    def stopMove(self):  # noqa: N802
+        self._integrate()
+        self.velocity = [0.0, 0.0, 0.0]
 
     def getRobotPosition(self, use_sensors):  # noqa: N802
         self._integrate()
@@ -134,40 +254,101 @@ class FakeALLeds:
     def __init__(self, rec: Recorder):
         self.rec = rec
 
+    def _check(self, method, name):
+        if name not in LED_GROUPS and name not in LEDS:
+            raise RuntimeError(f"ALLeds.{method}: '{name}' is neither an LED nor a group of this robot")
+
+    def listGroups(self):  # noqa: N802
+        return list(LED_GROUPS)
+
+    def listLEDs(self):  # noqa: N802
+        return list(LEDS)
+
     def fadeRGB(self, name, r, g, b, duration):  # noqa: N802
         self.rec.add("ALLeds", "fadeRGB", name, r, g, b, duration)
-        time.sleep(duration)
+        self._check("fadeRGB", name)
+        time.sleep(duration)   # the robot returns when the fade is over
 
     def fade(self, name, intensity, duration):
         self.rec.add("ALLeds", "fade", name, intensity, duration)
+        self._check("fade", name)
         time.sleep(duration)
 
     def setIntensity(self, name, intensity):  # noqa: N802
         self.rec.add("ALLeds", "setIntensity", name, intensity)
+        self._check("setIntensity", name)
 
     def on(self, name):
         self.rec.add("ALLeds", "on", name)
+        self._check("on", name)
 
     def off(self, name):
         self.rec.add("ALLeds", "off", name)
+        self._check("off", name)
+
+
+def _listens(endpoints) -> bool:
+    """Whether the robot, another machine, can reach one of a client's endpoints. libqi gives a client that
+    registers a service without listen() a listener on its loopback only: unreachable from a robot. A loopback
+    endpoint counts only when its socket also takes connections from another address (127.0.0.2 stands for
+    the network), as a client listening on its network interfaces does."""
+    for url in endpoints:
+        if not url.startswith("tcp://"):
+            continue
+        host, _, port = url[len("tcp://"):].rpartition(":")
+        if host.startswith("127.") or host == "localhost":
+            host = "127.0.0.2"
+        try:
+            with socket.create_connection((host, int(port)), timeout=1.0):
+                return True
+        except OSError:
+            continue
+    return False
 
 
 class FakeALAudioDevice:
-    """Speakers record what they get; microphones send a 440 Hz tone to the subscribed client."""
+    """Speakers play at outputSampleRate into a loopback the microphones hear, with a little noise."""
 
-    def __init__(self, rec: Recorder, session):
+    def __init__(self, rec: Recorder, session, mic_config: int):
         self.rec = rec
         self.session = session
+        self.mic_config = mic_config
+        self.output_rate = 16000
         self.frames_received = 0
-        self._clients: dict = {}
-        self._stop = threading.Event()
+        self.clients: dict = {}
+        self.unreachable: set = set()
+        self._loopback: deque = deque()
+        self._lock = threading.Lock()
 
-    @qi.bind(qi.Bool, [qi.Int32, qi.Buffer])   # NAOqi's (int, buffer) signature
+    # NAOqi's (int nbOfFrames, binary buffer): the buffer typed as one, so the bytes arrive unchanged (a
+    # Python service cannot tell a binary from a text inside an untyped value)
+    @qi.bind(qi.Bool, [qi.Int32, qi.Buffer])
     def sendRemoteBufferToOutput(self, nb_frames, buffer):  # noqa: N802
+        buffer = bytes(buffer)
+        if len(buffer) != 4 * int(nb_frames):
+            raise RuntimeError(f"ALAudioDevice.sendRemoteBufferToOutput: {nb_frames} stereo frames are "
+                               f"{4 * nb_frames} bytes, got {len(buffer)}")
         self.frames_received += int(nb_frames)
-        self.rec.add("ALAudioDevice", "sendRemoteBufferToOutput", int(nb_frames), len(bytes(buffer)))
-        time.sleep(nb_frames / 48000.0 * 0.5)
+        self.rec.add("ALAudioDevice", "sendRemoteBufferToOutput", int(nb_frames), len(buffer))
+        mono = np.frombuffer(bytes(buffer), dtype="<i2").reshape(-1, 2).mean(axis=1)
+        # played at output_rate, heard at 48 kHz: the sound is stretched by 48000 / output_rate
+        n_out = int(round(len(mono) * AUDIO_RATE / self.output_rate))
+        heard = np.interp(np.arange(n_out) * self.output_rate / AUDIO_RATE, np.arange(len(mono)), mono)
+        with self._lock:
+            self._loopback.extend(heard.astype(np.float32))
+        time.sleep(nb_frames / self.output_rate * 0.5)
         return True
+
+    def setParameter(self, name, value):  # noqa: N802
+        self.rec.add("ALAudioDevice", "setParameter", name, value)
+        if name != "outputSampleRate" or value not in (16000, 22050, 44100, 48000):
+            raise RuntimeError(f"ALAudioDevice.setParameter: unsupported {name}={value}")
+        self.output_rate = int(value)
+
+    def getParameter(self, name):  # noqa: N802
+        if name != "outputSampleRate":
+            raise RuntimeError(f"ALAudioDevice.getParameter: unknown parameter {name}")
+        return self.output_rate
 
     def setClientPreferences(self, name, rate, channels, deinterleaved):  # noqa: N802
         self.rec.add("ALAudioDevice", "setClientPreferences", name, rate, channels, deinterleaved)
@@ -175,82 +356,283 @@ class FakeALAudioDevice:
     def subscribe(self, name):
         self.rec.add("ALAudioDevice", "subscribe", name)
         stop = threading.Event()
-        self._clients[name] = stop
+        self.clients[name] = stop
         threading.Thread(target=self._feed, args=(name, stop), daemon=True).start()
 
     def unsubscribe(self, name):
         self.rec.add("ALAudioDevice", "unsubscribe", name)
-        stop = self._clients.pop(name, None)
+        stop = self.clients.pop(name, None)
         if stop is not None:
             stop.set()
 
     def _feed(self, name, stop):
         try:
+            info = self.session.service("ServiceDirectory").service(name)
+            if not _listens(info["endpoints"]):
+                # on a robot ALAudioDevice connects to the client's endpoints: a client that does not
+                # listen cannot be reached
+                self.unreachable.add(name)
+                self.rec.add("ALAudioDevice", "unreachable", name)
+                return
             client = self.session.service(name)
         except RuntimeError:
             return
-        n, t = 4096, 0
-        while not stop.wait(n / 48000.0):
-            tone = (np.sin(2 * np.pi * 440 * (np.arange(n) + t) / 48000) * 8000).astype("<i2")
-            t += n
+        n, rng = 4096, np.random.default_rng(0)
+        order = [3, 5, 0, 2] if self.mic_config else [5, 3, 0, 2]
+        while not stop.wait(n / AUDIO_RATE):
+            with self._lock:
+                k = min(n, len(self._loopback))
+                sound = np.zeros(n, np.float32)
+                sound[:k] = [self._loopback.popleft() for _ in range(k)]
+            block = (sound + rng.normal(0, 30, n)).clip(-32768, 32767).astype("<i2")
+            frames = np.repeat(block[:, None], 4, axis=1)
+            frames[:, order.index(0)] //= 2   # the channels differ a little (front left is quieter)
             try:
-                client.processRemote(4, n, [int(time.time()), 0], np.repeat(tone, 4).tobytes())
+                client.processRemote(4, n, [int(time.time()), 0], frames.tobytes())
             except RuntimeError:
                 return
 
 
 class FakeALVideoDevice:
-    def __init__(self, rec: Recorder):
+    def __init__(self, rec: Recorder, head: str, clock_offset: float):
         self.rec = rec
-        self._subs = {}
+        self.head = head
+        self.clock_offset = clock_offset
+        self.subs: dict = {}
+
+    def getCameraModel(self, camera):  # noqa: N802
+        return CAMERA_MODEL[self.head] if camera == 2 else 2
 
     def subscribeCamera(self, name, camera, resolution, colorspace, fps):  # noqa: N802
         self.rec.add("ALVideoDevice", "subscribeCamera", name, camera, resolution, colorspace, fps)
-        size = {0: (160, 120), 1: (320, 240), 2: (640, 480)}.get(resolution, (320, 240))
-        self._subs[name] = (size, colorspace)
-        return name
+        if len(self.subs) >= MAX_VIDEO_SUBSCRIBERS:
+            raise RuntimeError(f"ALVideoDevice.subscribeCamera: too many subscribers ({MAX_VIDEO_SUBSCRIBERS})")
+        if resolution not in RESOLUTIONS or camera not in (0, 1, 2):
+            raise RuntimeError(f"ALVideoDevice.subscribeCamera: bad camera {camera} or resolution {resolution}")
+        if camera == 2 and colorspace == 17 and self.head != "xtion":
+            raise RuntimeError("ALVideoDevice.subscribeCamera: colour space 17 (depth) needs a depth camera")
+        if camera == 2 and colorspace == 17 and resolution not in (0, 1, 7, 8):
+            raise RuntimeError(f"ALVideoDevice.subscribeCamera: depth resolution {resolution} is not supported")
+        handle, i = name, 0
+        while handle in self.subs:   # NAOqi renames a subscriber whose name is taken
+            handle, i = f"{name}_{i}", i + 1
+        self.subs[handle] = (RESOLUTIONS[resolution], camera, colorspace)
+        return handle
 
     def unsubscribe(self, handle):
-        self._subs.pop(handle, None)
-        return True
+        self.rec.add("ALVideoDevice", "unsubscribe", handle)
+        return self.subs.pop(handle, None) is not None
 
+    @qi.bind(Sig("(iiiiiiriffff)"))
     def getImageRemote(self, handle):  # noqa: N802
-        (w, h), colorspace = self._subs[handle]
-        now = time.time()
+        if handle not in self.subs:
+            raise RuntimeError(f"ALVideoDevice.getImageRemote: no subscriber {handle}")
+        (w, h), camera, colorspace = self.subs[handle]
+        now = time.time() + self.clock_offset    # the robot's clock
         if colorspace == 17:
-            data = np.full((h, w), 1500, dtype="<u2").tobytes()
-            layers = 2
+            data, layers = np.full((h, w), 1500, dtype="<u2").tobytes(), 2
+            hfov, vfov = math.radians(58.0), math.radians(45.0)
         else:
             img = np.zeros((h, w, 3), np.uint8)
             img[..., 0] = np.linspace(0, 255, w, dtype=np.uint8)[None, :]
             img[..., 2] = 128
             data, layers = img.tobytes(), 3
-        # an untyped Python return value cannot carry a raw buffer (libqi would stringify bytes), so the
-        # pixels travel as a latin-1 string; the bridge's buffer_bytes() takes either
-        return [w, h, layers, colorspace, int(now), int((now % 1) * 1e6), data.decode("latin-1"), 0]
+            hfov, vfov = math.radians(55.2), math.radians(44.3)
+        return (w, h, layers, colorspace, int(now), int((now % 1) * 1e6), bytearray(data), camera,
+                -hfov / 2, -vfov / 2, hfov / 2, vfov / 2)
 
 
-def serve(port: int):
-    """Start the fake robot; returns (session, endpoint, objects)."""
+def laser_points(side: str) -> list[tuple[float, float]]:
+    """The 15 (x, y) points of one laser in its own frame, on the walls of the square room."""
+    mx, my, yaw = LASER_MOUNTS[side]
+    points = []
+    for seg in range(15):
+        bearing = math.radians(30.0) - seg * math.radians(60.0) / 14   # +30 deg .. -30 deg
+        world = yaw + bearing
+        c, s = math.cos(world), math.sin(world)
+        t = min((ROOM_HALF_SIZE - (mx if c > 0 else -mx)) / abs(c) if abs(c) > 1e-9 else math.inf,
+                (ROOM_HALF_SIZE - (my if s > 0 else -my)) / abs(s) if abs(s) > 1e-9 else math.inf)
+        points.append((t * math.cos(bearing), t * math.sin(bearing)))
+    return points
+
+
+class FakeALMemory:
+    def __init__(self, rec: Recorder, motion: FakeALMotion):
+        self.rec = rec
+        self.motion = motion
+        self.values: dict = {}
+        for side in LASER_MOUNTS:
+            for seg, (x, y) in enumerate(laser_points(side), start=1):
+                self.values[LASER_KEY.format(side=side, seg=seg, axis="X")] = x
+                self.values[LASER_KEY.format(side=side, seg=seg, axis="Y")] = y
+        for prefix in ("InertialSensor", "InertialSensorBase"):
+            for axis in "XYZ":
+                self.values[f"Device/SubDeviceList/{prefix}/Gyroscope{axis}/Sensor/Value"] = 0.0
+                self.values[f"Device/SubDeviceList/{prefix}/Accelerometer{axis}/Sensor/Value"] = \
+                    -9.81 if axis == "Z" else 0.0
+                self.values[f"Device/SubDeviceList/{prefix}/Angle{axis}/Sensor/Value"] = 0.0
+        self.values["Device/SubDeviceList/Platform/Front/Sonar/Sensor/Value"] = ROOM_HALF_SIZE - 0.07
+        self.values["Device/SubDeviceList/Platform/Back/Sonar/Sensor/Value"] = ROOM_HALF_SIZE - 0.07
+        for key in ("Platform/FrontRight/Bumper", "Platform/FrontLeft/Bumper", "Platform/Back/Bumper",
+                    "Head/Touch/Front", "Head/Touch/Middle", "Head/Touch/Rear", "LHand/Touch/Back",
+                    "RHand/Touch/Back"):
+            self.values[f"Device/SubDeviceList/{key}/Sensor/Value"] = 0.0
+
+    def _value(self, key):
+        if key.endswith("/ElectricCurrent/Sensor/Value"):
+            joint = key.split("/")[2]
+            if joint in self.motion.angles:
+                return 0.3 if self.motion.stiff else 0.0
+        if key not in self.values:
+            raise RuntimeError(f"ALMemory.getData: key '{key}' does not exist")
+        return self.values[key]
+
+    def getData(self, key):  # noqa: N802
+        return self._value(key)
+
+    def getListData(self, keys):  # noqa: N802
+        return [self._value(k) for k in keys]
+
+    def insertData(self, key, value):  # noqa: N802
+        self.rec.add("ALMemory", "insertData", key, value)
+        self.values[key] = value
+
+
+class FakeALRobotModel:
+    def __init__(self, mic_config: int):
+        self.mic_config = mic_config
+
+    def _getMicrophoneConfig(self):  # noqa: N802
+        return self.mic_config
+
+    def getRobotType(self):  # noqa: N802
+        return "Juliette"
+
+
+class FakeALSystem:
+    def systemVersion(self):  # noqa: N802
+        return NAOQI_VERSION
+
+    def robotName(self):  # noqa: N802
+        return "fake-pepper"
+
+
+class FakeALAutonomousLife:
+    def __init__(self, rec: Recorder, motion: FakeALMotion):
+        self.rec, self.motion = rec, motion
+        self.state = "solitary"
+        self.abilities = {"BasicAwareness": True}
+
+    def getState(self):  # noqa: N802
+        return self.state
+
+    def setState(self, state):  # noqa: N802
+        self.rec.add("ALAutonomousLife", "setState", state)
+        if state not in ("disabled", "solitary", "interactive", "safeguard"):
+            raise RuntimeError(f"ALAutonomousLife.setState: unknown state {state}")
+        self.state = state
+        if state == "disabled":
+            self.motion.rest()   # as on the robot: disabling autonomous life puts Pepper to rest
+
+    def setAutonomousAbilityEnabled(self, ability, enabled):  # noqa: N802
+        self.rec.add("ALAutonomousLife", "setAutonomousAbilityEnabled", ability, enabled)
+        self.abilities[ability] = bool(enabled)
+
+
+class FakeALBasicAwareness:
+    """While enabled (and the robot awake) it turns the head now and then, as the robot's does."""
+
+    def __init__(self, rec: Recorder, motion: FakeALMotion):
+        self.rec, self.motion = rec, motion
+        self.enabled = True
+        threading.Thread(target=self._look_around, daemon=True).start()
+
+    def setEnabled(self, enabled):  # noqa: N802
+        self.rec.add("ALBasicAwareness", "setEnabled", enabled)
+        self.enabled = bool(enabled)
+
+    def isEnabled(self):  # noqa: N802
+        return self.enabled
+
+    def _look_around(self):
+        sign = 1.0
+        while True:
+            time.sleep(1.0)
+            if self.enabled and self.motion.awake:
+                self.motion.angles["HeadYaw"] = 0.5 * sign
+                sign = -sign
+
+
+class FakeRobot:
+    """Every fake service, built on one session."""
+
+    def __init__(self, session, head: str = "xtion", mic_config: int = 1, clock_offset: float = 1000.0):
+        self.rec = Recorder()
+        self.motion = FakeALMotion(self.rec)
+        self.audio = FakeALAudioDevice(self.rec, session, mic_config)
+        self.video = FakeALVideoDevice(self.rec, head, clock_offset)
+        self.life = FakeALAutonomousLife(self.rec, self.motion)
+        self.awareness = FakeALBasicAwareness(self.rec, self.motion)
+        self.services = {
+            "ALMotion": self.motion, "ALTextToSpeech": FakeALTextToSpeech(self.rec),
+            "ALAnimatedSpeech": FakeALAnimatedSpeech(self.rec), "ALLeds": FakeALLeds(self.rec),
+            "ALAudioDevice": self.audio, "ALVideoDevice": self.video,
+            "ALMemory": FakeALMemory(self.rec, self.motion), "ALRobotModel": FakeALRobotModel(mic_config),
+            "ALSystem": FakeALSystem(), "ALAutonomousLife": self.life, "ALBasicAwareness": self.awareness,
+            "FakeRecorder": FakeRecorder(self.rec, self),
+        }
+
+
+def serve(port: int, head: str = "xtion", mic_config: int = 1, clock_offset: float = 1000.0):
+    """Start the fake robot; returns (session, endpoint, robot)."""
     session = qi.Session()
     session.listenStandalone(f"tcp://127.0.0.1:{port}")
-    rec = Recorder()
-    objects = {
-        "ALMotion": FakeALMotion(rec), "ALTextToSpeech": FakeALTextToSpeech(rec),
-        "ALAnimatedSpeech": FakeALAnimatedSpeech(rec), "ALLeds": FakeALLeds(rec),
-        "ALAudioDevice": FakeALAudioDevice(rec, session), "ALVideoDevice": FakeALVideoDevice(rec),
-        "FakeRecorder": FakeRecorder(rec),
-    }
-    for name, obj in objects.items():
+    robot = FakeRobot(session, head, mic_config, clock_offset)
+    for name, obj in robot.services.items():
         session.registerService(name, obj)
-    return session, session.endpoints()[0], objects
+    return session, session.endpoints()[0], robot
+
+
+def spawn(port: int, *options: str, timeout: float = 20.0):
+    """The fake robot in its own process (``options`` as on the command line), once it listens; stop() it."""
+    from dec_common.testing import NodeProcess, wait_for
+    fake = NodeProcess([sys.executable, "-m", "pepper_sim.fake_naoqi", "--port", str(port), *options])
+    if not wait_for(lambda: "fake Pepper listening" in fake.output() or not fake.alive(), timeout) \
+            or not fake.alive():
+        out = fake.output()
+        fake.stop()
+        raise RuntimeError(f"the fake Pepper did not start: {out[-2000:]}")
+    return fake
+
+
+class FakeClient:
+    """A test's view of the fake robot, over qi: its call log and state."""
+
+    def __init__(self, port: int):
+        self.session = qi.Session()
+        self.session.connect(f"tcp://127.0.0.1:{port}")
+        self.recorder = self.session.service("FakeRecorder")
+
+    def calls(self, method=None) -> list:
+        return [c for c in json.loads(self.recorder.getCalls()) if method is None or c[2] == method]
+
+    def state(self) -> dict:
+        return json.loads(self.recorder.state())
+
+    def close(self) -> None:
+        self.session.close()
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--port", type=int, default=9559)
+    parser.add_argument("--head", default="xtion", choices=sorted(CAMERA_MODEL),
+                        help="xtion: a depth camera (colour space 17); stereo: a stereo head without one")
+    parser.add_argument("--mic-config", type=int, default=1, choices=(0, 1),
+                        help="ALRobotModel._getMicrophoneConfig: 1 recent heads (channels 3 5 0 2), 0 older")
+    parser.add_argument("--clock-offset", type=float, default=1000.0, help="robot clock minus host clock (s)")
     args = parser.parse_args(argv)
-    session, endpoint, _ = serve(args.port)
+    session, endpoint, _ = serve(args.port, args.head, args.mic_config, args.clock_offset)
     print(f"fake Pepper listening on {endpoint}", flush=True)
     stop = threading.Event()
     signal.signal(signal.SIGINT, lambda *_: stop.set())
