@@ -139,6 +139,15 @@ interfaces:
     users: []
     optional: true
     description: Back sonar range (m)
+  contacts:
+    kind: topic
+    name: naoqi_driver/contacts
+    type: diagnostic_msgs/msg/KeyValue
+    qos: command
+    providers: [naoqi_bridge]
+    users: []
+    optional: true
+    description: "Bumper and touch events of a real Pepper: key the sensor (bumper_front_right, bumper_front_left, bumper_back, head_front, head_middle, head_rear, hand_left, hand_right), value pressed or released"
   tf:
     kind: topic
     name: tf

@@ -12,7 +12,7 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState, LaserScan
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, Imu, JointState, LaserScan, Range
 from std_msgs.msg import Header
 
 from dec_common.geometry import yaw_quaternion
@@ -139,3 +139,30 @@ def ground_truth(truth: GroundTruth) -> dict[str, object]:
             name="leds", message=f"{sum(1 for c in leds.values() if any(c))} of {len(leds)} lit",
             values=[KeyValue(key=k, value=" ".join(f"{c:.3f}" for c in rgb)) for k, rgb in leds.items()]),
     }
+
+
+IMU_FRAMES = {"torso": "ImuTorsoAccelerometer_frame", "base": "ImuBaseAccelerometer_frame"}
+SONAR_FRAMES = {"front": "SonarFront_frame", "back": "SonarBack_frame"}
+
+
+def imu(which: str, gyro: Sequence[float], accel: Sequence[float], angles: Optional[Sequence[float]]) -> Imu:
+    """A NAOqi inertial unit; ``angles`` (roll, pitch, yaw) give the orientation, None: unknown (covariance -1)."""
+    msg = Imu(header=header(IMU_FRAMES[which]))
+    msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = (float(v) for v in gyro)
+    msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z = (float(v) for v in accel)
+    if angles is None:
+        msg.orientation_covariance[0] = -1.0
+    else:
+        r, p, y = (float(a) / 2.0 for a in angles)
+        o = msg.orientation
+        o.w = math.cos(r) * math.cos(p) * math.cos(y) + math.sin(r) * math.sin(p) * math.sin(y)
+        o.x = math.sin(r) * math.cos(p) * math.cos(y) - math.cos(r) * math.sin(p) * math.sin(y)
+        o.y = math.cos(r) * math.sin(p) * math.cos(y) + math.sin(r) * math.cos(p) * math.sin(y)
+        o.z = math.cos(r) * math.cos(p) * math.sin(y) - math.sin(r) * math.sin(p) * math.cos(y)
+    return msg
+
+
+def sonar(which: str, distance: float) -> Range:
+    """A Pepper sonar reading (ultrasound, 0.25 .. 2.55 m as naoqi_driver2)."""
+    return Range(header=header(SONAR_FRAMES[which]), radiation_type=Range.ULTRASOUND, field_of_view=0.5236,
+                 min_range=0.25, max_range=2.55, range=float(distance))

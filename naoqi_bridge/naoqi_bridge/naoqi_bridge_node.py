@@ -7,10 +7,10 @@ from typing import Any, Optional
 
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 
-from diagnostic_msgs.msg import DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState, LaserScan
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, Imu, JointState, LaserScan, Range
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -40,8 +40,12 @@ PUBLISHERS = {
     "depth": (Image, "depth_image", False), "depth_info": (CameraInfo, "depth_info", False),
     "sim_pose": (Odometry, "sim_robot_pose", False), "sim_visitors": (PersonDetection, "sim_visitors", False),
     "sim_leds": (DiagnosticStatus, "sim_leds", False), "sim_faces": (FaceDetection, "sim_faces", False),
+    "imu_torso": (Imu, "imu_torso", False), "imu_base": (Imu, "imu_base", False),
+    "sonar_front": (Range, "sonar_front", False), "sonar_back": (Range, "sonar_back", False),
+    "contacts": (KeyValue, "contacts", False),
 }
 GROUND_TRUTH = ("sim_pose", "sim_visitors", "sim_leds", "sim_faces")
+ROBOT_SENSORS = ("imu_torso", "imu_base", "sonar_front", "sonar_back", "contacts")   # a real robot's (naoqi)
 
 
 class NaoqiBridgeNode(DecLifecycleNode):
@@ -71,7 +75,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self.backend.start()
         self._audio.max_bytes = params["max_audio_file_bytes"]
         wanted = {"compressed": params["publish_compressed"], "depth": params["publish_depth"],
-                  "depth_info": params["publish_depth"], **{k: self.backend.has_ground_truth for k in GROUND_TRUTH}}
+                  "depth_info": params["publish_depth"], **{k: self.backend.has_ground_truth for k in GROUND_TRUTH},
+                  **{k: hasattr(self.backend, "contacts") for k in ROBOT_SENSORS}}
         self._pubs = {key: self.create_lifecycle_publisher(kind, self.interface(logical, compressed),
                                                            self.interface_qos(logical))
                       for key, (kind, logical, compressed) in PUBLISHERS.items() if wanted.get(key, True)}
@@ -107,7 +112,9 @@ class NaoqiBridgeNode(DecLifecycleNode):
                        in ((p["joint_states_rate"], self._streams.joint_states, "joint_states"),
                            (p["odom_rate"], self._streams.odometry, "odometry"))]
         truth_rate = 10.0 if self.backend.has_ground_truth else 0.0
+        sensor_rate = p["laser_rate"] if hasattr(self.backend, "contacts") else 0.0   # IMU, sonars, contacts
         timers = ((p["laser_rate"], self._streams.laser), (p["camera_fps"], self._streams.camera),
+                  (sensor_rate, self._streams.robot_sensors),
                   (10.0, self._watchdog), (truth_rate, self._streams.ground_truth))
         self._bridge_timers = [self.create_timer(1.0 / rate, gate(callback),
                                                  callback_group=MutuallyExclusiveCallbackGroup())

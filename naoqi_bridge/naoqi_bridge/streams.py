@@ -6,6 +6,8 @@ from typing import Any, Callable, Optional
 
 import numpy as np
 
+from diagnostic_msgs.msg import KeyValue
+
 from dec_common.robot_backend import RobotBackend
 
 from . import conversions as convert
@@ -24,6 +26,7 @@ class SensorStreams:
         self.optical_frame = OPTICAL_FRAMES[params["camera_type"]]
         self.jpeg_quality: Optional[int] = params["jpeg_quality"] if params["publish_compressed"] else None
         self.depth = params["publish_depth"]
+        self._contacts: dict[str, bool] = {}
 
     def joint_states(self) -> None:
         state = self._poll(self.backend.joint_states, "joint_states")
@@ -45,6 +48,24 @@ class SensorStreams:
         if frame is not None:
             self._publish(convert.camera_messages(frame, self.optical_frame, self.backend.camera_model,
                                                   self.jpeg_quality, self.depth))
+
+    def robot_sensors(self) -> None:
+        """A real robot's IMUs, sonars and contact events (pressed / released when a sensor changes)."""
+        messages: dict = {}
+        for which in ("torso", "base"):
+            reading = self._poll(lambda w=which: self.backend.imu(w), f"imu {which}")
+            if reading is not None:
+                gyro, accel, angles = reading
+                messages[f"imu_{which}"] = convert.imu(which, gyro, accel, angles if which == "torso" else None)
+        sonars = self._poll(self.backend.sonars, "sonars")
+        for which, distance in (sonars or {}).items():
+            messages[f"sonar_{which}"] = convert.sonar(which, distance)
+        self._publish(messages)
+        contacts = self._poll(self.backend.contacts, "contacts") or {}
+        for name, pressed in contacts.items():
+            if pressed != self._contacts.get(name, False):
+                self._publish({"contacts": KeyValue(key=name, value="pressed" if pressed else "released")})
+            self._contacts[name] = pressed
 
     def microphones(self, samples: np.ndarray, rate: int, channel_map: list) -> None:
         self._publish({"audio": convert.audio_buffer(samples, rate, channel_map)})

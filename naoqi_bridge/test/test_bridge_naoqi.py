@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from geometry_msgs.msg import Twist, Vector3
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Image, JointState
+from diagnostic_msgs.msg import KeyValue
+from sensor_msgs.msg import Image, Imu, JointState, LaserScan, Range
 from std_msgs.msg import ColorRGBA, String
 
 from dec_common.calls import ActionCall, CallState, DecActionClient, ServiceCall
@@ -54,6 +55,11 @@ def test_naoqi_backend_against_fake_naoqi(module_domain, tmp_path):
                                      lambda m: got.__setitem__("audio", got["audio"] + 1), 10)
             node.create_subscription(Image, "/naoqi_driver/camera/front/image_raw",
                                      lambda m: got.__setitem__("image", m), SENSOR_QOS)
+            for kind, topic, key in ((LaserScan, "/naoqi_driver/laser", "laser"),
+                                     (Imu, "/naoqi_driver/imu/torso", "imu"), (Range, "/naoqi_driver/sonar/front", "sonar")):
+                node.create_subscription(kind, topic, lambda m, k=key: got.__setitem__(k, m), SENSOR_QOS)
+            contacts = []
+            node.create_subscription(KeyValue, "/naoqi_driver/contacts", contacts.append, 10)
             joints = node.create_publisher(JointAnglesWithSpeed, "/joint_angles", 10)
             traj = node.create_publisher(JointAnglesTrajectory, "/joint_angles_trajectory", 10)
             cmd = node.create_publisher(Twist, "/cmd_vel", 10)
@@ -70,6 +76,16 @@ def test_naoqi_backend_against_fake_naoqi(module_domain, tmp_path):
             assert wait_for(lambda: got["audio"] >= 3, 10.0)
             assert wait_for(lambda: got["image"] is not None, 10.0) and got["image"].width == 640
             assert calls.calls("subscribe")[0][3] == ["PepperTourAudioClient"]
+            # the robot's own sensors from ALMemory: one laser scan with blind sectors, IMU, sonar, contacts
+            assert wait_for(lambda: all(got.get(k) is not None for k in ("laser", "imu", "sonar")), 10.0), \
+                bridge.output()[-2000:]
+            assert len(got["laser"].ranges) == 61 and got["laser"].header.frame_id == "base_footprint"
+            assert got["imu"].linear_acceleration.z == pytest.approx(-9.81) and got["sonar"].range > 2.0
+            bumper = "Device/SubDeviceList/Platform/Back/Bumper/Sensor/Value"
+            calls.session.service("ALMemory").insertData(bumper, 1.0)
+            assert wait_for(lambda: [(c.key, c.value) for c in contacts] == [("bumper_back", "pressed")], 5.0)
+            calls.session.service("ALMemory").insertData(bumper, 0.0)
+            assert wait_for(lambda: len(contacts) == 2 and contacts[1].value == "released", 5.0)
 
             # ROS commands arrive as the right NAOqi calls
             joints.publish(JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[0.4], speed=0.2))

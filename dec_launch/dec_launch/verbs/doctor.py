@@ -12,7 +12,7 @@ from typing import Any, Callable
 
 from ._common import EXIT_FAIL, EXIT_OK
 
-HELP = "check a real Pepper before the first run (connection, streams, LEDs, speakers, microphones)"
+HELP = "check a real Pepper: connection, streams, LEDs, audio"
 USAGE = "dec doctor --robot IP [--move]"
 
 #: LED groups the project's modules address (animate_behavior, the mission's eye cascades)
