@@ -29,9 +29,14 @@ def header(frame: str, t: Optional[float] = None) -> Header:
     return Header(stamp=to_stamp(t if t is not None else time.time()), frame_id=frame)
 
 
-def joint_state(names: Sequence[str], positions: Sequence[float], velocities: Sequence[float]) -> JointState:
-    return JointState(header=header("base_link"), name=list(names), position=[float(p) for p in positions],
-                      velocity=[float(v) for v in velocities])
+def joint_state(names: Sequence[str], positions: Sequence[float], velocities: Sequence[float],
+                efforts: Optional[dict[str, float]] = None) -> JointState:
+    """``efforts`` (a real robot's motor currents by joint name, as naoqi_driver2) fill the effort field."""
+    msg = JointState(header=header("base_link"), name=list(names), position=[float(p) for p in positions],
+                     velocity=[float(v) for v in velocities])
+    if efforts:
+        msg.effort = [float(efforts.get(n, 0.0)) for n in names]
+    return msg
 
 
 def _pose_msg(frame: str, child: str, x: float, y: float, theta: float) -> Odometry:

@@ -15,8 +15,8 @@ What the real API requires, and this backend does (each checked against pepper_s
   disabled alone;
 - the microphone channel map follows the head (``ALRobotModel._getMicrophoneConfig``);
 - NAOqi 2.9 is ``tcps://ip:9503`` with a user and password;
-- the robot is woken up (stiff) on connection and put to rest on cleanup; autonomous life and basic awareness
-  are set by parameters."""
+- the robot is woken up (stiff) on activation (``activate(True)``, again after a reconnection while active) and
+  put to rest on cleanup; autonomous life and basic awareness are set by parameters on connection."""
 from __future__ import annotations
 
 import math
@@ -182,6 +182,7 @@ class NaoqiBackend(RobotBackend):
         self.naoqi_version = ""
         self.head = "unknown"
         self.disabled_streams: dict[str, str] = {}
+        self._active = False
         self._session = None
         self._services: dict = {}
         self._connected = threading.Event()
@@ -313,7 +314,7 @@ class NaoqiBackend(RobotBackend):
             # basic awareness turns the head towards people and sounds, against overt_attention
             self._try(lambda: awareness.setEnabled(self.basic_awareness == "on"),
                       f"turn basic awareness {self.basic_awareness}")
-        if self.wake_up:
+        if self.wake_up and self._active:   # a robot that rebooted while the bridge was active wakes up again
             self._try(services["ALMotion"].wakeUp, "wake the robot up (motion is refused while it rests)")
 
     def _subscribe_cameras(self, video) -> None:
@@ -336,6 +337,13 @@ class NaoqiBackend(RobotBackend):
             except RuntimeError as exc:
                 self.disabled_streams[which] = str(exc)
                 self.log("warn", f"{which} camera stream off: ALVideoDevice refused it: {exc}")
+
+    def activate(self, active: bool) -> None:
+        """The bridge was activated (wake the robot up, with ``wake_up``) or deactivated (it stays awake until
+        cleanup puts it to rest, with ``rest_on_cleanup``)."""
+        self._active = active
+        if active and self.wake_up and self._connected.is_set():
+            self._call("ALMotion", "wakeUp", timeout=max(self.call_timeout, 20.0))   # wakeUp takes seconds
 
     def _on_disconnected(self, reason, session=None) -> None:
         if session is not None and session is not self._session:

@@ -119,6 +119,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self._bridge_timers = [self.create_timer(1.0 / rate, gate(callback),
                                                  callback_group=MutuallyExclusiveCallbackGroup())
                                for rate, callback in timers if rate > 0]
+        if hasattr(self.backend, "activate"):   # a real robot wakes up (NAOqi refuses motion while it rests)
+            self._calls.safe(lambda: self.backend.activate(True), "wake the robot up")
         self._speech.start()
         self._gate.open()
 
@@ -141,6 +143,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
         for server in self._action_servers:
             server.stop_active()
         self._calls.safe(lambda: self.backend.move(0.0, 0.0, 0.0), "stop the base")
+        if hasattr(self.backend, "activate"):
+            self.backend.activate(False)
 
     def release(self) -> None:
         for server in self._action_servers:

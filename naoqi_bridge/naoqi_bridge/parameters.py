@@ -16,7 +16,7 @@ PARAMETERS = (
               minimum=0.1, maximum=30.0),
     ParamSpec("reconnect_max_delay", 10.0, "Longest wait between reconnection attempts (s).",
               minimum=0.5, maximum=120.0),
-    ParamSpec("wake_up", True, "Wake the robot up (stiff, standing) on connection: NAOqi refuses motion "
+    ParamSpec("wake_up", True, "Wake the robot up (stiff, standing) on activation: NAOqi refuses motion "
               "while it rests (naoqi backend)."),
     ParamSpec("rest_on_cleanup", True, "Put the robot to rest (crouched, not stiff) on cleanup (naoqi backend)."),
     ParamSpec("autonomous_life", "keep", "ALAutonomousLife state on connection: keep (leave it), disabled, "

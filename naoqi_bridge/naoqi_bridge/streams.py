@@ -2,6 +2,7 @@
 the messages, keyed like the node's publishers, to ``publish`` (no rclpy)."""
 from __future__ import annotations
 
+import time
 from typing import Any, Callable, Optional
 
 import numpy as np
@@ -27,11 +28,22 @@ class SensorStreams:
         self.jpeg_quality: Optional[int] = params["jpeg_quality"] if params["publish_compressed"] else None
         self.depth = params["publish_depth"]
         self._contacts: dict[str, bool] = {}
+        self._efforts_t, self._last_efforts = 0.0, None
 
     def joint_states(self) -> None:
         state = self._poll(self.backend.joint_states, "joint_states")
         if state is not None:
-            self._publish({"joint_states": convert.joint_state(*state)})
+            self._publish({"joint_states": convert.joint_state(*state, self._efforts())})
+
+    def _efforts(self) -> Optional[dict]:
+        """A real robot's motor currents, read at most 10 times a second (one more ALMemory call)."""
+        if not hasattr(self.backend, "joint_efforts"):
+            return None
+        now = time.monotonic()
+        if now - self._efforts_t >= 0.1:
+            self._efforts_t = now
+            self._last_efforts = self._poll(self.backend.joint_efforts, "joint efforts") or self._last_efforts
+        return self._last_efforts
 
     def odometry(self) -> None:
         odom = self._poll(self.backend.odometry, "odometry")

@@ -49,12 +49,14 @@ def fake_port():
     fake.cleanup_log()
 
 
-def connect(port: int, logs=None, **kwargs) -> NaoqiBackend:
+def connect(port: int, logs=None, active: bool = True, **kwargs) -> NaoqiBackend:
     log = (lambda level, text: logs.append((level, text))) if logs is not None else None
     backend = NaoqiBackend(f"tcp://127.0.0.1:{port}", log=log, reconnect_max_delay=1.0, camera_size=(320, 240),
                            camera_fps=5, basic_awareness="off", **kwargs)
     backend.start()
     assert backend.wait_connected(20.0), logs
+    if active:
+        backend.activate(True)   # the bridge's activation wakes the robot up
     return backend
 
 
@@ -81,12 +83,16 @@ def test_body_names_include_the_wheels(robot):
     assert len(names) == len(positions) == 20 and names[-3:] == ["WheelFL", "WheelFR", "WheelB"]
 
 
-def test_robot_is_woken_up_and_rests_on_cleanup(fake_port):
+def test_robot_is_woken_up_on_activation_and_rests_on_cleanup(fake_port):
     client = FakeClient(fake_port)
-    backend = connect(fake_port)
+    backend = connect(fake_port, active=False)
     try:
-        assert client.state()["awake"] and not client.state()["awareness"]
-        backend.set_angles(["HeadYaw"], [0.3], 0.2, False)   # refused while the robot rests
+        assert not client.state()["awake"] and not client.state()["awareness"]
+        with pytest.raises(BackendError, match="resting"):
+            backend.set_angles(["HeadYaw"], [0.3], 0.2, False)
+        backend.activate(True)
+        assert client.state()["awake"]
+        backend.set_angles(["HeadYaw"], [0.3], 0.2, False)   # awake: accepted
     finally:
         backend.stop()
     assert not client.state()["awake"]

@@ -224,6 +224,7 @@ def run_checks(args: argparse.Namespace, out: Callable[[str], None] = print) -> 
         for check in _audio(backend, mics):
             add(check)
         if args.move:
+            backend.activate(True)   # wakes the robot up
             add(_move(backend))
         for line in logs:
             if line.startswith(("warn", "error")):
