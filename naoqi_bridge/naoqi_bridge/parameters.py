@@ -32,7 +32,8 @@ PARAMETERS = (
     ParamSpec("camera_fps", 15.0, "Front camera frame rate (Hz); 0 = no camera.", minimum=0.0, maximum=30.0),
     ParamSpec("camera_width", 640, "Camera image width (px).", minimum=80, maximum=1280),
     ParamSpec("camera_height", 480, "Camera image height (px).", minimum=60, maximum=960),
-    ParamSpec("publish_depth", True, "Publish the aligned depth image (16UC1, mm) and its camera_info."),
+    ParamSpec("publish_depth", True, "Publish the depth image (16UC1, mm) and its camera_info (aligned with "
+              "colour in the simulator; a real Pepper's Xtion is its own camera, in its own frame)."),
     ParamSpec("publish_compressed", True, "Also publish the colour image as JPEG on <topic>/compressed."),
     ParamSpec("jpeg_quality", 80, "JPEG quality of the compressed image.", minimum=10, maximum=100),
     ParamSpec("cmd_vel_timeout", 1.0, "Stop the base when no cmd_vel arrives for this long (s); 0 = never.",

@@ -171,6 +171,25 @@ def test_a_stereo_head_disables_depth_only_and_old_heads_map_channels(tmp_path):
         fake.cleanup_log()
 
 
+def test_a_refused_stream_subscription_disables_that_stream_only(fake_port):
+    import qi
+    other = qi.Session()   # another program holds 7 of the robot's 8 video subscribers
+    other.connect(f"tcp://127.0.0.1:{fake_port}")
+    video = other.service("ALVideoDevice")
+    handles = [video.subscribeCamera(f"other_{i}", 0, 0, 11, 5) for i in range(7)]
+    logs = []
+    backend = connect(fake_port, logs)
+    try:
+        assert backend.camera("front") is not None
+        assert "too many subscribers" in backend.disabled_streams["depth"]
+        assert any("depth camera stream off" in text for _, text in logs)
+    finally:
+        backend.stop()
+        for handle in handles:
+            video.unsubscribe(handle)
+        other.close()
+
+
 def test_a_1khz_tone_is_heard_at_1khz(robot):
     backend, client, logs, mics = robot
     assert client.state()["output_rate"] == 48000
