@@ -37,6 +37,7 @@ CAMERA_TOP, CAMERA_DEPTH = 0, 2
 RESOLUTIONS = {(40, 30): 8, (80, 60): 7, (160, 120): 0, (320, 240): 1, (640, 480): 2, (1280, 960): 3,
                (2560, 1920): 4}
 COLORSPACE_RGB, COLORSPACE_DEPTH = 11, 17
+VIDEO_NAMES = ("pepper_tour_front", "pepper_tour_depth")   # this bridge's ALVideoDevice subscriber names
 #: ALVideoDevice.getCameraModel of camera 2 on a head with the ASUS Xtion depth camera (a stereo head differs)
 CAMERA_MODEL_XTION = 4
 DEPTH_SIZE = (320, 240)
@@ -112,6 +113,9 @@ class _Authenticator:
 
     def initialAuthData(self):  # noqa: N802 (libqi's name)
         return {"user": self.user, "token": self.password}
+
+    def _processChallenge(self, challenge):  # noqa: N802 (libqi's name; NAOqi 2.9 sends none after the token)
+        return {}
 
 
 class _AuthenticatorFactory:
@@ -320,7 +324,10 @@ class NaoqiBackend(RobotBackend):
     def _subscribe_cameras(self, video) -> None:
         """Subscribe each stream on its own, after removing the previous connection's subscribers (NAOqi keeps
         them and refuses new ones past its limit); a stream the robot refuses is disabled alone."""
-        for handle in self._camera_handles.values():
+        # this backend's previous handles, and those a bridge that crashed left (NAOqi renamed them name_N)
+        stale = set(self._camera_handles.values()) | {f"{name}{suffix}" for name in VIDEO_NAMES
+                                                      for suffix in ("", *(f"_{i}" for i in range(8)))}
+        for handle in sorted(stale):
             self._try(lambda h=handle: video.unsubscribe(h), f"unsubscribe the old video subscriber {handle}")
         self._camera_handles, self.disabled_streams = {}, {}
         res = RESOLUTIONS.get(tuple(self.camera_size), 2)
@@ -371,10 +378,11 @@ class NaoqiBackend(RobotBackend):
             for handle in self._camera_handles.values():
                 self._try(lambda h=handle: video.unsubscribe(h), f"unsubscribe {handle}")
             self._camera_handles = {}
-            motion = self._services["ALMotion"]
-            self._try(lambda: motion.move(0.0, 0.0, 0.0), "stop the base")
-            if self.rest_on_cleanup:
-                self._try(motion.rest, "put the robot to rest")
+            motion = self._services.get("ALMotion")
+            if motion is not None:
+                self._try(lambda: motion.move(0.0, 0.0, 0.0), "stop the base")
+                if self.rest_on_cleanup:
+                    self._try(motion.rest, "put the robot to rest")
         self._connected.clear()
         self._close_session()
         if self._thread is not None:

@@ -49,6 +49,10 @@ def fake_port():
     fake.cleanup_log()
 
 
+def port_of(backend: NaoqiBackend) -> int:
+    return int(backend.url.rsplit(":", 1)[1])
+
+
 def connect(port: int, logs=None, active: bool = True, **kwargs) -> NaoqiBackend:
     log = (lambda level, text: logs.append((level, text))) if logs is not None else None
     backend = NaoqiBackend(f"tcp://127.0.0.1:{port}", log=log, reconnect_max_delay=1.0, camera_size=(320, 240),
@@ -213,6 +217,15 @@ def test_reconnection_unsubscribes_the_old_video_subscribers(robot):
         assert wait_for(lambda: backend.connect_count >= n and backend.connected, 20.0), logs
     assert sorted(client.state()["video_subscribers"]) == ["pepper_tour_depth", "pepper_tour_front"]
     assert backend.camera("front") is not None
+    backend._stop.set()   # the bridge crashes: its subscribers stay on the robot
+    backend._connected.clear()
+    backend._close_session()
+    again = connect(port_of(backend))
+    try:
+        assert sorted(client.state()["video_subscribers"]) == ["pepper_tour_depth", "pepper_tour_front"]
+        assert again.camera("front") is not None
+    finally:
+        again.stop()
 
 
 def test_laser_imu_sonar_contacts_and_efforts_from_almemory(robot):
