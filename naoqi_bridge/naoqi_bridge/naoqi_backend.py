@@ -561,7 +561,11 @@ class NaoqiBackend(RobotBackend):
         depth = None
         depth_handle = self._camera_handles.get("depth")
         if which == "front" and depth_handle is not None:
-            raw = self._call("ALVideoDevice", "getImageRemote", depth_handle)
+            try:
+                raw = self._call("ALVideoDevice", "getImageRemote", depth_handle)
+            except BackendError as exc:   # the colour frame still goes out
+                self.log("warn", f"depth image: {exc}")
+                raw = None
             if raw:
                 mm = np.frombuffer(buffer_bytes(raw[6]), dtype="<u2").reshape(int(raw[1]), int(raw[0]))
                 depth = mm.astype(np.float32) / 1000.0
