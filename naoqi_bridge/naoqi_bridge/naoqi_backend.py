@@ -278,6 +278,10 @@ class NaoqiBackend(RobotBackend):
             self._subscribe_cameras(services["ALVideoDevice"])
         self.connect_count += 1
         self._connected.set()
+        # after the connected flag: an activation during the connection either sees it or is seen here (a
+        # robot that rebooted while the bridge was active wakes up again); a second wakeUp does nothing
+        if self.wake_up and self._active:
+            self._try(services["ALMotion"].wakeUp, "wake the robot up (motion is refused while it rests)")
         self.log("info", f"connected to NAOqi at {self.url} (NAOqi {self.naoqi_version or '?'}, "
                          f"{len(services)} services, {self.head} head)")
 
@@ -307,7 +311,7 @@ class NaoqiBackend(RobotBackend):
             self.head = "xtion" if model == CAMERA_MODEL_XTION else "stereo" if model is not None else "unknown"
 
     def _set_robot_state(self, services: dict) -> None:
-        """Autonomous life and basic awareness as the parameters say, then wake up (stiff, standing)."""
+        """Autonomous life and basic awareness as the parameters say (the wake-up follows activation)."""
         life = services.get("ALAutonomousLife")
         if life is not None and self.autonomous_life != "keep":
             if self._try(lambda: life.getState(), "read the autonomous life state") != self.autonomous_life:
@@ -318,8 +322,7 @@ class NaoqiBackend(RobotBackend):
             # basic awareness turns the head towards people and sounds, against overt_attention
             self._try(lambda: awareness.setEnabled(self.basic_awareness == "on"),
                       f"turn basic awareness {self.basic_awareness}")
-        if self.wake_up and self._active:   # a robot that rebooted while the bridge was active wakes up again
-            self._try(services["ALMotion"].wakeUp, "wake the robot up (motion is refused while it rests)")
+
 
     def _subscribe_cameras(self, video) -> None:
         """Subscribe each stream on its own, after removing the previous connection's subscribers (NAOqi keeps

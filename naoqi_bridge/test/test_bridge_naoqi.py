@@ -73,8 +73,9 @@ def test_naoqi_backend_against_fake_naoqi(module_domain, tmp_path):
             # NAOqi state comes back as ROS messages
             assert wait_for(lambda: got["joints"] is not None and got["odom"] is not None, 10.0), bridge.output()
             assert "HeadYaw" in got["joints"].name and len(got["joints"].name) == 20   # with the wheels
-            assert wait_for(lambda: len(got["joints"].effort) == 20, 5.0)     # motor currents: stiff joints
-            assert got["joints"].effort[list(got["joints"].name).index("HeadYaw")] > 0.0
+            # motor currents as effort: the joints draw current once activation has made them stiff
+            assert wait_for(lambda: len(got["joints"].effort) == 20
+                            and got["joints"].effort[list(got["joints"].name).index("HeadYaw")] > 0.0, 5.0)
             assert wait_for(lambda: got["audio"] >= 3, 10.0)
             assert wait_for(lambda: got["image"] is not None, 10.0) and got["image"].width == 640
             assert calls.calls("subscribe")[0][3] == ["PepperTourAudioClient"]
