@@ -42,6 +42,7 @@ VERBS = (
     "graph",
     "bag",
     "tf",
+    "doctor",
 )
 
 DESCRIPTION = __doc__.split("\n\n")[0]

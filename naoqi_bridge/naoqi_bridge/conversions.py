@@ -12,7 +12,7 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState, LaserScan
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, Imu, JointState, LaserScan, Range
 from std_msgs.msg import Header
 
 from dec_common.geometry import yaw_quaternion
@@ -29,9 +29,14 @@ def header(frame: str, t: Optional[float] = None) -> Header:
     return Header(stamp=to_stamp(t if t is not None else time.time()), frame_id=frame)
 
 
-def joint_state(names: Sequence[str], positions: Sequence[float], velocities: Sequence[float]) -> JointState:
-    return JointState(header=header("base_link"), name=list(names), position=[float(p) for p in positions],
-                      velocity=[float(v) for v in velocities])
+def joint_state(names: Sequence[str], positions: Sequence[float], velocities: Sequence[float],
+                efforts: Optional[dict[str, float]] = None) -> JointState:
+    """``efforts`` (a real robot's motor currents by joint name, as naoqi_driver2) fill the effort field."""
+    msg = JointState(header=header("base_link"), name=list(names), position=[float(p) for p in positions],
+                     velocity=[float(v) for v in velocities])
+    if efforts:
+        msg.effort = [float(efforts.get(n, 0.0)) for n in names]
+    return msg
 
 
 def _pose_msg(frame: str, child: str, x: float, y: float, theta: float) -> Odometry:
@@ -103,8 +108,9 @@ def camera_messages(frame: CameraFrame, optical_frame: str, model: Callable[[str
         out["compressed"] = jpeg
     if depth and frame.depth_m is not None:
         dh, dw = frame.depth_m.shape
-        out["depth"] = depth_image(hdr, frame.depth_m)
-        out["depth_info"] = camera_info(hdr, model("depth", dw, dh))
+        dhdr = header(frame.depth_frame, frame.stamp) if frame.depth_frame else hdr
+        out["depth"] = depth_image(dhdr, frame.depth_m)
+        out["depth_info"] = camera_info(dhdr, model("depth", dw, dh))
     return out
 
 
@@ -138,3 +144,30 @@ def ground_truth(truth: GroundTruth) -> dict[str, object]:
             name="leds", message=f"{sum(1 for c in leds.values() if any(c))} of {len(leds)} lit",
             values=[KeyValue(key=k, value=" ".join(f"{c:.3f}" for c in rgb)) for k, rgb in leds.items()]),
     }
+
+
+IMU_FRAMES = {"torso": "ImuTorsoAccelerometer_frame", "base": "ImuBaseAccelerometer_frame"}
+SONAR_FRAMES = {"front": "SonarFront_frame", "back": "SonarBack_frame"}
+
+
+def imu(which: str, gyro: Sequence[float], accel: Sequence[float], angles: Optional[Sequence[float]]) -> Imu:
+    """A NAOqi inertial unit; ``angles`` (roll, pitch, yaw) give the orientation, None: unknown (covariance -1)."""
+    msg = Imu(header=header(IMU_FRAMES[which]))
+    msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = (float(v) for v in gyro)
+    msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z = (float(v) for v in accel)
+    if angles is None:
+        msg.orientation_covariance[0] = -1.0
+    else:
+        r, p, y = (float(a) / 2.0 for a in angles)
+        o = msg.orientation
+        o.w = math.cos(r) * math.cos(p) * math.cos(y) + math.sin(r) * math.sin(p) * math.sin(y)
+        o.x = math.sin(r) * math.cos(p) * math.cos(y) - math.cos(r) * math.sin(p) * math.sin(y)
+        o.y = math.cos(r) * math.sin(p) * math.cos(y) + math.sin(r) * math.cos(p) * math.sin(y)
+        o.z = math.cos(r) * math.cos(p) * math.sin(y) - math.sin(r) * math.sin(p) * math.cos(y)
+    return msg
+
+
+def sonar(which: str, distance: float) -> Range:
+    """A Pepper sonar reading (ultrasound, 0.25 .. 2.55 m as naoqi_driver2)."""
+    return Range(header=header(SONAR_FRAMES[which]), radiation_type=Range.ULTRASOUND, field_of_view=0.5236,
+                 min_range=0.25, max_range=2.55, range=float(distance))

@@ -16,6 +16,14 @@ PARAMETERS = (
               minimum=0.1, maximum=30.0),
     ParamSpec("reconnect_max_delay", 10.0, "Longest wait between reconnection attempts (s).",
               minimum=0.5, maximum=120.0),
+    ParamSpec("wake_up", True, "Wake the robot up (stiff, standing) on activation: NAOqi refuses motion "
+              "while it rests (naoqi backend)."),
+    ParamSpec("rest_on_cleanup", True, "Put the robot to rest (crouched, not stiff) on cleanup (naoqi backend)."),
+    ParamSpec("autonomous_life", "keep", "ALAutonomousLife state on connection: keep (leave it), disabled, "
+              "solitary or safeguard (disabled also puts the robot to rest before wake_up).",
+              choices=("keep", "disabled", "solitary", "safeguard")),
+    ParamSpec("basic_awareness", "off", "ALBasicAwareness on connection: off (it turns the head towards people "
+              "and sounds, against overt_attention), on, or keep.", choices=("keep", "on", "off")),
     ParamSpec("camera_type", "pepper", "Camera topic names of the interface registry: pepper or realsense.",
               choices=("pepper", "realsense")),
     ParamSpec("joint_states_rate", 50.0, "Rate of /joint_states (Hz).", minimum=1.0, maximum=200.0),
@@ -24,7 +32,8 @@ PARAMETERS = (
     ParamSpec("camera_fps", 15.0, "Front camera frame rate (Hz); 0 = no camera.", minimum=0.0, maximum=30.0),
     ParamSpec("camera_width", 640, "Camera image width (px).", minimum=80, maximum=1280),
     ParamSpec("camera_height", 480, "Camera image height (px).", minimum=60, maximum=960),
-    ParamSpec("publish_depth", True, "Publish the aligned depth image (16UC1, mm) and its camera_info."),
+    ParamSpec("publish_depth", True, "Publish the depth image (16UC1, mm) and its camera_info (aligned with "
+              "colour in the simulator; a real Pepper's Xtion is its own camera, in its own frame)."),
     ParamSpec("publish_compressed", True, "Also publish the colour image as JPEG on <topic>/compressed."),
     ParamSpec("jpeg_quality", 80, "JPEG quality of the compressed image.", minimum=10, maximum=100),
     ParamSpec("cmd_vel_timeout", 1.0, "Stop the base when no cmd_vel arrives for this long (s); 0 = never.",

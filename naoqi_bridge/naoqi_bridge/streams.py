@@ -2,9 +2,12 @@
 the messages, keyed like the node's publishers, to ``publish`` (no rclpy)."""
 from __future__ import annotations
 
+import time
 from typing import Any, Callable, Optional
 
 import numpy as np
+
+from diagnostic_msgs.msg import KeyValue
 
 from dec_common.robot_backend import RobotBackend
 
@@ -28,11 +31,23 @@ class SensorStreams:
         self.optical_frame = OPTICAL_FRAMES[params["camera_type"]]
         self.jpeg_quality: Optional[int] = params["jpeg_quality"] if params["publish_compressed"] else None
         self.depth = params["publish_depth"]
+        self._contacts: dict[str, bool] = {}
+        self._efforts_t, self._last_efforts = 0.0, None
 
     def joint_states(self) -> None:
         state = self._poll(self.backend.joint_states, "joint_states")
         if state is not None:
-            self._publish({"joint_states": convert.joint_state(*state)})
+            self._publish({"joint_states": convert.joint_state(*state, self._efforts())})
+
+    def _efforts(self) -> Optional[dict]:
+        """A real robot's motor currents, read at most 10 times a second (one more ALMemory call)."""
+        if not hasattr(self.backend, "joint_efforts"):
+            return None
+        now = time.monotonic()
+        if now - self._efforts_t >= 0.1:
+            self._efforts_t = now
+            self._last_efforts = self._poll(self.backend.joint_efforts, "joint efforts") or self._last_efforts
+        return self._last_efforts
 
     def odometry(self) -> None:
         odom = self._poll(self.backend.odometry, "odometry")
@@ -54,6 +69,24 @@ class SensorStreams:
             depth = self.depth and (wanted("depth") or wanted("depth_info"))
             self._publish(convert.camera_messages(frame, self.optical_frame, self.backend.camera_model,
                                                   jpeg, depth))
+
+    def robot_sensors(self) -> None:
+        """A real robot's IMUs, sonars and contact events (pressed / released when a sensor changes)."""
+        messages: dict = {}
+        for which in ("torso", "base"):
+            reading = self._poll(lambda w=which: self.backend.imu(w), f"imu {which}")
+            if reading is not None:
+                gyro, accel, angles = reading
+                messages[f"imu_{which}"] = convert.imu(which, gyro, accel, angles if which == "torso" else None)
+        sonars = self._poll(self.backend.sonars, "sonars")
+        for which, distance in (sonars or {}).items():
+            messages[f"sonar_{which}"] = convert.sonar(which, distance)
+        self._publish(messages)
+        contacts = self._poll(self.backend.contacts, "contacts") or {}
+        for name, pressed in contacts.items():
+            if pressed != self._contacts.get(name, False):
+                self._publish({"contacts": KeyValue(key=name, value="pressed" if pressed else "released")})
+            self._contacts[name] = pressed
 
     def microphones(self, samples: np.ndarray, rate: int, channel_map: list) -> None:
         self._publish({"audio": convert.audio_buffer(samples, rate, channel_map)})
