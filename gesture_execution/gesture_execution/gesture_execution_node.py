@@ -191,7 +191,8 @@ class GestureExecutionNode(DecLifecycleNode):
         target = (goal.location_x, goal.location_y, goal.location_z)
         t_start = time.monotonic()
         start_heading = _yaw(pose)
-        local = world_to_torso(target, pose.pose.pose.position.x, pose.pose.pose.position.y, start_heading)
+        local = world_to_torso(target, pose.pose.pose.position.x, pose.pose.pose.position.y, start_heading,
+                               dict(self.current))
         azimuth = azimuth_of(local)
         solution = self.arms.solve_pointing(local)
         turned = False
@@ -203,7 +204,8 @@ class GestureExecutionNode(DecLifecycleNode):
                 return False, "base turn did not finish (timeout or cancel)", {}
             turned = True
             pose = self.pose
-            local = world_to_torso(target, pose.pose.pose.position.x, pose.pose.pose.position.y, _yaw(pose))
+            local = world_to_torso(target, pose.pose.pose.position.x, pose.pose.pose.position.y, _yaw(pose),
+                                   dict(self.current))
             solution = self.arms.solve_pointing(local)
         if not solution.reachable:
             if turned:
@@ -227,7 +229,7 @@ class GestureExecutionNode(DecLifecycleNode):
     def _markers(self, target, solution, pose) -> None:
         """RViz markers in the map frame: target, shoulder, pointing ray."""
         sx, sy, sz = torso_to_world(self.arms.shoulder(solution.side), pose.pose.pose.position.x,
-                                    pose.pose.pose.position.y, _yaw(pose))
+                                    pose.pose.pose.position.y, _yaw(pose), dict(self.current))
         sw = Point(x=sx, y=sy, z=sz)
         tw = Point(x=float(target[0]), y=float(target[1]), z=float(target[2]))
         stamp = self.get_clock().now().to_msg()

@@ -54,10 +54,11 @@ def goal_error(goal: Any, gestures: Mapping[str, Any]) -> Optional[str]:
 
 def bow_nod_plan(kind: str, angle_deg: float, current: dict[str, float], duration: float) -> JointTrajectory:
     """A bow (HipPitch) or nod (HeadPitch) of ``angle_deg`` from the current angle and back; raises
-    TrajectoryError when it would leave the joint's limits."""
+    TrajectoryError when it would leave the joint's limits. A bow lowers HipPitch (a positive HipPitch
+    tilts Pepper's torso back), a nod raises HeadPitch (positive looks down)."""
     joint = "HipPitch" if kind == "bow" else "HeadPitch"
     start = current.get(joint, REST_POSE[joint])
-    down = start + math.radians(angle_deg)
+    down = start + (-1.0 if kind == "bow" else 1.0) * math.radians(angle_deg)
     if not JOINTS[joint].within(down):
         raise TrajectoryError(f"a {kind} of {angle_deg} deg from {start:.3f} would take {joint} to {down:.3f}, "
                               f"outside its limits")

@@ -5,10 +5,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Optional
+from typing import Mapping, Optional
 
 import numpy as np
 
+from dec_common import pepper_body
 from dec_common.pepper import JOINTS, REST_POSE
 
 SHOULDER = (-0.057, 0.14974, 0.08682)     # torso frame, left arm (right: y negated)
@@ -17,7 +18,7 @@ ELBOW_TILT = -0.157079                    # rad about y (rpy of the ElbowYaw joi
 FOREARM = 0.15                            # elbow roll to wrist (m)
 HAND = 0.025                              # wrist to the hand (m)
 POINTER = 0.07                            # wrist to the finger tips used as the pointing end (m)
-TORSO_HEIGHT = 0.820                      # torso above the floor (m)
+TORSO_HEIGHT = pepper_body.TORSO_HEIGHT    # torso above the floor at zero leg angles (m)
 HEAD_OFFSET = (-0.038, 0.0, 0.1699)       # HeadYaw joint in the torso frame
 ARM_JOINTS = ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll", "WristYaw")
 
@@ -151,11 +152,11 @@ class PepperArms:
         return PointingSolution(side, angles, error, error < 2.0)
 
 
-def world_to_torso(target_xyz, robot_x: float, robot_y: float, robot_theta: float) -> np.ndarray:
-    """A map-frame point (z above the floor) in the torso frame of a robot at (x, y, theta)."""
-    dx, dy = target_xyz[0] - robot_x, target_xyz[1] - robot_y
-    c, s = math.cos(-robot_theta), math.sin(-robot_theta)
-    return np.array([c * dx - s * dy, s * dx + c * dy, target_xyz[2] - TORSO_HEIGHT])
+def world_to_torso(target_xyz, robot_x: float, robot_y: float, robot_theta: float,
+                   legs: Optional[Mapping[str, float]] = None) -> np.ndarray:
+    """A map-frame point (z above the floor) in the torso frame of a robot at (x, y, theta) whose torso
+    leans with the leg angles in ``legs`` (HipRoll, HipPitch, KneePitch; none: upright)."""
+    return pepper_body.world_to_torso(target_xyz, robot_x, robot_y, robot_theta, legs or {})
 
 
 def head_angles(target_torso: np.ndarray) -> tuple[float, float]:

@@ -5,11 +5,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Optional, Sequence
+from typing import Mapping, Optional, Sequence
 
+from dec_common import pepper_body
 from dec_common.geometry import wrap_angle
-
-from .kinematics import TORSO_HEIGHT
 
 HOLD_FRACTIONS = (0.35, 0.85)   # the arm reaches the pose at 35 % of the duration and holds it until 85 %
 TURN_GAIN = 1.5                 # base turn speed per heading error (rad/s per rad)
@@ -62,9 +61,8 @@ def arm_name(side: str) -> str:
     return "left" if side == "L" else "right"
 
 
-def torso_to_world(point: Sequence[float], robot_x: float, robot_y: float,
-                   robot_theta: float) -> tuple[float, float, float]:
-    """A torso-frame point in the map frame (z above the floor) for a robot at (x, y, theta)."""
-    c, s = math.cos(robot_theta), math.sin(robot_theta)
-    return (robot_x + c * point[0] - s * point[1], robot_y + s * point[0] + c * point[1],
-            point[2] + TORSO_HEIGHT)
+def torso_to_world(point: Sequence[float], robot_x: float, robot_y: float, robot_theta: float,
+                   legs: Optional[Mapping[str, float]] = None) -> tuple[float, float, float]:
+    """A torso-frame point in the map frame (z above the floor) for a robot at (x, y, theta) whose torso
+    leans with the leg angles in ``legs`` (none: upright)."""
+    return tuple(float(v) for v in pepper_body.torso_to_world(point, robot_x, robot_y, robot_theta, legs or {}))

@@ -64,6 +64,6 @@ def test_a_nod_goes_down_holds_and_comes_back():
 
 
 def test_a_bow_beyond_the_hip_limit_is_refused():
-    current = dict(REST_POSE, HipPitch=JOINTS["HipPitch"].upper - 0.1)
+    current = dict(REST_POSE, HipPitch=JOINTS["HipPitch"].lower + 0.1)   # already leaning far forward
     with pytest.raises(TrajectoryError, match="would take HipPitch"):
         bow_nod_plan("bow", 20, current, 2.0)

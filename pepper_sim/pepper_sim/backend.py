@@ -265,9 +265,10 @@ class SimBackend(RobotBackend):
         with self._lock:
             stamp = time.time()           # the capture instant: the pose the image is rendered from
             b = self.base.true
-            yaw, pitch = self.joints.angles["HeadYaw"], self.joints.angles["HeadPitch"]
+            angles = self.joints.angles
             billboards = self._billboards()
-            position, rot = camera_pose(b.x, b.y, b.theta, yaw, pitch)
+            position, rot = camera_pose(b.x, b.y, b.theta, angles["HeadYaw"], angles["HeadPitch"],
+                                        legs={j: angles[j] for j in ("HipRoll", "HipPitch", "KneePitch")})
             faces = self._face_truths(position)
         rgb, depth = self.renderer.render(position, rot, billboards)
         return CameraFrame(rgb=rgb, depth_m=depth, stamp=stamp,

@@ -2,43 +2,42 @@
 
 The room walls come from the occupancy map (ray cast per azimuth, then looked up per pixel), the floor and
 ceiling are planes, exhibits and visitors are upright textured quads z-tested against them. The camera
-follows the base pose and the head joints, so head motion moves what the camera sees.
+follows the base pose, the leg joints (hip and knee lean) and the head joints, so body motion moves what the
+camera sees.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Iterable, Optional
+from typing import Iterable, Mapping, Optional
 
 import numpy as np
 
+from dec_common import pepper_body
 from dec_common.occupancy_map import FREE, OccupancyMap
 from dec_common.pepper import CameraModel
 from dec_common.robot_backend import ImageFace
 
 from .scene import Quad, Scene
 
-TORSO_HEIGHT = 0.820                      # torso above the floor at zero hip/knee angles (m)
-NECK_OFFSET = np.array([-0.038, 0.0, 0.1699])
-CAMERA_TOP_OFFSET = np.array([0.0868, 0.0, 0.1631])
+TORSO_HEIGHT = pepper_body.TORSO_HEIGHT   # torso above the floor at zero hip/knee angles (m)
+NECK_OFFSET = pepper_body.NECK_OFFSET
+CAMERA_TOP_OFFSET = pepper_body.CAMERA_OFFSETS["top"]
 
 
 def rotation(yaw: float, pitch: float) -> np.ndarray:
     """World-from-body rotation for a heading ``yaw`` and a downward ``pitch`` (NAOqi HeadPitch sign)."""
-    cy, sy, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
-    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
-    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
-    return rz @ ry
+    return pepper_body.rot_z(yaw) @ pepper_body.rot_y(pitch)
 
 
 def camera_pose(x: float, y: float, theta: float, head_yaw: float, head_pitch: float,
-                offset: np.ndarray = CAMERA_TOP_OFFSET) -> tuple[np.ndarray, np.ndarray]:
-    """(position, world-from-camera-body rotation) of a head camera for a base pose and head angles."""
-    base = np.array([x, y, TORSO_HEIGHT])
-    r_base = rotation(theta, 0.0)
-    r_head = rotation(theta + head_yaw, head_pitch)
-    position = base + r_base @ NECK_OFFSET + r_head @ offset
-    return position, r_head
+                offset: np.ndarray = CAMERA_TOP_OFFSET,
+                legs: Optional[Mapping[str, float]] = None) -> tuple[np.ndarray, np.ndarray]:
+    """(position, world-from-camera-body rotation) of a head camera for a base pose, head angles and the
+    leg angles in ``legs`` (HipRoll, HipPitch, KneePitch: the torso, head and cameras lean with them)."""
+    angles = dict(legs or {}, HeadYaw=head_yaw, HeadPitch=head_pitch)
+    p, r = pepper_body.head_in_world(x, y, theta, angles)
+    return p + r @ np.asarray(offset, dtype=float), r
 
 
 def cast_rays(room: OccupancyMap, x: float, y: float, angles: np.ndarray, max_range: float,
