@@ -47,6 +47,9 @@ class AnimateBehaviorNode(DecLifecycleNode):
                   minimum=0.5, maximum=120.0),
         ParamSpec("rotation_speed", 0.3, "Base turn speed (rad/s).", minimum=0.05, maximum=1.0),
         ParamSpec("rotation_angle_deg", 45.0, "Size of one base turn (degrees).", minimum=1.0, maximum=180.0),
+        ParamSpec("base_command_interval", 0.2, "Time between velocity commands while a base turn runs (s); "
+                  "nothing goes to the base between turns but one stop at each turn's end.",
+                  minimum=0.02, maximum=0.9),
         ParamSpec("home_speed", 0.2, "Speed of the return to the home pose.", minimum=0.01, maximum=1.0),
         ParamSpec("feedback_rate", 2.0, "Action feedback rate (Hz).", minimum=0.1, maximum=30.0),
         ParamSpec("limbs_file", "", "Limb definitions (empty: the package's data/limbs.yaml)."),
@@ -64,6 +67,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
         self._led_stop = threading.Event()
         self._led_thread: Optional[threading.Thread] = None
         self._leds_wanted = False
+        self._base_moving = False   # this node's last base command was a turn
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
@@ -85,7 +89,8 @@ class AnimateBehaviorNode(DecLifecycleNode):
             update_rate=params["gesture_update_rate"], smoothing=params["gesture_smoothing_factor"],
             interval_min=params["gesture_interval_min"], interval_max=params["gesture_interval_max"],
             rotation_interval=params["gesture_rotation_interval"], rotation_speed=params["rotation_speed"],
-            rotation_angle=params["rotation_angle_deg"] * 3.141592653589793 / 180.0)
+            rotation_angle=params["rotation_angle_deg"] * 3.141592653589793 / 180.0,
+            base_command_interval=params["base_command_interval"])
 
     def start(self) -> None:
         self.joint_sub = self.create_subscription(JointState, self.interface("joint_states"), self._on_joints,
@@ -172,16 +177,18 @@ class AnimateBehaviorNode(DecLifecycleNode):
         if names:
             self.joint_pub.publish(JointAnglesWithSpeed(joint_names=names, joint_angles=[float(a) for a in angles],
                                                         speed=float(self.params["gesture_motion_speed"])))
-        if animator.rotation:
+        if wz is not None:
             twist = Twist()
             twist.angular.z = float(wz)
             self.cmd_pub.publish(twist)
+            self._base_moving = wz != 0.0
 
     def _halt(self, go_home: bool) -> None:
-        """Stop motion now: zero the base, LEDs off, optionally send the home pose."""
+        """Stop motion now: stop the base if this node turned it, LEDs off, optionally send the home pose."""
         self._stop_leds()
-        if self.cmd_pub is not None and self.cmd_pub.is_activated:
+        if self._base_moving and self.cmd_pub is not None and self.cmd_pub.is_activated:
             self.cmd_pub.publish(Twist())
+        self._base_moving = False
         if go_home and self.joint_pub is not None and self.joint_pub.is_activated:
             names, angles = [], []
             for limb in self.data.limbs.values():

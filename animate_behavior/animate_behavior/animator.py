@@ -20,6 +20,7 @@ class AnimatorSettings:
     rotation_interval: float = 5.0
     rotation_speed: float = 0.3          # rad/s
     rotation_angle: float = math.radians(45.0)
+    base_command_interval: float = 0.2   # s between velocity commands while a turn runs
 
 
 class Animator:
@@ -45,6 +46,7 @@ class Animator:
         self.next_turn = start + settings.rotation_interval
         self.turn_until = 0.0
         self.turn_direction = 1.0
+        self._next_base_command = 0.0
 
     def _new_target(self) -> None:
         limb = self.limbs[int(self.rng.integers(len(self.limbs)))]
@@ -54,25 +56,35 @@ class Animator:
         self.current_limb = limb.name
         self.gestures += 1
 
-    def tick(self, now: float) -> tuple[list[str], list[float], float]:
-        """(joint names, smoothed angles, base angular velocity) for this instant."""
+    def tick(self, now: float) -> tuple[list[str], list[float], Optional[float]]:
+        """(joint names, smoothed angles, base angular velocity to send now or None). The base gets a
+        command only while a turn runs (every ``base_command_interval``) and one stop (0.0) when it ends,
+        so between turns another node's velocity commands are left alone."""
         if self.joints and now >= self.next_gesture:
             self._new_target()
             self.next_gesture = now + self.rng.uniform(self.s.interval_min, self.s.interval_max)
         a = self.s.smoothing
         for j in self.joints:
             self.command[j] += a * (self.target[j] - self.command[j])
-        wz = 0.0
+        base = None
         if self.rotation:
             if now >= self.next_turn:
                 self.turn_until = now + self.s.rotation_angle / self.s.rotation_speed
                 self.next_turn = now + self.s.rotation_interval + (self.turn_until - now)
+                self._next_base_command = now
             if now < self.turn_until:
-                wz = self.turn_direction * self.s.rotation_speed
+                if now >= self._next_base_command:
+                    base = self.turn_direction * self.s.rotation_speed
+                    self._next_base_command = now + self.s.base_command_interval
             elif self.turn_until:
+                base = 0.0                    # the one stop at the end of the turn
                 self.turn_direction *= -1.0   # the next turn goes back
                 self.turn_until = 0.0
-        return list(self.joints), [self.command[j] for j in self.joints], wz
+        return list(self.joints), [self.command[j] for j in self.joints], base
+
+    @property
+    def turning(self) -> bool:
+        return bool(self.turn_until)
 
     def at_home(self, tolerance: float = 0.01) -> bool:
         return all(abs(self.command[j] - self.home[j]) <= tolerance for j in self.joints)

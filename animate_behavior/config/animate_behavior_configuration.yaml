@@ -17,6 +17,7 @@ animate_behavior:
     gesture_rotation_interval: 5.0
     rotation_speed: 0.3
     rotation_angle_deg: 45.0
+    base_command_interval: 0.2
     home_speed: 0.2
     feedback_rate: 2.0
     limbs_file: ""

@@ -3,6 +3,7 @@ import time
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -29,6 +30,8 @@ def test_animate_behavior_in_the_simulator(tmp_path):
         node.create_subscription(JointState, "/joint_states", lambda m: state.__setitem__("joints", m), 10)
         node.create_subscription(Odometry, "/sim/robot_pose", lambda m: state.__setitem__("pose", m), 10)
         node.create_subscription(DiagnosticStatus, "/sim/leds", lambda m: state.__setitem__("leds", m), 10)
+        cmd_vel = []
+        node.create_subscription(Twist, "/cmd_vel", lambda m: cmd_vel.append(m), 50)
         bring_up(node, "/naoqi_bridge")
         bring_up(node, "/animate_behavior")
         assert wait_for(lambda: state["joints"] is not None and state["pose"] is not None, 20.0)
@@ -62,12 +65,33 @@ def test_animate_behavior_in_the_simulator(tmp_path):
 
         moved, _ = moved_joints(AnimateBehavior.Goal(behavior_type="Hands", selected_range=1.0), 3.0)
         assert moved and moved <= HANDS, moved
+
+        # a navigator-like publisher drives the base; animate_behavior without rotation leaves it alone,
+        # through the goal and its end
+        navigator = node.create_publisher(Twist, "/cmd_vel", 10)
+        drive = Twist()
+        drive.linear.x = 0.05
+        timer = node.create_timer(0.1, lambda: navigator.publish(drive))
+        cmd_vel.clear()
+        call = ActionCall(client, AnimateBehavior.Goal(behavior_type="body", selected_range=1.0), server_timeout=10.0)
+        assert wait_for(lambda: call.poll() is CallState.PENDING and call.feedback is not None, 10.0)
+        time.sleep(2.0)
+        call.cancel()
+        assert call.wait() in (CallState.CANCELED, CallState.FAILED)
+        time.sleep(0.5)
+        node.destroy_timer(timer)
+        assert len(cmd_vel) > 15 and all(m.linear.x == 0.05 for m in cmd_vel), \
+            [m for m in cmd_vel if m.linear.x != 0.05][:3]
+        time.sleep(1.5)    # the bridge's cmd_vel timeout stops the base
+
         moved, _ = moved_joints(AnimateBehavior.Goal(behavior_type="arms", selected_range=1.0), 3.0)
         assert moved and moved <= ARMS, moved
         assert not moved & set(GROUPS["Head"])
 
         # all: body and base; the LED cascade lights the eyes; a finite duration ends by itself
         theta0 = state["pose"].pose.pose.orientation.z
+        time.sleep(0.3)
+        cmd_vel.clear()
         call = ActionCall(client, AnimateBehavior.Goal(behavior_type="all", selected_range=0.8, duration_seconds=7),
                           server_timeout=10.0)
         assert wait_for(lambda: state["leds"] is not None and any(kv.value != "0.000 0.000 0.000"
@@ -75,6 +99,10 @@ def test_animate_behavior_in_the_simulator(tmp_path):
         assert call.wait() is CallState.SUCCEEDED and call.result.total_duration >= 7.0
         assert call.result.message == "finished" and call.feedback.gestures_completed >= 3
         assert abs(state["pose"].pose.pose.orientation.z - theta0) > 0.05   # the base turned
+        # velocity only while turning (every base_command_interval), a stop at each turn's end, no zero flood
+        turning = [m for m in cmd_vel if m.angular.z != 0.0]
+        zeros = [m for m in cmd_vel if m.angular.z == 0.0]
+        assert turning and len(turning) < 7.0 / 0.2 and len(zeros) <= 3, (len(turning), len(zeros))
 
         # stop: motion ends at once and the limbs go home
         call = ActionCall(client, AnimateBehavior.Goal(behavior_type="body", selected_range=1.0), server_timeout=10.0)

@@ -70,14 +70,36 @@ def test_base_turns_alternate(data):
     settings = AnimatorSettings(rotation_interval=2.0, rotation_speed=0.3, rotation_angle=math.radians(45))
     animator = Animator(data, "rotation", 0.5, settings, start=0.0)
     ticks = run(animator, 20.0, rate=50.0)
-    turning = [(t, wz) for t, (_, _, wz) in ticks if wz != 0.0]
+    turning = [(t, wz) for t, (_, _, wz) in ticks if wz]
     signs = []
     for t, wz in turning:
         if not signs or math.copysign(1, wz) != signs[-1]:
             signs.append(math.copysign(1, wz))
     assert signs[:3] == [1.0, -1.0, 1.0]
     first = [t for t, wz in turning if wz > 0 and t < 6.0]
-    assert (first[-1] - first[0]) == pytest.approx(math.radians(45) / 0.3, abs=0.05)
+    assert (first[-1] - first[0]) == pytest.approx(math.radians(45) / 0.3, abs=0.25)
+
+
+def test_the_base_is_commanded_only_while_turning_with_one_stop_at_the_end(data):
+    settings = AnimatorSettings(rotation_interval=2.0, rotation_speed=0.3, rotation_angle=math.radians(45),
+                                base_command_interval=0.2)
+    animator = Animator(data, "rotation", 0.5, settings, start=0.0)
+    ticks = run(animator, 20.0, rate=30.0)
+    sent = [(t, wz) for t, (_, _, wz) in ticks if wz is not None]
+    turn = math.radians(45) / 0.3                           # 2.6 s per turn, 2 s apart
+    turns = int(20.0 // (turn + 2.0)) + 1
+    stops = [t for t, wz in sent if wz == 0.0]
+    assert len(stops) in (turns - 1, turns)                 # one stop per finished turn, no zeros between
+    moving = [t for t, wz in sent if wz != 0.0]
+    gaps = [b - a for a, b in zip(moving, moving[1:]) if b - a < 1.0]
+    assert min(gaps) >= 0.2 - 1e-9 and max(gaps) < 0.25    # at the configured interval, not every tick
+    assert len(sent) < 0.3 * len(ticks)
+
+
+@pytest.mark.parametrize("mode", ["body", "hands", "arms", "home"])
+def test_modes_without_rotation_never_command_the_base(data, mode):
+    animator = Animator(data, mode, 1.0, AnimatorSettings(rotation_interval=0.5), start=0.0)
+    assert all(wz is None for _, (_, _, wz) in run(animator, 10.0))
 
 
 def test_led_cycle_timing(data):
