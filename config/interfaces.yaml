@@ -364,7 +364,7 @@ interfaces:
     type: dec_interfaces/msg/AttentionState
     qos: latched
     providers: [overt_attention]
-    users: [attention_visualization, behavior_controller]
+    users: [attention_visualization, behavior_controller, gesture_execution]
     description: Mode, target and seeking status of the attention controller
   attention_overlay:
     kind: topic

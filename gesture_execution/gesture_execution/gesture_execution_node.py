@@ -14,12 +14,15 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker
 
 from dec_common.action_server import DecActionServer
+from dec_common.calls import CallState, ServiceCall
 from dec_common.geometry import wrap_angle, yaw_of
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
 from dec_common.pepper import REST_POSE
 from dec_interfaces.action import Gesture
+from dec_interfaces.msg import AttentionState
+from dec_interfaces.srv import SetAttentionMode
 from naoqi_bridge_msgs.msg import JointAnglesTrajectory, JointAnglesWithSpeed
 
 from .gestures import load_gestures
@@ -60,7 +63,10 @@ class GestureExecutionNode(DecLifecycleNode):
         ParamSpec("base_turn_tolerance_deg", 2.0, "Heading error at which a base turn ends (deg).",
                   minimum=0.2, maximum=10.0),
         ParamSpec("base_turn_timeout", 15.0, "Longest base turn (s).", minimum=1.0, maximum=60.0),
-        ParamSpec("head_speed", 0.2, "Speed of the head turning to the target.", minimum=0.01, maximum=1.0),
+        ParamSpec("head_speed", 0.2, "Speed of the head turning to the target (when overt_attention is not "
+                  "running and this node moves the head itself).", minimum=0.01, maximum=1.0),
+        ParamSpec("attention_timeout", 1.0, "Longest wait for overt_attention's set_mode service before pointing "
+                  "moves the head itself (s).", minimum=0.05, maximum=10.0),
     )
 
     def __init__(self, **kwargs: Any):
@@ -70,6 +76,9 @@ class GestureExecutionNode(DecLifecycleNode):
         self.current: dict[str, float] = dict(REST_POSE)
         self.pose: Optional[Odometry] = None
         self.gestures: dict = {}
+        self.attention_client = None
+        self.attention_mode: Optional[str] = None   # overt_attention's mode, from its latched state
+        self._told_fallback = False
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
@@ -86,9 +95,12 @@ class GestureExecutionNode(DecLifecycleNode):
         self.head_pub = publisher(JointAnglesWithSpeed, self.interface("joint_angles"), self.interface_qos("joint_angles"))
         self.cmd_pub = publisher(Twist, self.interface("cmd_vel"), self.interface_qos("cmd_vel"))
         self.marker_pub = publisher(Marker, self.interface("gesture_marker"), self.interface_qos("gesture_marker"))
+        group = ReentrantCallbackGroup()
+        self.attention_client = self.create_client(SetAttentionMode, self.interface("attention_set_mode"),
+                                                   callback_group=group)
         self.server = DecActionServer(self, Gesture, self.interface("gesture_action"), self._execute,
                                       validate=self._validate, preempt=True, feedback_period=0.1,
-                                      callback_group=ReentrantCallbackGroup())
+                                      callback_group=group)
 
     def start(self) -> None:
         self.subs = [
@@ -97,6 +109,9 @@ class GestureExecutionNode(DecLifecycleNode):
                                      self.interface_qos("joint_states")),
             self.create_subscription(Odometry, self.interface("localization"),
                                      lambda m: setattr(self, "pose", m), self.interface_qos("localization")),
+            self.create_subscription(AttentionState, self.interface("attention_state"),
+                                     lambda m: setattr(self, "attention_mode", m.mode),
+                                     self.interface_qos("attention_state")),
         ]
 
     def stop(self) -> None:
@@ -108,6 +123,9 @@ class GestureExecutionNode(DecLifecycleNode):
     def release(self) -> None:
         if self.server is not None:
             self.server.destroy()
+        if self.attention_client is not None:
+            self.destroy_client(self.attention_client)
+            self.attention_client = None
         for pub in (self.traj_pub, self.head_pub, self.cmd_pub, self.marker_pub):
             if pub is not None:
                 self.destroy_lifecycle_publisher(pub)
@@ -212,19 +230,52 @@ class GestureExecutionNode(DecLifecycleNode):
                 self._turn_to(ctx, start_heading)
             return False, f"target out of reach (pointing error {solution.error_deg:.1f} deg)", {}
         self._markers(target, solution, pose)
-        yaw, pitch = head_angles(local)
-        self.head_pub.publish(JointAnglesWithSpeed(joint_names=["HeadYaw", "HeadPitch"], joint_angles=[yaw, pitch],
-                                                   speed=float(self.params["head_speed"])))
+        previous = self.attention_mode
+        attention = self._attention(SetAttentionMode.Request(mode="location", location_x=float(target[0]),
+                                                             location_y=float(target[1]),
+                                                             location_z=float(target[2])))
+        if not attention:
+            yaw, pitch = head_angles(local)
+            self.head_pub.publish(JointAnglesWithSpeed(joint_names=["HeadYaw", "HeadPitch"], joint_angles=[yaw, pitch],
+                                                       speed=float(self.params["head_speed"])))
         trajectory = plan(*hold_keyframes(solution.joints, duration), self.current, None,
                           self.params["return_to_rest_time"])
         ok, message, extra = self._run(ctx, trajectory, f"pointed with the {arm_name(solution.side)} arm "
                                                        f"({solution.error_deg:.2f} deg) done")
-        self.head_pub.publish(JointAnglesWithSpeed(joint_names=list(DEFAULT_HEAD), joint_angles=list(DEFAULT_HEAD.values()),
-                                                   speed=float(self.params["head_speed"])))
+        if attention:
+            self._restore_attention(previous)
+        else:
+            self.head_pub.publish(JointAnglesWithSpeed(joint_names=list(DEFAULT_HEAD),
+                                                       joint_angles=list(DEFAULT_HEAD.values()),
+                                                       speed=float(self.params["head_speed"])))
         if turned:
             self._turn_to(ctx, start_heading)
         extra["actual_duration_seconds"] = time.monotonic() - t_start
         return ok, message.replace(" done", ""), extra
+
+    def _attention(self, request: SetAttentionMode.Request) -> bool:
+        """Ask overt_attention for a mode; False (said once in the log) when it is not running or refuses,
+        so the caller moves the head itself."""
+        call = ServiceCall(self.attention_client, request, server_timeout=self.params["attention_timeout"],
+                           response_timeout=self.params["attention_timeout"] + 2.0)
+        state = call.wait()
+        if state is CallState.SUCCEEDED and call.response.success:
+            return True
+        if not self._told_fallback:
+            reason = call.error if state is not CallState.SUCCEEDED else call.response.message
+            self.get_logger().warning(f"overt_attention did not take the pointing target ({reason}): "
+                                      f"gesture_execution moves the head itself")
+            self._told_fallback = True
+        return False
+
+    def _restore_attention(self, previous: Optional[str]) -> None:
+        """Give overt_attention back the mode it had before the pointing (a previous location mode's point
+        is not in its state, so that one stays on the pointing target)."""
+        if previous is None or previous == "location":
+            self.get_logger().info(f"attention mode before pointing: {previous or 'unknown'}; left in location mode")
+            return
+        if not self._attention(SetAttentionMode.Request(mode=previous)):
+            self.get_logger().warning(f"could not restore attention mode '{previous}'")
 
     def _markers(self, target, solution, pose) -> None:
         """RViz markers in the map frame: target, shoulder, pointing ray."""

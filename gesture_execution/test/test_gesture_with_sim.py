@@ -9,9 +9,13 @@ from sensor_msgs.msg import JointState
 from visualization_msgs.msg import Marker
 
 from dec_common.calls import ActionCall, CallState, DecActionClient
+from dec_common.qos import LATCHED_QOS
 from dec_common.pepper import REST_POSE
 from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
 from dec_interfaces.action import Gesture
+from dec_interfaces.msg import AttentionState
+from dec_interfaces.srv import SetAttentionMode
+from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 from gesture_execution.gestures import load_gestures
 from gesture_execution.gesture_execution_node import _package_file
 
@@ -110,4 +114,31 @@ def test_gestures_in_the_simulator(tmp_path):
         assert call.state is CallState.SUCCEEDED, call.error
         assert max(turned) > 1.5                                         # it turned round
         assert abs(math.remainder(heading() - heading0, 2 * math.pi)) < 0.1   # and back
+        # without overt_attention it moved the head itself, and said so once
+        assert gestures.output().count("gesture_execution moves the head itself") == 1, gestures.output()[-2000:]
+
+        # with overt_attention running, pointing asks it to look at the target and restores its mode;
+        # gesture_execution sends no head command of its own
+        requests, head_commands = [], []
+
+        def set_mode(request, response):
+            requests.append((request.mode, request.location_x, request.location_y, request.location_z))
+            response.success, response.message = True, f"mode {request.mode}"
+            return response
+
+        node.create_service(SetAttentionMode, "/overt_attention/set_mode", set_mode)
+        node.create_publisher(AttentionState, "/overt_attention/state", LATCHED_QOS).publish(
+            AttentionState(mode="scanning"))
+        node.create_subscription(JointAnglesWithSpeed, "/joint_angles",
+                                 lambda m: head_commands.append(m) if "HeadYaw" in m.joint_names else None, 10)
+        time.sleep(1.0)
+        x, y = state["pose"].pose.pose.position.x, state["pose"].pose.pose.position.y
+        call = ActionCall(client, Gesture.Goal(gesture_type="deictic", location_x=x + 2.0, location_y=y + 1.0,
+                                               location_z=0.8, gesture_duration=1500), server_timeout=10.0)
+        assert call.wait() is CallState.SUCCEEDED, call.error
+        assert len(requests) == 2, requests
+        assert requests[0][0] == "location"
+        assert requests[0][1:] == pytest.approx((x + 2.0, y + 1.0, 0.8), abs=1e-6)
+        assert requests[1][0] == "scanning"
+        assert head_commands == []
         assert gestures.alive() and bridge.alive()
