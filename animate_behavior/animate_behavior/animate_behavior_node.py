@@ -97,10 +97,13 @@ class AnimateBehaviorNode(DecLifecycleNode):
                                                   self.interface_qos("joint_states"))
         self.loop = PeriodicThread(self.params["gesture_update_rate"], self._tick, "animate_behavior",
                                    on_error=lambda e: self.get_logger().error(f"animation tick: {e}")).start()
+        if self.params["led_enabled"]:
+            self._start_leds()   # the eye cascade runs from activate, whatever the body does
 
     def stop(self) -> None:
         self.server.stop_active()
         self._halt(go_home=False)
+        self._stop_leds()
         if self.loop is not None:
             self.loop.stop()
             self.loop = None
@@ -126,7 +129,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
 
     @staticmethod
     def _validate(goal) -> Optional[str]:
-        mode = goal.behavior_type.strip().lower()
+        mode = goal.behavior_type.strip().lower() or "all"
         if mode not in MODES:
             return f"behavior_type '{goal.behavior_type}' is not one of {', '.join(MODES)}"
         if not 0.0 <= goal.selected_range <= 1.0:
@@ -138,7 +141,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
     # ------------------------------------------------------------------ animation
     def _execute(self, ctx):
         goal = ctx.goal
-        mode = goal.behavior_type.strip().lower()
+        mode = goal.behavior_type.strip().lower() or "all"    # empty: everything
         seed = self.params["seed"] if self.params["seed"] >= 0 else None
         animator = Animator(self.data, mode, goal.selected_range, self.settings, time.monotonic(),
                             self.current, seed)
@@ -146,8 +149,6 @@ class AnimateBehaviorNode(DecLifecycleNode):
             self.animator = animator
         self.get_logger().info(f"animating '{mode}' (range {goal.selected_range:.2f}, "
                                f"{goal.duration_seconds or 'until cancelled'} s)")
-        if self.params["led_enabled"] and mode != "home":
-            self._start_leds()
         try:
             while not ctx.stop_requested:
                 if mode == "home" and animator.at_home():
@@ -184,8 +185,8 @@ class AnimateBehaviorNode(DecLifecycleNode):
             self._base_moving = wz != 0.0
 
     def _halt(self, go_home: bool) -> None:
-        """Stop motion now: stop the base if this node turned it, LEDs off, optionally send the home pose."""
-        self._stop_leds()
+        """Stop motion now: stop the base if this node turned it, optionally send the home pose (the LED
+        cascade is independent of the body and runs until deactivate)."""
         if self._base_moving and self.cmd_pub is not None and self.cmd_pub.is_activated:
             self.cmd_pub.publish(Twist())
         self._base_moving = False
@@ -222,23 +223,37 @@ class AnimateBehaviorNode(DecLifecycleNode):
         if self._led_thread is not threading.current_thread():
             self._led_thread.join(timeout=2.0)
         self._led_thread = None
-        self._send_leds(("FaceLeds",), 0.0, 0.0)
+        time.sleep(self.params["led_fade_duration"])   # the last fades sent end before the eyes go dark
+        calls = self._send_leds(("FaceLeds",), 0.0, 0.0)
+        end = time.monotonic() + 1.0
+        while calls and time.monotonic() < end and not all(c.poll().done for c in calls):
+            time.sleep(0.01)
 
-    def _send_leds(self, leds, intensity: float, fade: float) -> None:
+    def _send_leds(self, leds, intensity: float, fade: float) -> list:
+        """Send one RunLed goal per LED (the bridge runs them side by side); returns the calls."""
         if self.led_client is None or not self.led_client.server_is_ready():
-            return
+            return []
+        calls = []
         for led in leds:
             goal = RunLed.Goal(target=led, mode=RunLed.Goal.MODE_RGB_FADE if fade > 0 else RunLed.Goal.MODE_RGB,
                                color=ColorRGBA(r=intensity, g=intensity, b=intensity, a=1.0), duration=float(fade))
-            ActionCall(self.led_client, goal, server_timeout=0.5).poll()   # fire and forget
+            call = ActionCall(self.led_client, goal, server_timeout=0.5)
+            call.poll()   # sent now; the cascade does not wait for it
+            calls.append(call)
+        return calls
 
     def _led_loop(self) -> None:
         p = self.params
         steps, length = led_cycle(self.data.led_layers, p["led_white_step"], p["led_dark_step"],
                                   p["led_fade_duration"], p["led_white_hold"], p["led_dark_pause"])
-        if not self.led_client.wait_for_server(timeout_sec=2.0):
-            self.get_logger().warning(f"LED server {self.interface('run_led')} not available: no LED cascade")
-            return
+        told = False
+        while not self.led_client.wait_for_server(timeout_sec=1.0):
+            if not told:
+                self.get_logger().warning(f"LED server {self.interface('run_led')} not available yet: "
+                                          f"the LED cascade starts when it appears")
+                told = True
+            if self._led_stop.is_set():
+                return
         while not self._led_stop.is_set():
             t0 = time.monotonic()
             for step in steps:

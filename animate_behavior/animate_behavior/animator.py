@@ -42,7 +42,9 @@ class Animator:
         self.target = dict(home)
         self.gestures = 0
         self.current_limb = ""
-        self.next_gesture = start if mode != "home" else math.inf
+        self.breathing = data.breathing.get(mode)
+        self.start = start
+        self.next_gesture = start if mode != "home" and not self.breathing else math.inf
         self.next_turn = start + settings.rotation_interval
         self.turn_until = 0.0
         self.turn_direction = 1.0
@@ -63,6 +65,12 @@ class Animator:
         if self.joints and now >= self.next_gesture:
             self._new_target()
             self.next_gesture = now + self.rng.uniform(self.s.interval_min, self.s.interval_max)
+        if self.breathing:
+            phase = math.sin(2.0 * math.pi * (now - self.start) / self.breathing)
+            for limb in self.limbs:
+                for j, h, r in zip(limb.joints, limb.home, limb.max_range):
+                    self.target[j] = h + self.range * r * phase
+            self.current_limb = "breathing"
         a = self.s.smoothing
         for j in self.joints:
             self.command[j] += a * (self.target[j] - self.command[j])

@@ -2,14 +2,14 @@
 limits (no rclpy)."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
 
 from dec_common.pepper import GROUPS, JOINTS
 
-MODES = ("all", "body", "hands", "arms", "rotation", "home")
+MODES = ("all", "body", "hands", "arms", "rotation", "home", "idle")
 
 
 class LimbError(ValueError):
@@ -30,6 +30,7 @@ class AnimationData:
     limbs: dict[str, Limb]
     modes: dict[str, tuple[tuple[str, ...], bool]]   # mode -> (limb names, base rotation)
     led_layers: tuple[tuple[str, ...], ...]
+    breathing: dict[str, float] = field(default_factory=dict)   # mode -> breathing period (s)
 
 
 def load_limbs(path: str | Path) -> AnimationData:
@@ -58,15 +59,20 @@ def load_limbs(path: str | Path) -> AnimationData:
         limbs[name] = Limb(name, joints, tuple(float(h) for h in home), tuple(float(r) for r in rng),
                            tuple((max(lo, JOINTS[j].lower), min(hi, JOINTS[j].upper))
                                  for j, (lo, hi) in zip(joints, soft)))
-    modes = {}
+    modes, breathing = {}, {}
     for mode, spec in (data.get("modes") or {}).items():
         names = tuple(spec.get("limbs") or ())
         unknown = [n for n in names if n not in limbs]
         if unknown:
             raise LimbError(f"{path}: mode '{mode}' names unknown limbs {unknown}")
         modes[mode] = (names, bool(spec.get("rotation", False)))
+        if spec.get("breathing_period") is not None:
+            period = float(spec["breathing_period"])
+            if not 1.0 <= period <= 30.0:
+                raise LimbError(f"{path}: mode '{mode}' breathing_period {period} s must be in 1..30")
+            breathing[mode] = period
     missing = [m for m in MODES if m not in modes]
     if missing:
         raise LimbError(f"{path}: modes {missing} are not defined")
     layers = tuple(tuple(layer) for layer in data.get("led_layers") or ())
-    return AnimationData(limbs, modes, layers)
+    return AnimationData(limbs, modes, layers, breathing)

@@ -25,7 +25,12 @@ limbs:
     home: [0.0107, -0.00766, 0.03221]
     max_range: [0.1, 0.1, 0.08]
     soft_limits: [[-1.04, 1.04], [-0.51, 0.51], [-0.51, 0.51]]
-# which limbs each behavior_type moves, and whether the base turns
+  Breath:   # idle: a slow rise and fall of the shoulders and a slight sway of the hip
+    joints: [RShoulderPitch, LShoulderPitch, HipPitch]
+    home: [1.7410, 1.7625, 0.0107]
+    max_range: [0.04, 0.04, 0.02]
+# which limbs each behavior_type moves, whether the base turns, and (idle) a breathing period in seconds
+# instead of random targets
 modes:
   all: {limbs: [RArm, LArm, RHand, LHand, Leg], rotation: true}
   body: {limbs: [RArm, LArm, RHand, LHand, Leg], rotation: false}
@@ -33,6 +38,7 @@ modes:
   hands: {limbs: [RHand, LHand], rotation: false}
   rotation: {limbs: [], rotation: true}
   home: {limbs: [RArm, LArm, RHand, LHand, Leg], rotation: false}
+  idle: {limbs: [Breath], rotation: false, breathing_period: 4.0}
 # eye LED cascade, inner to outer layer
 led_layers:
   - [FaceLedRight1, FaceLedLeft1]

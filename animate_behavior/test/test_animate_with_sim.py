@@ -33,8 +33,15 @@ def test_animate_behavior_in_the_simulator(tmp_path):
         cmd_vel = []
         node.create_subscription(Twist, "/cmd_vel", lambda m: cmd_vel.append(m), 50)
         bring_up(node, "/naoqi_bridge")
-        bring_up(node, "/animate_behavior")
+        lifecycle = bring_up(node, "/animate_behavior")
         assert wait_for(lambda: state["joints"] is not None and state["pose"] is not None, 20.0)
+
+        def eyes_lit():
+            return state["leds"] is not None and any(kv.value != "0.000 0.000 0.000" for kv in state["leds"].values
+                                                     if kv.key.startswith("FaceLed"))
+
+        # the eye LED cascade runs from activate, before any goal
+        assert wait_for(eyes_lit, 10.0)
         client = DecActionClient(node, AnimateBehavior, "/animate_behavior")
 
         def angles():
@@ -116,4 +123,14 @@ def test_animate_behavior_in_the_simulator(tmp_path):
 
         bad = ActionCall(client, AnimateBehavior.Goal(behavior_type="dance"), server_timeout=10.0)
         assert bad.wait() is CallState.FAILED and "is not one of all, body, hands" in bad.error
+
+        # an empty behavior_type means all: the body moves and the base turns
+        moved, _ = moved_joints(AnimateBehavior.Goal(behavior_type="", selected_range=1.0), 7.0)
+        assert moved & ARMS and moved & {"WheelFL", "WheelFR", "WheelB"}, moved
+
+        # deactivate stops the cascade: the eyes go dark and stay dark
+        assert lifecycle.change_state("deactivate")
+        assert wait_for(lambda: not eyes_lit(), 5.0)
+        time.sleep(2.0)
+        assert not eyes_lit()
         assert animate.alive() and bridge.alive()

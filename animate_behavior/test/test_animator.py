@@ -33,7 +33,8 @@ def test_targets_stay_within_range_and_limits_and_never_touch_the_head(data):
         assert not set(names) & set(GROUPS["Head"])
         for name, angle in zip(names, angles):
             assert JOINTS[name].lower - 1e-9 <= angle <= JOINTS[name].upper + 1e-9
-    for limb in data.limbs.values():
+    for name in data.modes["all"][0]:
+        limb = data.limbs[name]
         for j, home, rng in zip(limb.joints, limb.home, limb.max_range):
             assert abs(animator.target[j] - home) <= rng + 1e-9
 
@@ -115,3 +116,28 @@ def test_bad_limb_file(tmp_path):
     bad.write_text("limbs:\n  Head:\n    joints: [HeadYaw]\n    home: [0.0]\n    max_range: [0.1]\nmodes: {}\n")
     with pytest.raises(LimbError, match="'HeadYaw' is not an animatable joint"):
         load_limbs(bad)
+
+
+def test_idle_breathes_slowly_with_a_small_motion_and_leaves_the_head_alone(data):
+    animator = Animator(data, "idle", 1.0, AnimatorSettings(), start=0.0, seed=1)
+    assert set(animator.joints) == {"RShoulderPitch", "LShoulderPitch", "HipPitch"}
+    assert not animator.rotation
+    ticks = run(animator, 8.0)
+    hip = [angles[names.index("HipPitch")] for _, (names, angles, _) in ticks]
+    home = animator.home["HipPitch"]
+    assert max(abs(a - home) for a in hip) < 0.025                 # subtle
+    assert max(hip) - min(hip) > 0.02                              # but it moves
+    crossings = sum(1 for a, b in zip(hip, hip[1:]) if (a - home) * (b - home) < 0)
+    assert 3 <= crossings <= 5                                      # two breaths of 4 s in 8 s
+    assert animator.gestures == 0 and all(wz is None for _, (_, _, wz) in ticks)
+
+
+def test_an_empty_behavior_type_means_all_and_idle_is_accepted():
+    from types import SimpleNamespace
+    from animate_behavior.animate_behavior_node import AnimateBehaviorNode
+    goal = SimpleNamespace(behavior_type="", selected_range=0.5, duration_seconds=0.0)
+    assert AnimateBehaviorNode._validate(goal) is None
+    assert AnimateBehaviorNode._validate(SimpleNamespace(behavior_type="Idle", selected_range=0.5,
+                                                         duration_seconds=0.0)) is None
+    assert "is not one of" in AnimateBehaviorNode._validate(SimpleNamespace(behavior_type="dance", selected_range=0.5,
+                                                                           duration_seconds=0.0))

@@ -84,7 +84,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
                                  for kind, key, callback in services]
         self._action_servers = [
             DecActionServer(self, RunLed, self.interface("run_led"), lambda ctx: run_led(self.backend, ctx.goal),
-                            validate=led_goal_error, preempt=False, callback_group=group),
+                            validate=led_goal_error, preempt=False, concurrent=True,   # fades of several LEDs
+                            callback_group=group),
             DecActionServer(self, PlayAudio, self.interface("play_audio"), self._play_audio, preempt=True,
                             validate=lambda goal: play_goal_error(goal, self._audio), callback_group=group,
                             failure_fields={"status": "failed"}),
