@@ -15,6 +15,8 @@ gesture_execution:
     base_turn_tolerance_deg: 2.0
     base_turn_timeout: 15.0
     head_speed: 0.2
+    interpolation: bezier
+    marker_period: 0.5
     attention_timeout: 1.0
     interfaces_file: ""
     interface_overrides: []

@@ -29,7 +29,7 @@ from .gestures import load_gestures
 from .goals import bow_nod_plan, goal_error, goal_kind
 from .kinematics import arms, head_angles, world_to_torso
 from .pointing import BaseTurns, arm_name, azimuth_of, hold_keyframes, torso_to_world
-from .trajectory import TrajectoryError, plan, sample, validate
+from .trajectory import INTERPOLATIONS, TrajectoryError, plan, sample, shaped, validate
 
 DEFAULT_HEAD = {"HeadYaw": 0.0, "HeadPitch": -0.2}
 
@@ -65,6 +65,11 @@ class GestureExecutionNode(DecLifecycleNode):
         ParamSpec("base_turn_timeout", 15.0, "Longest base turn (s).", minimum=1.0, maximum=60.0),
         ParamSpec("head_speed", 0.2, "Speed of the head turning to the target (when overt_attention is not "
                   "running and this node moves the head itself).", minimum=0.01, maximum=1.0),
+        ParamSpec("interpolation", "bezier", "How the robot moves between keyframes: bezier (NAOqi's Bezier "
+                  "timing), linear, or minimum_jerk (CSSR4Africa's interpolation key); each is checked against "
+                  "the joint limits before anything moves.", choices=INTERPOLATIONS),
+        ParamSpec("marker_period", 0.5, "Republish period of a pointing target's RViz markers during the "
+                  "gesture (s).", minimum=0.1, maximum=5.0),
         ParamSpec("attention_timeout", 1.0, "Longest wait for overt_attention's set_mode service before pointing "
                   "moves the head itself (s).", minimum=0.05, maximum=10.0),
     )
@@ -155,15 +160,22 @@ class GestureExecutionNode(DecLifecycleNode):
                                                   "default_nod_angle_deg"]
         return bow_nod_plan(kind, angle, self.current, duration)
 
-    def _run(self, ctx, trajectory, message: str):
-        """Validate the sampled curve, send it, report elapsed time; cancel returns to rest."""
-        validate(sample(trajectory, self.current))
+    def _run(self, ctx, trajectory, message: str, markers=None):
+        """Validate the sampled curve, send it, report elapsed time; cancel returns to rest. ``markers``:
+        called every marker_period while the gesture runs."""
+        trajectory, bezier = shaped(trajectory, self.current, self.params["interpolation"])
+        validate(sample(trajectory, self.current, bezier=bezier))
         angles, times = trajectory.flattened()
         self.traj_pub.publish(JointAnglesTrajectory(joint_names=trajectory.joints, joint_angles=angles,
-                                                    times=times, use_bezier=True))
-        self.debug(f"{message[:-5]}: {len(trajectory.joints)} joints, {trajectory.duration:.2f} s")
+                                                    times=times, use_bezier=bezier))
+        self.debug(f"{message[:-5]}: {len(trajectory.joints)} joints, {trajectory.duration:.2f} s "
+                   f"({self.params['interpolation']})")
         t0 = time.monotonic()
+        next_marker = t0
         while time.monotonic() - t0 < trajectory.duration:
+            if markers is not None and time.monotonic() >= next_marker:
+                markers()
+                next_marker += self.params["marker_period"]
             ctx.feedback(elapsed_seconds=time.monotonic() - t0)
             if not ctx.wait(0.02):
                 self._to_rest(trajectory.joints)
@@ -229,7 +241,6 @@ class GestureExecutionNode(DecLifecycleNode):
             if turned:
                 self._turn_to(ctx, start_heading)
             return False, f"target out of reach (pointing error {solution.error_deg:.1f} deg)", {}
-        self._markers(target, solution, pose)
         previous = self.attention_mode
         attention = self._attention(SetAttentionMode.Request(mode="location", location_x=float(target[0]),
                                                              location_y=float(target[1]),
@@ -240,8 +251,13 @@ class GestureExecutionNode(DecLifecycleNode):
                                                        speed=float(self.params["head_speed"])))
         trajectory = plan(*hold_keyframes(solution.joints, duration), self.current, None,
                           self.params["return_to_rest_time"])
-        ok, message, extra = self._run(ctx, trajectory, f"pointed with the {arm_name(solution.side)} arm "
-                                                       f"({solution.error_deg:.2f} deg) done")
+        legs = dict(self.current)
+        try:
+            ok, message, extra = self._run(ctx, trajectory, f"pointed with the {arm_name(solution.side)} arm "
+                                                           f"({solution.error_deg:.2f} deg) done",
+                                           markers=lambda: self._markers(target, solution, pose, legs))
+        finally:
+            self._clear_markers()
         if attention:
             self._restore_attention(previous)
         else:
@@ -277,10 +293,18 @@ class GestureExecutionNode(DecLifecycleNode):
         if not self._attention(SetAttentionMode.Request(mode=previous)):
             self.get_logger().warning(f"could not restore attention mode '{previous}'")
 
-    def _markers(self, target, solution, pose) -> None:
+    def _clear_markers(self) -> None:
+        """Remove the pointing markers at the end of the gesture."""
+        stamp = self.get_clock().now().to_msg()
+        for mid in range(3):
+            m = Marker(id=mid, ns="gesture_execution", action=Marker.DELETE)
+            m.header.frame_id, m.header.stamp = "map", stamp
+            self.marker_pub.publish(m)
+
+    def _markers(self, target, solution, pose, legs) -> None:
         """RViz markers in the map frame: target, shoulder, pointing ray."""
         sx, sy, sz = torso_to_world(self.arms.shoulder(solution.side), pose.pose.pose.position.x,
-                                    pose.pose.pose.position.y, _yaw(pose), dict(self.current))
+                                    pose.pose.pose.position.y, _yaw(pose), legs)
         sw = Point(x=sx, y=sy, z=sz)
         tw = Point(x=float(target[0]), y=float(target[1]), z=float(target[2]))
         stamp = self.get_clock().now().to_msg()

@@ -90,12 +90,21 @@ def test_gestures_in_the_simulator(tmp_path):
 
         # pointing: a target to the front left is pointed at with the left arm; the head looks there
         x, y = state["pose"].pose.pose.position.x, state["pose"].pose.pose.position.y
+        state["markers"].clear()
         call = ActionCall(client, Gesture.Goal(gesture_type="deictic", location_x=x + 2.0, location_y=y + 1.0,
                                                location_z=0.8), server_timeout=10.0)
         assert wait_for(lambda: call.poll() is CallState.PENDING and angles()["LShoulderRoll"] > 0.3
                         and angles()["HeadYaw"] > 0.3, 5.0)
         assert call.wait() is CallState.SUCCEEDED and "left arm" in call.result.message
-        assert {m.id for m in state["markers"]} == {0, 1, 2}
+        # the target's markers are published throughout the gesture (about every 0.5 s) and removed at its end
+        time.sleep(0.3)
+        markers = list(state["markers"])
+        assert {m.id for m in markers} == {0, 1, 2}
+        added = [m for m in markers if m.action == Marker.ADD]
+        assert len(added) >= 3 * 4, len(added)
+        stamps = sorted({m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in added})
+        assert stamps[-1] - stamps[0] > 2.0
+        assert [m.action for m in markers[-3:]] == [Marker.DELETE] * 3 and {m.id for m in markers[-3:]} == {0, 1, 2}
 
         # a target behind the robot: the base turns first, points, and turns back
         q = state["pose"].pose.pose.orientation
