@@ -26,6 +26,15 @@ class Odometry:
 
 
 @dataclass
+class ImuReading:
+    """An inertial unit in its own frame (x forward, y left, z up): orientation as roll, pitch, yaw (rad),
+    angular velocity (rad/s), linear acceleration including gravity (m/s^2; +9.81 on z at rest)."""
+    orientation_rpy: tuple[float, float, float]
+    angular_velocity: tuple[float, float, float]
+    linear_acceleration: tuple[float, float, float]
+
+
+@dataclass
 class ImageFace:
     """A face as it appears in one image (pixels; depth along the optical axis in metres)."""
     id: str
@@ -152,6 +161,10 @@ class RobotBackend(ABC):
     def laser_geometry(self) -> LaserGeometry:
         """Angles and range limits of the ranges ``laser()`` returns."""
         return PEPPER_LASER
+
+    def imu(self, which: str = "base") -> Optional[ImuReading]:
+        """The latest reading of an inertial unit ('base'), or None when the robot has none to give."""
+        return None
 
     def set_microphone_callback(self, callback: Optional[Callable[[np.ndarray, int, list], None]]) -> None:
         """callback(int16 interleaved samples, sample rate, channel map) for each microphone block."""

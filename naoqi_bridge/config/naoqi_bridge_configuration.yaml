@@ -13,6 +13,7 @@ naoqi_bridge:
     joint_states_rate: 50.0
     odom_rate: 15.0
     laser_rate: 10.0
+    imu_rate: 20.0
     camera_fps: 15.0
     camera_width: 640
     camera_height: 480

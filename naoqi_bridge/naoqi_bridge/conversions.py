@@ -12,12 +12,12 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState, LaserScan
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, Imu, JointState, LaserScan
 from std_msgs.msg import Header
 
 from dec_common.geometry import yaw_quaternion
 from dec_common.pepper import CameraModel, LaserGeometry
-from dec_common.robot_backend import CameraFrame, GroundTruth, ImageFace
+from dec_common.robot_backend import CameraFrame, GroundTruth, ImageFace, ImuReading
 from dec_common.robot_backend import Odometry as OdometryReading
 from dec_common.time_stamps import to_stamp
 from dec_interfaces.msg import Face, FaceDetection, Person, PersonDetection
@@ -57,6 +57,21 @@ def laser_scan(ranges: Sequence[float], geometry: LaserGeometry, rate: float) ->
     msg.angle_increment = float(geometry.increment)
     msg.scan_time = 1.0 / max(rate, 1e-3)
     msg.ranges = [float(r) for r in ranges]
+    return msg
+
+
+def imu(reading: ImuReading, frame: str = "base_footprint") -> Imu:
+    """sensor_msgs/Imu of an inertial reading (orientation from roll, pitch, yaw; covariances unknown: 0)."""
+    msg = Imu(header=header(frame))
+    roll, pitch, yaw = reading.orientation_rpy
+    cr, sr, cp, sp = math.cos(roll / 2), math.sin(roll / 2), math.cos(pitch / 2), math.sin(pitch / 2)
+    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
+    q = msg.orientation
+    q.w, q.x = cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy
+    q.y, q.z = cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy
+    w, a = msg.angular_velocity, msg.linear_acceleration
+    w.x, w.y, w.z = (float(v) for v in reading.angular_velocity)
+    a.x, a.y, a.z = (float(v) for v in reading.linear_acceleration)
     return msg
 
 

@@ -10,7 +10,7 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallb
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState, LaserScan
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, Imu, JointState, LaserScan
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -35,6 +35,7 @@ from .streams import SensorStreams
 PUBLISHERS = {
     "joint_states": (JointState, "joint_states", False), "odom": (Odometry, "odom", False),
     "audio": (AudioBuffer, "audio", False), "laser": (LaserScan, "laser", False),
+    "imu_base": (Imu, "imu_base", False),
     "color": (Image, "color_image", False), "color_info": (CameraInfo, "color_info", False),
     "compressed": (CompressedImage, "color_image", True),
     "depth": (Image, "depth_image", False), "depth_info": (CameraInfo, "depth_info", False),
@@ -109,6 +110,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
                            (p["odom_rate"], self._streams.odometry, "odometry"))]
         truth_rate = 10.0 if self.backend.has_ground_truth else 0.0
         timers = ((p["laser_rate"], self._streams.laser), (p["camera_fps"], self._streams.camera),
+                  (p["imu_rate"], self._streams.imu_base),
                   (10.0, self._watchdog), (truth_rate, self._streams.ground_truth))
         self._bridge_timers = [self.create_timer(1.0 / rate, gate(callback),
                                                  callback_group=MutuallyExclusiveCallbackGroup())

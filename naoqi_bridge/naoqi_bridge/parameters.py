@@ -21,6 +21,7 @@ PARAMETERS = (
     ParamSpec("joint_states_rate", 50.0, "Rate of /joint_states (Hz).", minimum=1.0, maximum=200.0),
     ParamSpec("odom_rate", 15.0, "Rate of the odometry (Hz).", minimum=1.0, maximum=100.0),
     ParamSpec("laser_rate", 10.0, "Rate of the laser scan (Hz).", minimum=0.0, maximum=40.0),
+    ParamSpec("imu_rate", 20.0, "Rate of the base IMU (Hz); 0 = none.", minimum=0.0, maximum=100.0),
     ParamSpec("camera_fps", 15.0, "Front camera frame rate (Hz); 0 = no camera.", minimum=0.0, maximum=30.0),
     ParamSpec("camera_width", 640, "Camera image width (px).", minimum=80, maximum=1280),
     ParamSpec("camera_height", 480, "Camera image height (px).", minimum=60, maximum=960),

@@ -40,6 +40,11 @@ class SensorStreams:
         if ranges is not None:
             self._publish({"laser": convert.laser_scan(ranges, self.backend.laser_geometry(), self.laser_rate)})
 
+    def imu_base(self) -> None:
+        reading = self._poll(lambda: self.backend.imu("base"), "imu_base")
+        if reading is not None:
+            self._publish({"imu_base": convert.imu(reading)})
+
     def camera(self) -> None:
         frame = self._poll(lambda: self.backend.camera("front"), "camera")
         if frame is not None:

@@ -9,7 +9,7 @@ import pytest
 from dec_common.audio import wav_bytes
 from dec_common.paths import config_dir
 from dec_common.pepper import PEPPER_FRONT_FOV, PEPPER_LASER, CameraModel
-from dec_common.robot_backend import BackendError, CameraFrame, GroundTruth, ImageFace, VisitorTruth
+from dec_common.robot_backend import BackendError, CameraFrame, GroundTruth, ImageFace, ImuReading, VisitorTruth
 from naoqi_bridge import conversions as convert
 from naoqi_bridge.audio_files import AudioFiles, stream_frames
 from naoqi_bridge.commands import BaseWatchdog, CommandError, SpeechQueue, backend_call, joint_angles
@@ -143,6 +143,45 @@ def test_sensor_streams_over_the_simulator(tmp_path):
     backend.robot_said("Would you like a tour?")        # the hook reaches the scripted visitors
     assert [text for _, _, text in backend.runner._pending] == ["Yes please, I would love a tour"]
     backend.stop()
+
+
+def test_the_simulated_base_imu_reads_turn_rate_heading_acceleration_and_gravity(tmp_path):
+    params = dict(DEFAULTS, scenario=str(config_dir() / "sim" / "empty_room.yaml"), output_dir=str(tmp_path))
+    backend = SimBackend.from_params(params, lambda level, text: None)
+    still = backend.imu("base")
+    assert still.angular_velocity == (0.0, 0.0, 0.0) and still.linear_acceleration[2] == pytest.approx(9.80665)
+    assert backend.imu("torso") is None
+    backend.start()
+    try:
+        backend.move(0.0, 0.0, 0.5)
+        time.sleep(1.0)
+        turning = backend.imu("base")
+        assert turning.angular_velocity[2] == pytest.approx(0.5, abs=0.02)
+        assert turning.orientation_rpy[2] == pytest.approx(backend.ground_truth().robot[2], abs=0.05)
+        backend.move(0.3, 0.0, 0.0)
+        time.sleep(0.2)                            # accelerating at 0.6 m/s^2
+        assert backend.imu("base").linear_acceleration[0] == pytest.approx(0.6, abs=0.1)
+    finally:
+        backend.move(0.0, 0.0, 0.0)
+        backend.stop()
+    published = {}
+    streams = SensorStreams(backend, lambda call, what: call(), published.update, params)
+    streams.imu_base()
+    msg = published["imu_base"]
+    assert msg.header.frame_id == "base_footprint" and msg.linear_acceleration.z == pytest.approx(9.80665)
+    yaw = 2 * math.atan2(msg.orientation.z, msg.orientation.w)
+    assert math.remainder(yaw - backend.imu("base").orientation_rpy[2], 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
+
+
+def test_imu_conversion_of_roll_pitch_yaw():
+    msg = convert.imu(ImuReading((0.1, -0.2, 0.3), (0.01, 0.02, 0.03), (0.5, 0.0, 9.8)))
+    q = msg.orientation
+    assert q.w ** 2 + q.x ** 2 + q.y ** 2 + q.z ** 2 == pytest.approx(1.0)
+    roll = math.atan2(2 * (q.w * q.x + q.y * q.z), 1 - 2 * (q.x ** 2 + q.y ** 2))
+    pitch = math.asin(2 * (q.w * q.y - q.z * q.x))
+    yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y ** 2 + q.z ** 2))
+    assert (roll, pitch, yaw) == pytest.approx((0.1, -0.2, 0.3))
+    assert (msg.angular_velocity.z, msg.linear_acceleration.x) == pytest.approx((0.03, 0.5))
 
 
 def test_naoqi_backend_has_no_ground_truth_and_the_top_camera_model():

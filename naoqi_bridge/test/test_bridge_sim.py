@@ -8,7 +8,7 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Image, JointState
+from sensor_msgs.msg import Image, Imu, JointState
 from std_msgs.msg import ColorRGBA, String
 
 from dec_common.audio import wav_bytes
@@ -49,6 +49,8 @@ class Probe:
                                  SENSOR_QOS)
         node.create_subscription(DiagnosticStatus, "/sim/leds", lambda m: setattr(self, "leds", m), 10)
         node.create_subscription(AudioBuffer, "/naoqi_driver/audio", self._audio, 50)
+        self.imu = []
+        node.create_subscription(Imu, "/naoqi_driver/imu/base", self.imu.append, SENSOR_QOS)
         self.joint_pub = node.create_publisher(JointAnglesWithSpeed, "/joint_angles", 10)
         self.traj_pub = node.create_publisher(JointAnglesTrajectory, "/joint_angles_trajectory", 10)
         self.cmd_pub = node.create_publisher(Twist, "/cmd_vel", 10)
@@ -179,6 +181,7 @@ def test_06_cmd_vel_moves_odometry_and_a_wall_stops_it(bridge):
         time.sleep(0.1)
     moved = x0 - probe.odom.pose.pose.position.x
     assert 0.85 < moved < 1.2, moved            # stopped by the wall, not at 6 s x 0.3 m/s
+    assert len(probe.imu) > 20 and min(m.linear_acceleration.x for m in probe.imu) < -0.3   # the base IMU felt it
     assert 0.35 < probe.pose.pose.pose.position.x < 0.5
     time.sleep(1.0)                             # the cmd_vel watchdog stops the base
     still = probe.odom.pose.pose.position.x

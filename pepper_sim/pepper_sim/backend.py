@@ -13,8 +13,8 @@ import numpy as np
 from dec_common.audio import espeak
 from dec_common.paths import resolve_config_path, workspace_root
 from dec_common.pepper import PEPPER_LASER, REST_POSE, CameraModel, LaserGeometry, colour_camera
-from dec_common.robot_backend import (BackendError, CameraFrame, GroundTruth, Log, Odometry, RobotBackend,
-                                      VisitorTruth)
+from dec_common.robot_backend import (BackendError, CameraFrame, GroundTruth, ImuReading, Log, Odometry,
+                                      RobotBackend, VisitorTruth)
 
 from .audio import CHANNEL_MAP, MIC_RATE, MicrophoneSim, SpeakerSim
 from .base import BaseSim
@@ -25,6 +25,7 @@ from .scenario import Scenario, ScenarioRunner, load_scenario
 from .scene import Scene, face_in_texture, load_scene, visitor_texture
 
 WHEEL_RADIUS = 0.07
+GRAVITY = 9.80665
 PEPPER_VOICE = "en-us+m3"
 
 
@@ -64,6 +65,7 @@ class SimBackend(RobotBackend):
         self._mic_callback = None
         self._t_start = 0.0
         self.sim_time = 0.0
+        self._base_accel = (0.0, 0.0)
 
     @classmethod
     def from_params(cls, params: dict[str, Any], log: Log) -> "SimBackend":
@@ -127,8 +129,12 @@ class SimBackend(RobotBackend):
                 next_t = now + self.physics_dt
             with self._lock:
                 self.joints.step(self.physics_dt)
+                before = (self.base.true.vx, self.base.true.vy)
                 self.base.step(self.physics_dt)
                 b = self.base.true
+                # the base IMU: dv/dt + w x v in the base frame
+                self._base_accel = ((b.vx - before[0]) / self.physics_dt - b.wz * b.vy,
+                                    (b.vy - before[1]) / self.physics_dt + b.wz * b.vx)
                 spin = b.vx / WHEEL_RADIUS * self.physics_dt
                 for wheel in self.wheels:
                     self.wheels[wheel] += spin + b.wz * 0.17 / WHEEL_RADIUS * self.physics_dt
@@ -277,6 +283,16 @@ class SimBackend(RobotBackend):
     def camera_model(self, which: str, width: int, height: int) -> CameraModel:
         """The depth image is rendered with the colour camera's model, so both share it."""
         return colour_camera(self.camera_type, width, height)
+
+    def imu(self, which: str = "base") -> Optional[ImuReading]:
+        """The base IMU: the base's true heading and turn rate, its acceleration plus gravity (the base
+        stays level)."""
+        if which != "base":
+            return None
+        with self._lock:
+            b = self.base.true
+            ax, ay = self._base_accel
+        return ImuReading((0.0, 0.0, b.theta), (0.0, 0.0, b.wz), (ax, ay, GRAVITY))
 
     def laser_geometry(self) -> LaserGeometry:
         return self.laser_shape
