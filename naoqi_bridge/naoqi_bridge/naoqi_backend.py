@@ -11,13 +11,16 @@ import numpy as np
 
 from dec_common.audio import resample, to_int16
 from dec_common.pepper import PEPPER_FRONT_FOV, CameraModel
-from dec_common.robot_backend import BackendError, CameraFrame, Log, Odometry, RobotBackend
+from dec_common.robot_backend import BackendError, CameraFrame, ImuReading, Log, Odometry, RobotBackend
 
 AUDIO_RATE = 48000
 MAX_BUFFER_FRAMES = 16384
 CAMERA_TOP, CAMERA_DEPTH = 0, 2
 RESOLUTIONS = {(160, 120): 0, (320, 240): 1, (640, 480): 2, (1280, 960): 3}
 COLORSPACE_RGB, COLORSPACE_DEPTH = 11, 17
+#: ALMemory keys of the base inertial unit: angles (rad), gyroscope (rad/s), accelerometer (m/s^2)
+IMU_BASE_KEYS = tuple(f"Device/SubDeviceList/InertialSensorBase/{quantity}{axis}/Sensor/Value"
+                      for quantity in ("Angle", "Gyroscope", "Accelerometer") for axis in "XYZ")
 
 
 class _Authenticator:
@@ -70,7 +73,8 @@ class NaoqiBackend(RobotBackend):
     """Pepper over NAOqi. ``url`` is tcp://ip:9559, or tcps://ip:9503 with user and password (2.9)."""
 
     name = "naoqi"
-    SERVICES = ("ALMotion", "ALTextToSpeech", "ALAnimatedSpeech", "ALAudioDevice", "ALLeds", "ALVideoDevice")
+    SERVICES = ("ALMotion", "ALTextToSpeech", "ALAnimatedSpeech", "ALAudioDevice", "ALLeds", "ALVideoDevice",
+                "ALMemory")
     AUDIO_CLIENT = "PepperTourAudioClient"
 
     def __init__(self, url: str, user: str = "", password: str = "", log: Callable[[str, str], None] = None,
@@ -246,6 +250,13 @@ class NaoqiBackend(RobotBackend):
         dx, dy = x - ox, y - oy
         return Odometry(c * dx - s * dy, s * dx + c * dy, math.atan2(math.sin(theta - oth), math.cos(theta - oth)),
                         *(list(vel)[:3] if vel else [0.0, 0.0, 0.0]))
+
+    def imu(self, which: str = "base") -> Optional[ImuReading]:
+        """The base inertial unit from ALMemory (None without ALMemory or for another unit)."""
+        if which != "base" or "ALMemory" not in self._services:
+            return None
+        values = [float(v) for v in self._call("ALMemory", "getListData", list(IMU_BASE_KEYS))]
+        return ImuReading(tuple(values[0:3]), tuple(values[3:6]), tuple(values[6:9]))
 
     def reset_odometry(self) -> None:
         self._odom_origin = tuple(self._call("ALMotion", "getRobotPosition", True)[:3])
