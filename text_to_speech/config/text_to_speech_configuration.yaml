@@ -7,7 +7,7 @@ text_to_speech:
     playback_method: "stream"      # stream (send_audio_buffer) | file (load_audio_file + play_audio)
     chars_per_second: 12.0
     speech_padding_s: 0.5
-    voice: "af_bella"              # Kokoro voice (the shipped int8 model's voices are jf_alpha, jf_gongitsune, jf_nezumi, jf_tebukuro, jm_kumo)
+    voice: "jf_alpha"              # Kokoro voice: shipped are jf_alpha, jf_gongitsune, jf_nezumi, jf_tebukuro, jm_kumo; af_bella etc. need voices-v1.0.bin
     sample_rate: 24000
     output_device: -1
     elevenlabs_api_key_file: ""    # the key: $ELEVENLABS_API_KEY (elevenlabs_api_key_env), else this file

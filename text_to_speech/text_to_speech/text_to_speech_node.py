@@ -40,7 +40,8 @@ class TextToSpeechNode(DecLifecycleNode):
                   maximum=60.0),
         ParamSpec("speech_padding_s", 0.5, "Added to each naoqi_ros duration estimate (s).", minimum=0.0,
                   maximum=10.0),
-        ParamSpec("voice", "af_bella", "Kokoro voice."),
+        ParamSpec("voice", "jf_alpha", "Kokoro voice (the default ships with the offline model; the DEC's English "
+                  "voices such as af_bella need voices-v1.0.bin, a deployment addition)."),
         ParamSpec("sample_rate", 24000, "Kokoro output rate (Hz).", choices=(16000, 22050, 24000, 44100, 48000)),
         ParamSpec("output_device", -1, "Sound card for *_local engines (-1 = default).", minimum=-1, maximum=31),
         ParamSpec("elevenlabs_api_key_file", "", "File whose first line is the ElevenLabs API key, used when the "
