@@ -67,7 +67,7 @@ interfaces:
     name: cmd_vel
     type: geometry_msgs/msg/Twist
     qos: command
-    providers: [animate_behavior, gesture_execution, navigator]
+    providers: [animate_behavior, gesture_execution, navigator, overt_attention]
     users: [naoqi_bridge]
     description: Base velocity (m/s, rad/s) in base_footprint; the bridge stops the base when it goes quiet
   speech:

@@ -44,6 +44,8 @@ overt_attention:
     ior_max_suppression: 0.9
     ior_half_life: 3.0
     ior_radius_deg: 15.0
+    location_max_head_yaw: 1.5
+    location_turn_speed: 0.4
     control_rate: 25.0
     seeking_timeout: 10.0
     seeking_gaze_duration: 0.5

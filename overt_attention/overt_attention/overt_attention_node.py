@@ -6,7 +6,7 @@ import threading
 import time
 from typing import Any, Optional
 
-from geometry_msgs.msg import Vector3
+from geometry_msgs.msg import Twist, Vector3
 from nav_msgs.msg import Odometry
 from rclpy.callback_groups import ReentrantCallbackGroup
 from sensor_msgs.msg import CameraInfo, JointState
@@ -23,7 +23,7 @@ from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 
 from .attention import (AttentionController, Candidate, HeadHistory, Settings, face_candidates,
                         peak_candidates)
-from .location import location_angles, location_error
+from .location import LocationTurn, location_angles, location_error
 from .seeking import Seeking
 
 MODES = ("social", "scanning", "seeking", "location", "disabled")
@@ -61,6 +61,9 @@ class OvertAttentionNode(DecLifecycleNode):
         ParamSpec("ior_max_suppression", 0.9, "Suppression right after attending a place.", minimum=0.0, maximum=1.0),
         ParamSpec("ior_half_life", 3.0, "Half-life of the suppression (s).", minimum=0.1, maximum=60.0),
         ParamSpec("ior_radius_deg", 15.0, "Radius of the suppression (deg).", minimum=1.0, maximum=90.0),
+        ParamSpec("location_max_head_yaw", 1.5, "Location mode: a point further to the side than this head yaw "
+                  "turns the base toward it (rad).", minimum=0.3, maximum=2.0857),
+        ParamSpec("location_turn_speed", 0.4, "Location mode: base turn speed (rad/s).", minimum=0.05, maximum=1.0),
         ParamSpec("control_rate", 25.0, "Controller loop rate (Hz).", minimum=1.0, maximum=100.0),
         ParamSpec("seeking_timeout", 10.0, "Seeking mode gives up after this long (s).", minimum=0.5, maximum=120.0),
         ParamSpec("seeking_gaze_duration", 0.5, "Mutual gaze needed for seeking success (s).", minimum=0.0,
@@ -69,7 +72,9 @@ class OvertAttentionNode(DecLifecycleNode):
 
     def __init__(self, **kwargs: Any):
         super().__init__("overt_attention", **kwargs)
-        self.head_pub = self.target_pub = self.state_pub = None
+        self.head_pub = self.target_pub = self.state_pub = self.cmd_pub = None
+        self.turn: Optional[LocationTurn] = None
+        self.legs: dict[str, float] = {}
         self.srvs: list = []
         self.subs: list = []
         self.loop: Optional[PeriodicThread] = None
@@ -85,6 +90,8 @@ class OvertAttentionNode(DecLifecycleNode):
     def acquire(self, params: dict[str, Any]) -> None:
         publisher = self.create_lifecycle_publisher
         self.head_pub = publisher(JointAnglesWithSpeed, self.interface("joint_angles"), self.interface_qos("joint_angles"))
+        self.cmd_pub = publisher(Twist, self.interface("cmd_vel"), self.interface_qos("cmd_vel"))
+        self.turn = LocationTurn(params["location_max_head_yaw"], params["location_turn_speed"])
         self.target_pub = publisher(Vector3, self.interface("attention_target"), self.interface_qos("attention_target"))
         self.state_pub = publisher(AttentionState, self.interface("attention_state"), self.interface_qos("attention_state"))
         group = ReentrantCallbackGroup()
@@ -117,6 +124,7 @@ class OvertAttentionNode(DecLifecycleNode):
         if self.loop is not None:
             self.loop.stop()
             self.loop = None
+        self._base(self.turn.stop())
         for sub in self.subs:
             self.destroy_subscription(sub)
         self.subs = []
@@ -124,10 +132,10 @@ class OvertAttentionNode(DecLifecycleNode):
     def release(self) -> None:
         for srv in self.srvs:
             self.destroy_service(srv)
-        for pub in (self.head_pub, self.target_pub, self.state_pub):
+        for pub in (self.head_pub, self.target_pub, self.state_pub, self.cmd_pub):
             if pub is not None:
                 self.destroy_lifecycle_publisher(pub)
-        self.srvs, self.head_pub, self.target_pub, self.state_pub = [], None, None, None
+        self.srvs, self.head_pub, self.target_pub, self.state_pub, self.cmd_pub = [], None, None, None, None
 
     # ------------------------------------------------------------------ inputs
     def _on_faces(self, msg: FaceDetection) -> None:
@@ -135,6 +143,7 @@ class OvertAttentionNode(DecLifecycleNode):
 
     def _on_joints(self, msg: JointState) -> None:
         pos = dict(zip(msg.name, msg.position))
+        self.legs = {j: pos[j] for j in ("HipRoll", "HipPitch", "KneePitch") if j in pos}
         if "HeadYaw" in pos and "HeadPitch" in pos:
             self.head_history.add(stamp_seconds(msg.header.stamp), pos["HeadYaw"], pos["HeadPitch"])
 
@@ -168,9 +177,12 @@ class OvertAttentionNode(DecLifecycleNode):
             mode = self.mode
         state = AttentionState(mode=mode, target_kind="none")
         state.header.stamp = self.get_clock().now().to_msg()
+        if mode != "location":
+            self._base(self.turn.stop())
         if mode == "location":
             target = self._location_angles()
             if target is not None:
+                self._base(self.turn.update(target[0]))
                 self._send(self.controller.head_command(target, "face"), 1.0)
                 state.target_kind, state.target_id = "location", "location"
         elif mode != "disabled":
@@ -201,7 +213,14 @@ class OvertAttentionNode(DecLifecycleNode):
         if self.pose is None:
             return None
         p = self.pose.pose.pose
-        return location_angles(self.location, p.position.x, p.position.y, yaw_of(p.orientation))
+        return location_angles(self.location, p.position.x, p.position.y, yaw_of(p.orientation), self.legs)
+
+    def _base(self, wz: Optional[float]) -> None:
+        """A location-mode base turn command (None: nothing to send)."""
+        if wz is not None and self.cmd_pub is not None and self.cmd_pub.is_activated:
+            twist = Twist()
+            twist.angular.z = float(wz)
+            self.cmd_pub.publish(twist)
 
     def _send(self, command, confidence: float) -> None:
         if command is None or self.head_pub is None:

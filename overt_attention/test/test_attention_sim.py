@@ -6,10 +6,12 @@ import time
 from pathlib import Path
 
 import pytest
+from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 
 from dec_common.calls import CallState, ServiceCall
+from dec_common.geometry import yaw_of
 from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
 from dec_interfaces.msg import AttentionState, FaceDetection
 from dec_interfaces.srv import SetAttentionMode
@@ -64,6 +66,30 @@ def test_follows_visitor_seeks_gaze_and_goes_home(tmp_path):
         assert call.wait() is CallState.SUCCEEDED and call.response.success
         assert wait_for(lambda: seen["state"].mode == "seeking" and seen["state"].seeking_status == "succeeded", 10.0)
         assert seen["state"].gaze_established
+
+        # location mode: a point behind the robot is beyond the head's reach, so the base turns toward it
+        # until the head can look there; then the base stops
+        poses = []
+        node.create_subscription(Odometry, "/sim/robot_pose", poses.append, 10)
+        assert wait_for(lambda: poses, 5.0)
+        p0 = poses[-1].pose.pose
+        heading0 = yaw_of(p0.orientation)
+        behind = (p0.position.x - 2.0 * math.cos(heading0), p0.position.y - 2.0 * math.sin(heading0), 1.0)
+        call = ServiceCall(mode, SetAttentionMode.Request(mode="location", location_x=behind[0], location_y=behind[1],
+                                                          location_z=behind[2]), server_timeout=5.0)
+        assert call.wait() is CallState.SUCCEEDED and call.response.success
+
+        def turned():
+            return abs(math.remainder(yaw_of(poses[-1].pose.pose.orientation) - heading0, 2 * math.pi))
+
+        assert wait_for(lambda: turned() > math.pi - 1.6, 20.0), turned()
+        time.sleep(1.5)
+        settled = turned()
+        time.sleep(1.0)
+        assert abs(turned() - settled) < 0.02                       # stopped, not still turning
+        head = dict(zip(seen["joints"].name, seen["joints"].position))
+        assert abs(math.remainder(heading0 + math.pi - yaw_of(poses[-1].pose.pose.orientation) - head["HeadYaw"],
+                                  2 * math.pi)) < 0.25               # base plus head face the point
 
         enable = node.create_client(SetBool, "/overt_attention/set_enabled")
         call = ServiceCall(enable, SetBool.Request(data=False), server_timeout=5.0)

@@ -1,10 +1,13 @@
 """Seeking mode's outcome and location mode's geometry, without ROS."""
 import math
 
+import numpy as np
 import pytest
 
+from dec_common import pepper_body
+from dec_common.pepper import REST_POSE
 from overt_attention.attention import Candidate
-from overt_attention.location import CAMERA_HEIGHT, location_angles, location_error
+from overt_attention.location import LocationTurn, location_angles, location_error
 from overt_attention.seeking import FAILED, SEARCHING, SUCCEEDED, Seeking
 
 
@@ -61,26 +64,60 @@ def test_restart_forgets_the_outcome_and_resume_only_restarts_the_timer():
     assert (s.status, s.started, s.gaze_established, s.gaze_since) == (SEARCHING, 6.0, False, None)
 
 
-def test_location_straight_ahead_at_camera_height():
-    assert location_angles((3.0, 0.0, CAMERA_HEIGHT), 0.0, 0.0, 0.0) == pytest.approx((0.0, 0.0))
+def camera_axis_error_deg(target, pose, joints, yaw, pitch):
+    """Angle between the top camera's optical axis (the chain in dec_common.pepper_body, itself checked
+    against an FK written from the URDF figures in tests/test_body_lean.py) and the direction to target."""
+    q = dict(joints, HeadYaw=yaw, HeadPitch=pitch)
+    position, rotation = pepper_body.camera_in_world(*pose, q, "top")
+    d = np.asarray(target, dtype=float) - position
+    return math.degrees(math.acos(min(1.0, float(rotation[:, 0] @ d / np.linalg.norm(d)))))
+
+
+UPRIGHT = {"HipRoll": 0.0, "HipPitch": 0.0, "KneePitch": 0.0}
+
+
+@pytest.mark.parametrize("joints", [UPRIGHT, dict(REST_POSE), {"HipRoll": 0.1, "HipPitch": -0.4, "KneePitch": 0.2}])
+def test_location_puts_the_point_on_the_camera_axis(joints):
+    pose = (1.0, -2.0, 0.4)
+    for target in ((3.0, -1.0, 0.0), (2.0, -2.5, 1.7), (1.0, 0.0, 1.2), (0.0, -3.0, 0.5)):
+        yaw, pitch = location_angles(target, *pose, joints)
+        assert camera_axis_error_deg(target, pose, joints, yaw, pitch) < 0.3, target
+
+
+def test_the_camera_height_comes_from_the_chain_not_a_constant():
+    # straight ahead at the upright camera's height: level; the same point with the torso bowed forward
+    # needs the head raised (negative pitch) to keep it on the axis
+    height = pepper_body.camera_in_world(0.0, 0.0, 0.0, dict(UPRIGHT, HeadYaw=0.0, HeadPitch=0.0))[0][2]
+    assert 1.1 < height < 1.2
+    yaw, pitch = location_angles((3.0, 0.0, height), 0.0, 0.0, 0.0, UPRIGHT)
+    assert (yaw, pitch) == pytest.approx((0.0, 0.0), abs=1e-6)
+    _, bowed = location_angles((3.0, 0.0, height), 0.0, 0.0, 0.0, dict(UPRIGHT, HipPitch=-0.3))
+    assert bowed < -0.2
 
 
 def test_location_yaw_is_relative_to_the_heading_and_wrapped():
     # robot at (1, 1) facing +y; a point at (0, 1) is to its left (+90 deg)
-    yaw, _ = location_angles((0.0, 1.0, CAMERA_HEIGHT), 1.0, 1.0, math.pi / 2)
-    assert yaw == pytest.approx(math.pi / 2)
-    # a point behind-right: the yaw is wrapped into [-pi, pi]
-    yaw, _ = location_angles((-1.0, -0.1, CAMERA_HEIGHT), 0.0, 0.0, 3.0)
+    yaw, _ = location_angles((0.0, 1.0, 1.15), 1.0, 1.0, math.pi / 2)
+    assert yaw == pytest.approx(math.pi / 2, abs=0.05)
+    yaw, _ = location_angles((-1.0, -0.1, 1.15), 0.0, 0.0, 3.0)
     assert -math.pi <= yaw <= math.pi
-    assert yaw == pytest.approx(math.remainder(math.atan2(-0.1, -1.0) - 3.0, 2 * math.pi))
 
 
 def test_location_pitch_is_positive_down():
     _, down = location_angles((2.0, 0.0, 0.0), 0.0, 0.0, 0.0)
     _, up = location_angles((2.0, 0.0, 2.0), 0.0, 0.0, 0.0)
-    assert down == pytest.approx(math.atan2(CAMERA_HEIGHT, 2.0))
-    assert up == pytest.approx(-math.atan2(2.0 - CAMERA_HEIGHT, 2.0))
-    assert location_angles((2.0, 0.0, 0.0), 0.0, 0.0, 0.0, camera_height=0.0)[1] == pytest.approx(0.0)
+    assert down > 0.4 and up < -0.3
+
+
+def test_the_base_turns_while_the_head_cannot_reach_and_stops_once():
+    turn = LocationTurn(max_head_yaw=1.5, speed=0.4)
+    assert turn.update(1.0) is None                       # within reach: nothing for the base
+    assert turn.update(2.5) == pytest.approx(0.4)         # beyond: turn toward it (left)
+    assert turn.update(1.4) == pytest.approx(0.4)         # until inside the reach by the hysteresis
+    assert turn.update(1.2) == 0.0                        # one stop
+    assert turn.update(1.2) is None
+    assert turn.update(-2.0) == pytest.approx(-0.4)       # to the right
+    assert turn.stop() == 0.0 and turn.stop() is None
 
 
 def test_location_error_refuses_non_finite_points():
