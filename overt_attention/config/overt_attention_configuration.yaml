@@ -28,6 +28,7 @@ overt_attention:
     saliency_yaw_lim: 1.2
     saliency_pitch_up: 0.3
     saliency_pitch_dn: -0.3
+    face_max_dwell: 6.0
     face_timeout: 2.0
     engaged_priority_bonus: 2.0
     face_switch_cooldown: 1.0

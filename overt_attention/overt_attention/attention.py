@@ -26,6 +26,7 @@ class Settings:
     max_face_distance: float = 5.0
     face_switch_cooldown: float = 1.0
     face_timeout: float = 2.0
+    face_max_dwell: float = 6.0          # s on a face without mutual gaze before it enters IOR
     saliency_min_score: float = 0.30
     saliency_min_cooldown: float = 1.5
     saliency_max_dwell: float = 3.0
@@ -130,6 +131,7 @@ class IorEntry:
     yaw: float
     pitch: float
     t: float
+    kind: str = "saliency"    # what was attended there: saliency or face
 
 
 @dataclass
@@ -143,24 +145,26 @@ class InhibitionOfReturn:
     def weight(self, entry: IorEntry, now: float) -> float:
         return self.max_suppression * 0.5 ** ((now - entry.t) / self.half_life)
 
-    def add(self, yaw: float, pitch: float, now: float, merge_radius: float = 0.0) -> None:
-        """Inhibit a place just attended; a place within ``merge_radius`` of an existing entry is the same
-        place: that entry is renewed instead of adding another."""
+    def add(self, yaw: float, pitch: float, now: float, merge_radius: float = 0.0, kind: str = "saliency") -> None:
+        """Inhibit a place just attended; a place within ``merge_radius`` of an existing entry of the same
+        kind is the same place: that entry is renewed instead of adding another."""
         self.cleanup(now)
         for e in self.entries:
-            if angular_distance((yaw, pitch), (e.yaw, e.pitch)) <= merge_radius:
+            if e.kind == kind and angular_distance((yaw, pitch), (e.yaw, e.pitch)) <= merge_radius:
                 e.t = now
                 return
-        self.entries.append(IorEntry(yaw, pitch, now))
+        self.entries.append(IorEntry(yaw, pitch, now, kind))
         del self.entries[:-IOR_MAX_ENTRIES]
 
     def cleanup(self, now: float) -> None:
         self.entries = [e for e in self.entries if self.weight(e, now) >= IOR_CLEANUP]
 
-    def suppression(self, yaw: float, pitch: float, now: float) -> float:
-        """The strongest suppression over entries within the radius (0..max_suppression)."""
-        return max((self.weight(e, now) for e in self.entries
-                    if angular_distance((yaw, pitch), (e.yaw, e.pitch)) <= self.radius), default=0.0)
+    def suppression(self, yaw: float, pitch: float, now: float, kind: Optional[str] = None) -> float:
+        """The strongest suppression over entries (of ``kind``, None: all) within the radius
+        (0..max_suppression); entries decayed below the cleanup threshold no longer count."""
+        return max((w for e in self.entries if kind is None or e.kind == kind
+                    if angular_distance((yaw, pitch), (e.yaw, e.pitch)) <= self.radius
+                    for w in (self.weight(e, now),) if w >= IOR_CLEANUP), default=0.0)
 
 
 class AttentionController:
@@ -194,7 +198,10 @@ class AttentionController:
         """Faces within max_face_distance; peaks whose score, after inhibition of return, still reaches
         saliency_min_score (so a place just attended is not chosen again at once)."""
         if c.kind == "face":
-            return not (math.isfinite(c.depth) and c.depth > self.s.max_face_distance)
+            if math.isfinite(c.depth) and c.depth > self.s.max_face_distance:
+                return False
+            # a face attended long enough stays suppressed for its IOR time, unless it looks at the robot
+            return c.mutual_gaze or not self.s.enable_ior or self.ior.suppression(c.yaw, c.pitch, now, "face") == 0.0
         return c.score >= self.s.saliency_min_score and self.priority(c, now) >= self.s.saliency_min_score
 
     def explore_target(self, now: float) -> Candidate:
@@ -244,6 +251,13 @@ class AttentionController:
         if current is None and self.target is not None and self.target.kind == best.kind == "saliency" and \
                 now - self.last_switch < self.s.saliency_min_cooldown:
             return self.target            # not re-detected in this frame: hold it for the cooldown anyway
+        if current is not None and current.kind == "face" and not current.mutual_gaze and self.s.enable_ior and \
+                now - self.target_since > self.s.face_max_dwell:
+            # attended long enough without mutual gaze: inhibit it and move on (nothing else: stay put)
+            self.ior.add(current.yaw, current.pitch, now, math.radians(self.s.same_target_threshold_deg), "face")
+            self.target = None
+            others = [c for c in pool if c is not current and self.eligible(c, now)]
+            return self._switch(max(others, key=lambda c: self.priority(c, now)), now) if others else None
         if current is not None:
             if current.kind == "saliency" and now - self.target_since > self.s.saliency_max_dwell:
                 # dwelled long enough: move on to another place, or explore when there is none in view

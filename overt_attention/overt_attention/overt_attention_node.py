@@ -44,6 +44,8 @@ class OvertAttentionNode(DecLifecycleNode):
         ParamSpec("saliency_pitch_up", 0.3, "Largest upward pitch toward a peak (rad).", minimum=0.0, maximum=0.7068),
         ParamSpec("saliency_pitch_dn", -0.3, "Largest downward pitch toward a peak (rad, negative = down).",
                   minimum=-0.637, maximum=0.0),
+        ParamSpec("face_max_dwell", 6.0, "A face attended this long without mutual gaze enters inhibition of return "
+                  "and is not attended again for its IOR time (s).", minimum=0.5, maximum=120.0),
         ParamSpec("face_timeout", 2.0, "No face for this long: back to saliency (s).", minimum=0.1, maximum=30.0),
         ParamSpec("engaged_priority_bonus", 2.0, "Priority factor of mutual-gaze faces.", minimum=1.0, maximum=10.0),
         ParamSpec("face_switch_cooldown", 1.0, "Least time before another face (s).", minimum=0.0, maximum=30.0),

@@ -140,3 +140,32 @@ def test_head_history_gives_the_pose_at_the_image_time():
     assert h.at(10.05) == (0.3, 0.0)
     h.add(1.0, -0.4, 0.0)                                    # the clock went back (a bag restarted)
     assert h.latest() == (-0.4, 0.0) and h.at(12.0) == (-0.4, 0.0)
+
+
+def test_a_face_attended_long_enough_enters_ior_and_the_head_moves_on():
+    c = AttentionController(Settings(face_max_dwell=4.0, face_switch_cooldown=0.5, ior_half_life=3.0))
+    anna, ben = face("anna", 0.5, score=0.95), face("ben", -0.5, score=0.6)
+    assert c.select([anna, ben], 0.0) is anna
+    assert c.select([anna, ben], 3.9) is anna            # within the dwell
+    assert c.select([anna, ben], 4.1) is ben             # dwelled: anna is inhibited, ben is attended
+    assert any(e.kind == "face" for e in c.ior.entries)
+    assert c.select([anna, ben], 6.0) is ben             # anna stays suppressed for her IOR time
+    assert not c.eligible(anna, 10.0)
+    assert c.eligible(anna, 18.0)                        # 0.9 x 0.5^(13.9/3) < 0.05: back in the pool
+
+
+def test_a_face_in_mutual_gaze_is_never_inhibited():
+    c = AttentionController(Settings(face_max_dwell=2.0))
+    engaged, other = face("anna", 0.5, gaze=True), face("ben", -0.5)
+    for t in (0.0, 1.0, 3.0, 6.0, 9.0):
+        assert c.select([engaged, other], t) is engaged
+    assert not any(e.kind == "face" for e in c.ior.entries)
+
+
+def test_an_inhibited_face_alone_is_not_attended_again_at_once():
+    c = AttentionController(Settings(face_max_dwell=2.0))
+    anna = face("anna", 0.5)
+    assert c.select([anna], 0.0, faces_only=True) is anna
+    assert c.select([anna], 2.5, faces_only=True) is None
+    assert c.select([anna], 4.0, faces_only=True) is None
+    assert c.select([face("anna", -0.6)], 4.5, faces_only=True).yaw == -0.6   # elsewhere: a new place
