@@ -48,6 +48,8 @@ overt_attention:
     location_max_head_yaw: 1.5
     location_turn_speed: 0.4
     control_rate: 25.0
+    seeking_yaw_range: 1.0
+    seeking_scan_dwell: 1.0
     seeking_timeout: 10.0
     seeking_gaze_duration: 0.5
 attention_visualization:

@@ -67,6 +67,9 @@ class OvertAttentionNode(DecLifecycleNode):
                   "turns the base toward it (rad).", minimum=0.3, maximum=2.0857),
         ParamSpec("location_turn_speed", 0.4, "Location mode: base turn speed (rad/s).", minimum=0.05, maximum=1.0),
         ParamSpec("control_rate", 25.0, "Controller loop rate (Hz).", minimum=1.0, maximum=100.0),
+        ParamSpec("seeking_yaw_range", 1.0, "Seeking with no face in view sweeps the head yaw over +-this (rad).",
+                  minimum=0.0, maximum=2.0857),
+        ParamSpec("seeking_scan_dwell", 1.0, "Time at each point of the seeking scan (s).", minimum=0.2, maximum=10.0),
         ParamSpec("seeking_timeout", 10.0, "Seeking mode gives up after this long (s).", minimum=0.5, maximum=120.0),
         ParamSpec("seeking_gaze_duration", 0.5, "Mutual gaze needed for seeking success (s).", minimum=0.0,
                   maximum=10.0),
@@ -105,7 +108,8 @@ class OvertAttentionNode(DecLifecycleNode):
         self.controller = AttentionController(s, params["default_yaw"], params["default_pitch"])
         self.mode = params["start_mode"] if params["start_enabled"] else "disabled"
         self.location = (0.0, 0.0, 0.0)
-        self.seeking = Seeking(params["seeking_timeout"], params["seeking_gaze_duration"])
+        self.seeking = Seeking(params["seeking_timeout"], params["seeking_gaze_duration"],
+                               yaw_range=params["seeking_yaw_range"], dwell=params["seeking_scan_dwell"])
 
     def start(self) -> None:
         self.subs = [
@@ -197,6 +201,10 @@ class OvertAttentionNode(DecLifecycleNode):
                     self._seek(chosen, now)
             elif mode == "seeking":
                 self._seek(None, now)
+                point = self.seeking.scan_point(now)
+                if point is not None:      # nobody in view: look around the seeking range
+                    self._send(self.controller.head_command(point, "face"), 0.0)
+                    state.target_id = "scan"
         state.yaw, state.pitch = float(self.controller.command[0]), float(self.controller.command[1])
         state.gaze_established = self.seeking.gaze_established
         state.seeking_status = self.seeking.status if mode == "seeking" else ""

@@ -2,6 +2,7 @@
 ``timeout`` passes without it (failed). The outcome stays until the mode is set again."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Optional
 
@@ -18,6 +19,10 @@ class Seeking:
     gaze_since: Optional[float] = None    # when the current mutual gaze began
     gaze_established: bool = False
     status: str = SEARCHING
+    yaw_range: float = 1.0                # the scan sweeps head yaw over +-yaw_range (rad)
+    pitches: tuple = (-0.1, 0.05)         # head pitches of the scan rows (rad, positive down)
+    dwell: float = 1.0                    # s at each scan point (the face detector needs a look)
+    yaw_step: float = 0.35                # rad between scan points
 
     def restart(self, now: float) -> None:
         """A new search (the mode was set): the gaze and the outcome are forgotten."""
@@ -44,3 +49,16 @@ class Seeking:
             self.status = FAILED
             return f"seeking: no mutual gaze within {self.timeout:.1f} s"
         return None
+
+    def scan_point(self, now: float) -> Optional[tuple[float, float]]:
+        """Where the head looks while searching with no face in view: a sweep over +-yaw_range, row by row
+        (back and forth), one point per ``dwell``; None once the search is decided."""
+        if self.status != SEARCHING:
+            return None
+        n = max(1, int(math.ceil(2 * self.yaw_range / self.yaw_step)))
+        yaws = [-self.yaw_range + 2 * self.yaw_range * i / n for i in range(n + 1)]
+        pattern = [(y, p) for row, p in enumerate(self.pitches)
+                   for y in (yaws if row % 2 == 0 else yaws[::-1])]
+        # start from the middle of the first row so the head does not jump to one side at once
+        k = int(max(0.0, now - self.started) / self.dwell) + n // 2
+        return pattern[k % len(pattern)]

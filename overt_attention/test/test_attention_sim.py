@@ -112,7 +112,8 @@ def test_scans_salient_places_in_an_empty_room(tmp_path):
                                ros_args=["-p", "process_hz:=4.0", "-p", "publish_map:=false"]), \
             NodeProcess.module("overt_attention.overt_attention_node",
                                ros_args=attention_args("scanning", "saliency_max_dwell:=1.5",
-                                                       "saliency_min_cooldown:=0.5")), \
+                                                       "saliency_min_cooldown:=0.5", "seeking_timeout:=8.0",
+                                                       "seeking_scan_dwell:=0.5", "seeking_yaw_range:=0.8")), \
             RosHarness() as harness:
         node = harness.make_node("attention_scan_probe")
         states, yaws = [], []
@@ -137,3 +138,12 @@ def test_scans_salient_places_in_an_empty_room(tmp_path):
         # each place the head moves on from is inhibited, and the next place is a different one
         for a, b in zip(attended, attended[1:]):
             assert math.hypot(a[1] - b[1], a[2] - b[2]) > math.radians(5.0), attended
+
+        # seeking in the empty room: the head sweeps the seeking range looking for someone, then fails
+        mode = node.create_client(SetAttentionMode, "/overt_attention/set_mode")
+        call = ServiceCall(mode, SetAttentionMode.Request(mode="seeking"), server_timeout=5.0)
+        assert call.wait() is CallState.SUCCEEDED and call.response.success
+        yaws.clear()
+        assert wait_for(lambda: states and states[-1].mode == "seeking" and states[-1].seeking_status == "failed",
+                        15.0)
+        assert min(yaws) < -0.5 and max(yaws) > 0.5, (min(yaws), max(yaws))     # it looked both ways

@@ -124,3 +124,24 @@ def test_location_error_refuses_non_finite_points():
     assert location_error((1.0, 2.0, 0.5)) is None
     assert "finite" in location_error((math.nan, 0.0, 0.0))
     assert "finite" in location_error((0.0, math.inf, 0.0))
+
+
+def test_seeking_without_a_face_scans_the_range_then_fails():
+    s = Seeking(timeout=12.0, gaze_duration=0.5, yaw_range=1.0, dwell=1.0)
+    s.restart(0.0)
+    points = []
+    t = 0.0
+    while s.status == SEARCHING:
+        s.update(None, t)
+        point = s.scan_point(t)
+        if point is not None:
+            points.append(point)
+        t += 0.1
+    assert s.status == FAILED and 12.0 <= t <= 12.3
+    yaws = {round(y, 3) for y, _ in points}
+    assert min(yaws) == pytest.approx(-1.0) and max(yaws) == pytest.approx(1.0)   # the whole range
+    assert len(yaws) >= 6 and len({p for _, p in points}) == 2                     # points and rows
+    assert abs(points[0][0]) < 0.2                                                 # starts near ahead
+    steps = [abs(a[0] - b[0]) for a, b in zip(points, points[1:]) if a != b]
+    assert max(steps) < 0.4                                                        # a sweep, not jumps
+    assert s.scan_point(t) is None                                                 # decided: no more scan
