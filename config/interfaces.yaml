@@ -347,7 +347,7 @@ interfaces:
     type: sensor_msgs/msg/CompressedImage
     qos: command
     providers: [saliency_node]
-    users: []
+    users: [attention_visualization]
     optional: true
     description: The annotated saliency map as JPEG
   attention_target:

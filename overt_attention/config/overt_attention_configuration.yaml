@@ -56,3 +56,4 @@ attention_visualization:
   ros__parameters:
     show_face_ids: true
     show_depth: true
+    saliency_alpha: 0.4

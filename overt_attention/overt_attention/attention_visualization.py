@@ -1,5 +1,5 @@
-"""attention_visualization (a plain node): the camera image with faces, saliency peaks, inhibited places
-and the current target drawn, on /overt_attention/visualization."""
+"""attention_visualization (a plain node): the camera image with the saliency map blended in and faces,
+saliency peaks, inhibited places and the current target drawn, on /overt_attention/visualization."""
 from __future__ import annotations
 
 import math
@@ -8,7 +8,7 @@ from typing import Any, Optional
 import cv2
 import numpy as np
 from rclpy.node import Node
-from sensor_msgs.msg import CameraInfo, Image
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
 from dec_common.lifecycle_node import NodeInterfaces, declare_parameter_table, spin_node
 from dec_common.parameters import ParamSpec
@@ -19,9 +19,16 @@ from .saliency_node import image_to_rgb
 
 def draw_overlay(rgb: np.ndarray, faces: Optional[FaceDetection], peaks: Optional[SaliencyPeaks],
                  state: Optional[AttentionState], intrinsics, head: tuple[float, float], show_ids: bool = True,
-                 show_depth: bool = True) -> np.ndarray:
-    """BGR overlay image (no ROS needed to test it)."""
+                 show_depth: bool = True, saliency: Optional[np.ndarray] = None,
+                 saliency_alpha: float = 0.4) -> np.ndarray:
+    """BGR overlay image (no ROS needed to test it); ``saliency`` (any size, grey or BGR) is blended in
+    as a heat map with weight ``saliency_alpha``."""
     img = np.ascontiguousarray(rgb[:, :, ::-1])
+    if saliency is not None and saliency_alpha > 0:
+        grey = saliency if saliency.ndim == 2 else cv2.cvtColor(saliency, cv2.COLOR_BGR2GRAY)
+        grey = cv2.resize(grey.astype(np.uint8), (img.shape[1], img.shape[0]), interpolation=cv2.INTER_LINEAR)
+        img = cv2.addWeighted(img, 1.0 - saliency_alpha, cv2.applyColorMap(grey, cv2.COLORMAP_JET),
+                              saliency_alpha, 0.0)
     for f in (faces.faces if faces else []):
         x0, y0 = int(f.centroid.x - f.width / 2), int(f.centroid.y - f.height / 2)
         color = (0, 255, 0) if f.mutual_gaze else (0, 200, 255)
@@ -62,6 +69,8 @@ class AttentionVisualization(Node):
         ParamSpec("camera_type", "pepper", "Camera topics of the topic map.", choices=("pepper", "realsense")),
         ParamSpec("show_face_ids", True, "Draw each face's track id."),
         ParamSpec("show_depth", True, "Draw each face's depth."),
+        ParamSpec("saliency_alpha", 0.4, "Weight of the blended saliency map (0: not drawn).", minimum=0.0,
+                  maximum=1.0),
     )
 
     def __init__(self, **kwargs: Any):
@@ -69,18 +78,27 @@ class AttentionVisualization(Node):
         self.params = declare_parameter_table(self, self.PARAMETERS)
         names = NodeInterfaces.from_params(self.params)
         self.faces = self.peaks = self.state = self.info = None
+        self.saliency: Optional[np.ndarray] = None
         self.head = (0.0, -0.2)
         for kind, logical, callback in (
                 (FaceDetection, "faces", lambda m: setattr(self, "faces", m)),
                 (SaliencyPeaks, "saliency_peaks", lambda m: setattr(self, "peaks", m)),
                 (AttentionState, "attention_state", self._on_state),
                 (CameraInfo, "color_info", lambda m: setattr(self, "info", m)),
+                (CompressedImage, "saliency_map", self._on_saliency),
                 (Image, "color_image", self._on_image)):
             self.create_subscription(kind, names.name(logical), callback, names.qos(logical))
         self.pub = self.create_publisher(Image, names.name("attention_overlay"), names.qos("attention_overlay"))
 
     def _on_state(self, msg: AttentionState) -> None:
         self.state = msg
+
+    def _on_saliency(self, msg: CompressedImage) -> None:
+        grey = cv2.imdecode(np.frombuffer(bytes(msg.data), np.uint8), cv2.IMREAD_GRAYSCALE)
+        if grey is None:
+            self.get_logger().error("saliency map: not a decodable image", throttle_duration_sec=5.0)
+            return
+        self.saliency = grey
 
     def _on_image(self, msg: Image) -> None:
         try:
@@ -94,7 +112,7 @@ class AttentionVisualization(Node):
             intr = (k[0], k[4], k[2], k[5])
         head = (self.state.yaw, self.state.pitch) if self.state is not None else self.head
         bgr = draw_overlay(rgb, self.faces, self.peaks, self.state, intr, head, self.params["show_face_ids"],
-                           self.params["show_depth"])
+                           self.params["show_depth"], self.saliency, self.params["saliency_alpha"])
         self.pub.publish(Image(header=msg.header, height=bgr.shape[0], width=bgr.shape[1], encoding="bgr8",
                                step=bgr.shape[1] * 3, data=bgr.tobytes()))
 

@@ -20,3 +20,17 @@ def test_overlay_marks_what_attention_sees():
     assert (out[80:82, 80:120, 1] == 255).any()        # the green box of an engaged face
     assert (out[55:66, 245:256] == [255, 0, 255]).all(axis=2).any()   # the magenta peak marker
     assert (out[..., 2] == 255).any()                  # the red target circle
+
+
+def test_overlay_blends_the_saliency_map():
+    rgb = np.full((240, 320, 3), 100, np.uint8)
+    saliency = np.zeros((120, 160), np.uint8)
+    saliency[:60, 80:] = 255                                     # salient top-right quadrant
+    plain = draw_overlay(rgb, None, None, None, None, (0.0, -0.2))
+    blended = draw_overlay(rgb, None, None, None, None, (0.0, -0.2), saliency=saliency, saliency_alpha=0.5)
+    top_right, bottom_left = blended[20:100, 180:300].astype(int), blended[140:220, 20:140].astype(int)
+    assert (top_right[..., 2] - top_right[..., 0]).mean() > 40   # hot: red over blue
+    assert (bottom_left[..., 0] - bottom_left[..., 2]).mean() > 40   # cold: blue over red
+    assert np.abs(plain.astype(int) - 100).max() == 0            # without a map: the image as it was
+    assert (draw_overlay(rgb, None, None, None, None, (0.0, -0.2), saliency=saliency, saliency_alpha=0.0)
+            == plain).all()
