@@ -129,8 +129,11 @@ class RobotBackend(ABC):
 
     @abstractmethod
     def say(self, text: str, animated: bool = False, body_language: str = "contextual",
-            should_stop: Callable[[], bool] = lambda: False) -> float:
-        """Speak with the robot's own synthesiser, blocking until done; returns seconds spoken."""
+            should_stop: Callable[[], bool] = lambda: False,
+            on_word: Optional[Callable[[str, str], None]] = None) -> float:
+        """Speak with the robot's own synthesiser, blocking until done; returns seconds spoken.
+        ``on_word(word, bookmark)`` is called as each word starts (the synthesiser's word events where it has
+        them, else estimated: dec_common.speech_words); ``text`` may hold NAOqi bookmarks (\\mrk=N\\)."""
 
     @abstractmethod
     def led(self, target: str, mode: int, rgb: tuple[float, float, float], intensity: float,

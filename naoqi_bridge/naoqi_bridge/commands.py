@@ -185,11 +185,13 @@ def run_led(backend: RobotBackend, goal) -> tuple[bool, str, dict]:
     return True, f"{goal.target} set", {}
 
 
-def speak(backend: RobotBackend, goal, stop_requested: Callable[[], bool]) -> tuple[bool, str, dict]:
-    """A checked SpeechWithFeedback goal, animated: (success, message, result fields)."""
+def speak(backend: RobotBackend, goal, stop_requested: Callable[[], bool],
+          on_word: Optional[Callable[[str, str], None]] = None) -> tuple[bool, str, dict]:
+    """A checked SpeechWithFeedback goal, animated: (success, message, result fields); ``on_word(word,
+    bookmark)`` as each word starts."""
     try:
         backend.say(goal.say, animated=True, body_language=goal.body_language_mode or "contextual",
-                    should_stop=stop_requested)
+                    should_stop=stop_requested, on_word=on_word)
     except BackendError as exc:
         return False, str(exc), {}
     return not stop_requested(), "spoken" if not stop_requested() else "stopped", {}

@@ -231,7 +231,9 @@ class NaoqiBridgeNode(DecLifecycleNode):
 
     def _speak_feedback(self, ctx):
         ctx.feedback(force=True, started=True)   # the goal is being spoken
-        return speak(self.backend, ctx.goal, lambda: ctx.stop_requested)
+        return speak(self.backend, ctx.goal, lambda: ctx.stop_requested,
+                     lambda word, bookmark: ctx.feedback(force=True, started=True, current_word=word,
+                                                         bookmark=bookmark))
 
 
 def main(args: Optional[list[str]] = None) -> None:

@@ -227,8 +227,13 @@ def test_08_audio_file_stream_and_speech(bridge):
     odd = ServiceCall(probe.node.create_client(SendAudioBuffer, "/naoqi_driver/send_audio_buffer"),
                       SendAudioBuffer.Request(audio_data=[1, 2, 3]), server_timeout=10.0, response_timeout=20.0)
     assert odd.wait() is CallState.SUCCEEDED and not odd.response.success and "stereo" in odd.response.message
+    words = []
     speech = ActionCall(DecActionClient(probe.node, SpeechWithFeedback, "/naoqi_driver/speech_with_feedback"),
-                        SpeechWithFeedback.Goal(say="Would you like a tour?"), server_timeout=10.0, result_timeout=20.0)
+                        SpeechWithFeedback.Goal(say="Would you like \\mrk=1\\ a tour?"), server_timeout=10.0,
+                        result_timeout=20.0,
+                        on_feedback=lambda fb: words.append((fb.current_word, fb.bookmark)) if fb.current_word else None)
     assert speech.wait() is CallState.SUCCEEDED and speech.result.success
+    # word progress: every word in order, the bookmark from the word after it
+    assert words == [("Would", ""), ("you", ""), ("like", ""), ("a", "1"), ("tour?", "1")], words
     files = sorted((out / "robot_audio").glob("*.wav"))
     assert any("audio_1" in f.name for f in files) and any("speech" in f.name for f in files), files

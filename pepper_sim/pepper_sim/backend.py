@@ -15,6 +15,7 @@ from dec_common.paths import resolve_config_path, workspace_root
 from dec_common.pepper import PEPPER_LASER, REST_POSE, CameraModel, LaserGeometry, colour_camera
 from dec_common.robot_backend import (BackendError, CameraFrame, GroundTruth, ImuReading, Log, Odometry,
                                       RobotBackend, VisitorTruth)
+from dec_common.speech_words import WordProgress, spoken_text
 
 from .audio import CHANNEL_MAP, MIC_RATE, MicrophoneSim, SpeakerSim
 from .base import BaseSim
@@ -206,10 +207,13 @@ class SimBackend(RobotBackend):
         with self._lock:
             self.base.command(vx, vy, wz)
 
-    def say(self, text, animated=False, body_language="contextual", should_stop=lambda: False) -> float:
-        samples, rate = espeak(text, voice=PEPPER_VOICE)
-        status, played = self.speakers.play(samples, rate, "speech", should_stop)
-        self.robot_said(text)
+    def say(self, text, animated=False, body_language="contextual", should_stop=lambda: False,
+            on_word=None) -> float:
+        spoken = spoken_text(text)
+        samples, rate = espeak(spoken, voice=PEPPER_VOICE)
+        progress = WordProgress(text, len(samples) / float(rate), on_word)   # word starts estimated from the audio
+        status, played = self.speakers.play(samples, rate, "speech", should_stop, on_progress=progress.update)
+        self.robot_said(spoken)
         return played
 
     def robot_said(self, text: str) -> None:
