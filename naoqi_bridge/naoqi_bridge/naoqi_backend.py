@@ -279,8 +279,21 @@ class NaoqiBackend(RobotBackend):
     def move(self, vx, vy, wz) -> None:
         self._call("ALMotion", "move", float(vx), float(vy), float(wz))
 
-    def say(self, text, animated=False, body_language="contextual", should_stop=lambda: False) -> float:
+    def _tts_progress(self) -> Optional[tuple[str, str]]:
+        """(current word, last bookmark) from ALTextToSpeech's ALMemory events; None without ALMemory."""
+        if "ALMemory" not in self._services:
+            return None
+        try:
+            word = self._call("ALMemory", "getData", "ALTextToSpeech/CurrentWord")
+            mark = self._call("ALMemory", "getData", "ALTextToSpeech/CurrentBookMark")
+        except BackendError:
+            return None
+        return str(word or ""), ("" if mark in (None, "", -1) else str(mark))
+
+    def say(self, text, animated=False, body_language="contextual", should_stop=lambda: False,
+            on_word=None) -> float:
         t0 = time.monotonic()
+        last = self._tts_progress() if on_word is not None else None   # what the previous utterance left
         if animated:
             future = self._call("ALAnimatedSpeech", "say", text, {"bodyLanguageMode": body_language or "contextual"},
                                 _async=True)
@@ -295,6 +308,11 @@ class NaoqiBackend(RobotBackend):
                 break
             if not self._connected.is_set():
                 raise BackendError("connection lost while speaking")
+            if last is not None:
+                now = self._tts_progress()
+                if now is not None and now != last and now[0]:
+                    on_word(*now)
+                last = now or last
             time.sleep(0.02)
         if future.hasError():
             raise BackendError(f"speech failed: {future.error()}")
