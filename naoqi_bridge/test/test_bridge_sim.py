@@ -230,8 +230,8 @@ def test_08_audio_file_stream_and_speech(bridge):
     words = []
     speech = ActionCall(DecActionClient(probe.node, SpeechWithFeedback, "/naoqi_driver/speech_with_feedback"),
                         SpeechWithFeedback.Goal(say="Would you like \\mrk=1\\ a tour?"), server_timeout=10.0,
-                        result_timeout=20.0,
-                        on_feedback=lambda fb: words.append((fb.current_word, fb.bookmark)) if fb.current_word else None)
+                        result_timeout=20.0, on_feedback=lambda fb: words.append((fb.current_word, fb.bookmark))
+                        if fb.current_word else None)
     assert speech.wait() is CallState.SUCCEEDED and speech.result.success
     # word progress: every word in order, the bookmark from the word after it
     assert words == [("Would", ""), ("you", ""), ("like", ""), ("a", "1"), ("tour?", "1")], words
