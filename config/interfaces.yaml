@@ -67,7 +67,7 @@ interfaces:
     name: cmd_vel
     type: geometry_msgs/msg/Twist
     qos: command
-    providers: [animate_behavior, gesture_execution, navigator]
+    providers: [animate_behavior, gesture_execution, navigator, overt_attention]
     users: [naoqi_bridge]
     description: Base velocity (m/s, rad/s) in base_footprint; the bridge stops the base when it goes quiet
   speech:
@@ -356,7 +356,7 @@ interfaces:
     type: sensor_msgs/msg/CompressedImage
     qos: command
     providers: [saliency_node]
-    users: []
+    users: [attention_visualization]
     optional: true
     description: The annotated saliency map as JPEG
   attention_target:
@@ -373,7 +373,7 @@ interfaces:
     type: dec_interfaces/msg/AttentionState
     qos: latched
     providers: [overt_attention]
-    users: [attention_visualization, behavior_controller]
+    users: [attention_visualization, behavior_controller, gesture_execution]
     description: Mode, target and seeking status of the attention controller
   attention_overlay:
     kind: topic

@@ -48,6 +48,9 @@ class AnimateBehaviorNode(DecLifecycleNode):
                   minimum=0.5, maximum=120.0),
         ParamSpec("rotation_speed", 0.3, "Base turn speed (rad/s).", minimum=0.05, maximum=1.0),
         ParamSpec("rotation_angle_deg", 45.0, "Size of one base turn (degrees).", minimum=1.0, maximum=180.0),
+        ParamSpec("base_command_interval", 0.2, "Time between velocity commands while a base turn runs (s); "
+                  "nothing goes to the base between turns but one stop at each turn's end.",
+                  minimum=0.02, maximum=0.9),
         ParamSpec("home_speed", 0.2, "Speed of the return to the home pose.", minimum=0.01, maximum=1.0),
         ParamSpec("feedback_rate", 2.0, "Action feedback rate (Hz).", minimum=0.1, maximum=30.0),
         ParamSpec("limbs_file", "", "Limb definitions (empty: the package's data/limbs.yaml)."),
@@ -65,6 +68,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
         self._led_stop = threading.Event()
         self._led_thread: Optional[threading.Thread] = None
         self._leds_wanted = False
+        self._base_moving = False   # this node's last base command was a turn
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
@@ -86,7 +90,8 @@ class AnimateBehaviorNode(DecLifecycleNode):
             update_rate=params["gesture_update_rate"], smoothing=params["gesture_smoothing_factor"],
             interval_min=params["gesture_interval_min"], interval_max=params["gesture_interval_max"],
             rotation_interval=params["gesture_rotation_interval"], rotation_speed=params["rotation_speed"],
-            rotation_angle=params["rotation_angle_deg"] * 3.141592653589793 / 180.0)
+            rotation_angle=params["rotation_angle_deg"] * 3.141592653589793 / 180.0,
+            base_command_interval=params["base_command_interval"])
 
     def start(self) -> None:
         # the joints only while a goal runs (the animator starts from them): an idle 50 Hz subscription
@@ -95,10 +100,13 @@ class AnimateBehaviorNode(DecLifecycleNode):
                                               self.interface_qos("joint_states"))
         self.loop = PeriodicThread(self.params["gesture_update_rate"], self._tick, "animate_behavior",
                                    on_error=lambda e: self.get_logger().error(f"animation tick: {e}")).start()
+        if self.params["led_enabled"]:
+            self._start_leds()   # the eye cascade runs from activate, whatever the body does
 
     def stop(self) -> None:
         self.server.stop_active()
         self._halt(go_home=False)
+        self._stop_leds()
         if self.loop is not None:
             self.loop.stop()
             self.loop = None
@@ -124,7 +132,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
 
     @staticmethod
     def _validate(goal) -> Optional[str]:
-        mode = goal.behavior_type.strip().lower()
+        mode = goal.behavior_type.strip().lower() or "all"
         if mode not in MODES:
             return f"behavior_type '{goal.behavior_type}' is not one of {', '.join(MODES)}"
         if not 0.0 <= goal.selected_range <= 1.0:
@@ -143,7 +151,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
 
     def _execute_goal(self, ctx):
         goal = ctx.goal
-        mode = goal.behavior_type.strip().lower()
+        mode = goal.behavior_type.strip().lower() or "all"    # empty: everything
         seed = self.params["seed"] if self.params["seed"] >= 0 else None
         animator = Animator(self.data, mode, goal.selected_range, self.settings, time.monotonic(),
                             self.current, seed)
@@ -151,8 +159,6 @@ class AnimateBehaviorNode(DecLifecycleNode):
             self.animator = animator
         self.get_logger().info(f"animating '{mode}' (range {goal.selected_range:.2f}, "
                                f"{goal.duration_seconds or 'until cancelled'} s)")
-        if self.params["led_enabled"] and mode != "home":
-            self._start_leds()
         try:
             while not ctx.stop_requested:
                 if mode == "home" and animator.at_home():
@@ -182,16 +188,18 @@ class AnimateBehaviorNode(DecLifecycleNode):
         if names:
             self.joint_pub.publish(JointAnglesWithSpeed(joint_names=names, joint_angles=[float(a) for a in angles],
                                                         speed=float(self.params["gesture_motion_speed"])))
-        if animator.rotation:
+        if wz is not None:
             twist = Twist()
             twist.angular.z = float(wz)
             self.cmd_pub.publish(twist)
+            self._base_moving = wz != 0.0
 
     def _halt(self, go_home: bool) -> None:
-        """Stop motion now: zero the base, LEDs off, optionally send the home pose."""
-        self._stop_leds()
-        if self.cmd_pub is not None and self.cmd_pub.is_activated:
+        """Stop motion now: stop the base if this node turned it, optionally send the home pose (the LED
+        cascade is independent of the body and runs until deactivate)."""
+        if self._base_moving and self.cmd_pub is not None and self.cmd_pub.is_activated:
             self.cmd_pub.publish(Twist())
+        self._base_moving = False
         if go_home and self.joint_pub is not None and self.joint_pub.is_activated:
             names, angles = [], []
             for limb in self.data.limbs.values():
@@ -225,23 +233,37 @@ class AnimateBehaviorNode(DecLifecycleNode):
         if self._led_thread is not threading.current_thread():
             self._led_thread.join(timeout=2.0)
         self._led_thread = None
-        self._send_leds(("FaceLeds",), 0.0, 0.0)
+        time.sleep(self.params["led_fade_duration"])   # the last fades sent end before the eyes go dark
+        calls = self._send_leds(("FaceLeds",), 0.0, 0.0)
+        end = time.monotonic() + 1.0
+        while calls and time.monotonic() < end and not all(c.poll().done for c in calls):
+            time.sleep(0.01)
 
-    def _send_leds(self, leds, intensity: float, fade: float) -> None:
+    def _send_leds(self, leds, intensity: float, fade: float) -> list:
+        """Send one RunLed goal per LED (the bridge runs them side by side); returns the calls."""
         if self.led_client is None or not self.led_client.server_is_ready():
-            return
+            return []
+        calls = []
         for led in leds:
             goal = RunLed.Goal(target=led, mode=RunLed.Goal.MODE_RGB_FADE if fade > 0 else RunLed.Goal.MODE_RGB,
                                color=ColorRGBA(r=intensity, g=intensity, b=intensity, a=1.0), duration=float(fade))
-            ActionCall(self.led_client, goal, server_timeout=0.5).poll()   # fire and forget
+            call = ActionCall(self.led_client, goal, server_timeout=0.5)
+            call.poll()   # sent now; the cascade does not wait for it
+            calls.append(call)
+        return calls
 
     def _led_loop(self) -> None:
         p = self.params
         steps, length = led_cycle(self.data.led_layers, p["led_white_step"], p["led_dark_step"],
                                   p["led_fade_duration"], p["led_white_hold"], p["led_dark_pause"])
-        if not self.led_client.wait_for_server(timeout_sec=2.0):
-            self.get_logger().warning(f"LED server {self.interface('run_led')} not available: no LED cascade")
-            return
+        told = False
+        while not self.led_client.wait_for_server(timeout_sec=1.0):
+            if not told:
+                self.get_logger().warning(f"LED server {self.interface('run_led')} not available yet: "
+                                          f"the LED cascade starts when it appears")
+                told = True
+            if self._led_stop.is_set():
+                return
         while not self._led_stop.is_set():
             t0 = time.monotonic()
             for step in steps:

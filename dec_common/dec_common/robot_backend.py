@@ -26,6 +26,16 @@ class Odometry:
 
 
 @dataclass
+class ImuReading:
+    """An inertial unit in its own frame (x forward, y left, z up): orientation as roll, pitch, yaw (rad;
+    None when the unit does not estimate it), angular velocity (rad/s), linear acceleration including
+    gravity (m/s^2)."""
+    orientation_rpy: Optional[tuple[float, float, float]]
+    angular_velocity: tuple[float, float, float]
+    linear_acceleration: tuple[float, float, float]
+
+
+@dataclass
 class ImageFace:
     """A face as it appears in one image (pixels; depth along the optical axis in metres)."""
     id: str
@@ -123,8 +133,11 @@ class RobotBackend(ABC):
 
     @abstractmethod
     def say(self, text: str, animated: bool = False, body_language: str = "contextual",
-            should_stop: Callable[[], bool] = lambda: False) -> float:
-        """Speak with the robot's own synthesiser, blocking until done; returns seconds spoken."""
+            should_stop: Callable[[], bool] = lambda: False,
+            on_word: Optional[Callable[[str, str], None]] = None) -> float:
+        """Speak with the robot's own synthesiser, blocking until done; returns seconds spoken.
+        ``on_word(word, bookmark)`` is called as each word starts (the synthesiser's word events where it has
+        them, else estimated: dec_common.speech_words); ``text`` may hold NAOqi bookmarks (\\mrk=N\\)."""
 
     @abstractmethod
     def led(self, target: str, mode: int, rgb: tuple[float, float, float], intensity: float,
@@ -155,6 +168,26 @@ class RobotBackend(ABC):
     def laser_geometry(self) -> LaserGeometry:
         """Angles and range limits of the ranges ``laser()`` returns."""
         return PEPPER_LASER
+
+    def imu(self, which: str = "base") -> Optional[ImuReading]:
+        """The latest reading of an inertial unit ('base' or 'torso'), or None when the robot has none."""
+        return None
+
+    def activate(self, awake: bool) -> None:
+        """The bridge was activated (True: a real robot wakes up and stiffens) or deactivated (False); a
+        simulated robot is always ready."""
+
+    def joint_efforts(self) -> dict[str, float]:
+        """Each joint's effort (a real Pepper: motor current, A) by name; empty when not measured."""
+        return {}
+
+    def sonars(self) -> dict[str, float]:
+        """Range (m) of each sonar by name ('front', 'back'); empty when the robot has none."""
+        return {}
+
+    def contacts(self) -> dict[str, bool]:
+        """Whether each bumper and touch sensor is pressed now, by name; empty when there are none."""
+        return {}
 
     def set_microphone_callback(self, callback: Optional[Callable[[np.ndarray, int, list], None]]) -> None:
         """callback(int16 interleaved samples, sample rate, channel map) for each microphone block."""

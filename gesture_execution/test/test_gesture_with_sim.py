@@ -9,9 +9,13 @@ from sensor_msgs.msg import JointState
 from visualization_msgs.msg import Marker
 
 from dec_common.calls import ActionCall, CallState, DecActionClient
+from dec_common.qos import LATCHED_QOS
 from dec_common.pepper import REST_POSE
 from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
 from dec_interfaces.action import Gesture
+from dec_interfaces.msg import AttentionState
+from dec_interfaces.srv import SetAttentionMode
+from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 from gesture_execution.gestures import load_gestures
 from gesture_execution.gesture_execution_node import _package_file
 
@@ -86,12 +90,21 @@ def test_gestures_in_the_simulator(tmp_path):
 
         # pointing: a target to the front left is pointed at with the left arm; the head looks there
         x, y = state["pose"].pose.pose.position.x, state["pose"].pose.pose.position.y
+        state["markers"].clear()
         call = ActionCall(client, Gesture.Goal(gesture_type="deictic", location_x=x + 2.0, location_y=y + 1.0,
                                                location_z=0.8), server_timeout=10.0)
         assert wait_for(lambda: call.poll() is CallState.PENDING and angles()["LShoulderRoll"] > 0.3
                         and angles()["HeadYaw"] > 0.3, 5.0)
         assert call.wait() is CallState.SUCCEEDED and "left arm" in call.result.message
-        assert {m.id for m in state["markers"]} == {0, 1, 2}
+        # the target's markers are published throughout the gesture (about every 0.5 s) and removed at its end
+        time.sleep(0.3)
+        markers = list(state["markers"])
+        assert {m.id for m in markers} == {0, 1, 2}
+        added = [m for m in markers if m.action == Marker.ADD]
+        assert len(added) >= 3 * 4, len(added)
+        stamps = sorted({m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in added})
+        assert stamps[-1] - stamps[0] > 2.0
+        assert [m.action for m in markers[-3:]] == [Marker.DELETE] * 3 and {m.id for m in markers[-3:]} == {0, 1, 2}
 
         # a target behind the robot: the base turns first, points, and turns back
         q = state["pose"].pose.pose.orientation
@@ -110,4 +123,31 @@ def test_gestures_in_the_simulator(tmp_path):
         assert call.state is CallState.SUCCEEDED, call.error
         assert max(turned) > 1.5                                         # it turned round
         assert abs(math.remainder(heading() - heading0, 2 * math.pi)) < 0.1   # and back
+        # without overt_attention it moved the head itself, and said so once
+        assert gestures.output().count("gesture_execution moves the head itself") == 1, gestures.output()[-2000:]
+
+        # with overt_attention running, pointing asks it to look at the target and restores its mode;
+        # gesture_execution sends no head command of its own
+        requests, head_commands = [], []
+
+        def set_mode(request, response):
+            requests.append((request.mode, request.location_x, request.location_y, request.location_z))
+            response.success, response.message = True, f"mode {request.mode}"
+            return response
+
+        node.create_service(SetAttentionMode, "/overt_attention/set_mode", set_mode)
+        node.create_publisher(AttentionState, "/overt_attention/state", LATCHED_QOS).publish(
+            AttentionState(mode="scanning"))
+        node.create_subscription(JointAnglesWithSpeed, "/joint_angles",
+                                 lambda m: head_commands.append(m) if "HeadYaw" in m.joint_names else None, 10)
+        time.sleep(1.0)
+        x, y = state["pose"].pose.pose.position.x, state["pose"].pose.pose.position.y
+        call = ActionCall(client, Gesture.Goal(gesture_type="deictic", location_x=x + 2.0, location_y=y + 1.0,
+                                               location_z=0.8, gesture_duration=1500), server_timeout=10.0)
+        assert call.wait() is CallState.SUCCEEDED, call.error
+        assert len(requests) == 2, requests
+        assert requests[0][0] == "location"
+        assert requests[0][1:] == pytest.approx((x + 2.0, y + 1.0, 0.8), abs=1e-6)
+        assert requests[1][0] == "scanning"
+        assert head_commands == []
         assert gestures.alive() and bridge.alive()

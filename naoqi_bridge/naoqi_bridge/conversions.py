@@ -17,7 +17,7 @@ from std_msgs.msg import Header
 
 from dec_common.geometry import yaw_quaternion
 from dec_common.pepper import CameraModel, LaserGeometry
-from dec_common.robot_backend import CameraFrame, GroundTruth, ImageFace
+from dec_common.robot_backend import CameraFrame, GroundTruth, ImageFace, ImuReading
 from dec_common.robot_backend import Odometry as OdometryReading
 from dec_common.time_stamps import to_stamp
 from dec_interfaces.msg import Face, FaceDetection, Person, PersonDetection
@@ -150,15 +150,17 @@ IMU_FRAMES = {"torso": "ImuTorsoAccelerometer_frame", "base": "ImuBaseAccelerome
 SONAR_FRAMES = {"front": "SonarFront_frame", "back": "SonarBack_frame"}
 
 
-def imu(which: str, gyro: Sequence[float], accel: Sequence[float], angles: Optional[Sequence[float]]) -> Imu:
-    """A NAOqi inertial unit; ``angles`` (roll, pitch, yaw) give the orientation, None: unknown (covariance -1)."""
-    msg = Imu(header=header(IMU_FRAMES[which]))
-    msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = (float(v) for v in gyro)
-    msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z = (float(v) for v in accel)
-    if angles is None:
+def imu(reading: ImuReading, frame: str) -> Imu:
+    """sensor_msgs/Imu of an inertial reading: orientation from roll, pitch, yaw, or unknown (orientation
+    covariance -1, as REP 145 says) when the unit does not estimate it; other covariances unknown: 0."""
+    msg = Imu(header=header(frame))
+    msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = (float(v) for v in reading.angular_velocity)
+    msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z = (
+        float(v) for v in reading.linear_acceleration)
+    if reading.orientation_rpy is None:
         msg.orientation_covariance[0] = -1.0
     else:
-        r, p, y = (float(a) / 2.0 for a in angles)
+        r, p, y = (float(a) / 2.0 for a in reading.orientation_rpy)
         o = msg.orientation
         o.w = math.cos(r) * math.cos(p) * math.cos(y) + math.sin(r) * math.sin(p) * math.sin(y)
         o.x = math.sin(r) * math.cos(p) * math.cos(y) - math.cos(r) * math.sin(p) * math.sin(y)

@@ -28,7 +28,7 @@ import numpy as np
 
 from dec_common.audio import resample, to_int16
 from dec_common.pepper import PEPPER_FRONT_FOV, CameraModel, LaserGeometry
-from dec_common.robot_backend import BackendError, CameraFrame, Log, Odometry, RobotBackend
+from dec_common.robot_backend import BackendError, CameraFrame, ImuReading, Log, Odometry, RobotBackend
 
 AUDIO_RATE = 48000
 MAX_BUFFER_FRAMES = 16384
@@ -472,8 +472,21 @@ class NaoqiBackend(RobotBackend):
     def move(self, vx, vy, wz) -> None:
         self._call("ALMotion", "move", float(vx), float(vy), float(wz))
 
-    def say(self, text, animated=False, body_language="contextual", should_stop=lambda: False) -> float:
+    def _tts_progress(self) -> Optional[tuple[str, str]]:
+        """(current word, last bookmark) from ALTextToSpeech's ALMemory events; None without ALMemory."""
+        if "ALMemory" not in self._services:
+            return None
+        try:
+            word = self._call("ALMemory", "getData", "ALTextToSpeech/CurrentWord")
+            mark = self._call("ALMemory", "getData", "ALTextToSpeech/CurrentBookMark")
+        except BackendError:
+            return None
+        return str(word or ""), ("" if mark in (None, "", -1) else str(mark))
+
+    def say(self, text, animated=False, body_language="contextual", should_stop=lambda: False,
+            on_word=None) -> float:
         t0 = time.monotonic()
+        last = self._tts_progress() if on_word is not None else None   # what the previous utterance left
         if animated:
             future = self._call("ALAnimatedSpeech", "say", text, {"bodyLanguageMode": body_language or "contextual"},
                                 _async=True)
@@ -488,6 +501,11 @@ class NaoqiBackend(RobotBackend):
                 break
             if not self._connected.is_set():
                 raise BackendError("connection lost while speaking")
+            if last is not None:
+                now = self._tts_progress()
+                if now is not None and now != last and now[0]:
+                    on_word(*now)
+                last = now or last
             time.sleep(0.02)
         if future.hasError():
             raise BackendError(f"speech failed: {future.error()}")
@@ -590,15 +608,16 @@ class NaoqiBackend(RobotBackend):
     def laser_geometry(self) -> LaserGeometry:
         return NAOQI_LASER
 
-    def imu(self, which: str) -> tuple[list[float], list[float], list[float]]:
-        """(angular velocity rad/s, linear acceleration m/s^2, orientation angles rad) of the 'torso' or
-        'base' inertial unit (the base one has no angles: zeros)."""
-        prefix = IMU_PREFIX[which]
+    def imu(self, which: str = "base") -> Optional[ImuReading]:
+        """The 'torso' or 'base' inertial unit from ALMemory (the base one estimates no orientation)."""
+        prefix = IMU_PREFIX.get(which)
+        if prefix is None:
+            return None
         keys = [f"{prefix}/{kind}{axis}/Sensor/Value" for kind in ("Gyroscope", "Accelerometer") for axis in "XYZ"]
         if which == "torso":
             keys += [f"{prefix}/Angle{axis}/Sensor/Value" for axis in "XYZ"]
-        values = [float(v) for v in self._memory(keys)] + [0.0] * (9 - len(keys))
-        return values[0:3], values[3:6], values[6:9]
+        values = [float(v) for v in self._memory(keys)]
+        return ImuReading(tuple(values[6:9]) if which == "torso" else None, tuple(values[0:3]), tuple(values[3:6]))
 
     def sonars(self) -> dict[str, float]:
         """Range (m) of the front and back sonars."""

@@ -45,7 +45,6 @@ PUBLISHERS = {
     "contacts": (KeyValue, "contacts", False),
 }
 GROUND_TRUTH = ("sim_pose", "sim_visitors", "sim_leds", "sim_faces")
-ROBOT_SENSORS = ("imu_torso", "imu_base", "sonar_front", "sonar_back", "contacts")   # a real robot's (naoqi)
 
 
 class NaoqiBridgeNode(DecLifecycleNode):
@@ -75,8 +74,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         self.backend.start()
         self._audio.max_bytes = params["max_audio_file_bytes"]
         wanted = {"compressed": params["publish_compressed"], "depth": params["publish_depth"],
-                  "depth_info": params["publish_depth"], **{k: self.backend.has_ground_truth for k in GROUND_TRUTH},
-                  **{k: hasattr(self.backend, "contacts") for k in ROBOT_SENSORS}}
+                  "depth_info": params["publish_depth"], **{k: self.backend.has_ground_truth for k in GROUND_TRUTH}}
         self._pubs = {key: self.create_lifecycle_publisher(kind, self.interface(logical, compressed),
                                                            self.interface_qos(logical))
                       for key, (kind, logical, compressed) in PUBLISHERS.items() if wanted.get(key, True)}
@@ -89,7 +87,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
                                  for kind, key, callback in services]
         self._action_servers = [
             DecActionServer(self, RunLed, self.interface("run_led"), lambda ctx: run_led(self.backend, ctx.goal),
-                            validate=led_goal_error, preempt=False, callback_group=group),
+                            validate=led_goal_error, preempt=False, concurrent=True,   # fades of several LEDs
+                            callback_group=group),
             DecActionServer(self, PlayAudio, self.interface("play_audio"), self._play_audio, preempt=True,
                             validate=lambda goal: play_goal_error(goal, self._audio), callback_group=group,
                             failure_fields={"status": "failed"}),
@@ -112,15 +111,14 @@ class NaoqiBridgeNode(DecLifecycleNode):
                        in ((p["joint_states_rate"], self._streams.joint_states, "joint_states"),
                            (p["odom_rate"], self._streams.odometry, "odometry"))]
         truth_rate = 10.0 if self.backend.has_ground_truth else 0.0
-        sensor_rate = p["laser_rate"] if hasattr(self.backend, "contacts") else 0.0   # IMU, sonars, contacts
         timers = ((p["laser_rate"], self._streams.laser), (p["camera_fps"], self._streams.camera),
-                  (sensor_rate, self._streams.robot_sensors),
+                  (p["imu_rate"], self._streams.robot_sensors),
                   (10.0, self._watchdog), (truth_rate, self._streams.ground_truth))
         self._bridge_timers = [self.create_timer(1.0 / rate, gate(callback),
                                                  callback_group=MutuallyExclusiveCallbackGroup())
                                for rate, callback in timers if rate > 0]
-        if hasattr(self.backend, "activate"):   # a real robot wakes up (NAOqi refuses motion while it rests)
-            self._calls.safe(lambda: self.backend.activate(True), "wake the robot up")
+        # a real robot wakes up (NAOqi refuses motion while it rests)
+        self._calls.safe(lambda: self.backend.activate(True), "wake the robot up")
         self._speech.start()
         self._gate.open()
 
@@ -143,8 +141,7 @@ class NaoqiBridgeNode(DecLifecycleNode):
         for server in self._action_servers:
             server.stop_active()
         self._calls.safe(lambda: self.backend.move(0.0, 0.0, 0.0), "stop the base")
-        if hasattr(self.backend, "activate"):
-            self.backend.activate(False)
+        self._calls.safe(lambda: self.backend.activate(False), "put the robot to rest")
 
     def release(self) -> None:
         for server in self._action_servers:
@@ -244,7 +241,9 @@ class NaoqiBridgeNode(DecLifecycleNode):
 
     def _speak_feedback(self, ctx):
         ctx.feedback(force=True, started=True)   # the goal is being spoken
-        return speak(self.backend, ctx.goal, lambda: ctx.stop_requested)
+        return speak(self.backend, ctx.goal, lambda: ctx.stop_requested,
+                     lambda word, bookmark: ctx.feedback(force=True, started=True, current_word=word,
+                                                         bookmark=bookmark))
 
 
 def main(args: Optional[list[str]] = None) -> None:

@@ -40,9 +40,8 @@ class SensorStreams:
             self._publish({"joint_states": convert.joint_state(*state, self._efforts())})
 
     def _efforts(self) -> Optional[dict]:
-        """A real robot's motor currents, read at most 10 times a second (one more ALMemory call)."""
-        if not hasattr(self.backend, "joint_efforts"):
-            return None
+        """The joints' efforts where the robot measures them (a real Pepper's motor currents), read at most 10
+        times a second (one more ALMemory call)."""
         now = time.monotonic()
         if now - self._efforts_t >= 0.1:
             self._efforts_t = now
@@ -71,13 +70,13 @@ class SensorStreams:
                                                   jpeg, depth))
 
     def robot_sensors(self) -> None:
-        """A real robot's IMUs, sonars and contact events (pressed / released when a sensor changes)."""
+        """The robot's IMUs, sonars and contact events (pressed / released when a sensor changes): what the
+        backend has of them."""
         messages: dict = {}
         for which in ("torso", "base"):
             reading = self._poll(lambda w=which: self.backend.imu(w), f"imu {which}")
             if reading is not None:
-                gyro, accel, angles = reading
-                messages[f"imu_{which}"] = convert.imu(which, gyro, accel, angles if which == "torso" else None)
+                messages[f"imu_{which}"] = convert.imu(reading, convert.IMU_FRAMES[which])
         sonars = self._poll(self.backend.sonars, "sonars")
         for which, distance in (sonars or {}).items():
             messages[f"sonar_{which}"] = convert.sonar(which, distance)

@@ -236,9 +236,11 @@ def test_laser_imu_sonar_contacts_and_efforts_from_almemory(robot):
     assert ranges[30] == pytest.approx(2.5, abs=0.05)            # straight ahead: the front wall
     assert np.isnan(ranges[15:23]).all() and np.isnan(ranges[38:46]).all()   # blind sectors
     assert np.isfinite(ranges[:15]).sum() >= 12 and np.isfinite(ranges[46:]).sum() >= 12
-    gyro, accel, angles = backend.imu("torso")
-    assert accel[2] == pytest.approx(-9.81) and gyro == [0.0, 0.0, 0.0]
-    assert backend.imu("base")[1][2] == pytest.approx(-9.81)
+    torso = backend.imu("torso")
+    assert torso.linear_acceleration[2] == pytest.approx(-9.81) and torso.angular_velocity == (0.0, 0.0, 0.0)
+    assert torso.orientation_rpy is not None
+    base = backend.imu("base")
+    assert base.linear_acceleration[2] == pytest.approx(-9.81) and base.orientation_rpy is None
     assert backend.sonars()["front"] == pytest.approx(2.43)
     assert set(backend.contacts().values()) == {False} and "bumper_back" in backend.contacts()
     assert backend.joint_efforts()["HeadYaw"] > 0.0              # stiff motors draw current

@@ -28,6 +28,7 @@ overt_attention:
     saliency_yaw_lim: 1.2
     saliency_pitch_up: 0.3
     saliency_pitch_dn: -0.3
+    face_max_dwell: 6.0
     face_timeout: 2.0
     engaged_priority_bonus: 2.0
     face_switch_cooldown: 1.0
@@ -44,10 +45,15 @@ overt_attention:
     ior_max_suppression: 0.9
     ior_half_life: 3.0
     ior_radius_deg: 15.0
+    location_max_head_yaw: 1.5
+    location_turn_speed: 0.4
     control_rate: 25.0
+    seeking_yaw_range: 1.0
+    seeking_scan_dwell: 1.0
     seeking_timeout: 10.0
     seeking_gaze_duration: 0.5
 attention_visualization:
   ros__parameters:
     show_face_ids: true
     show_depth: true
+    saliency_alpha: 0.4

@@ -6,10 +6,12 @@ import time
 from pathlib import Path
 
 import pytest
+from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 
 from dec_common.calls import CallState, ServiceCall
+from dec_common.geometry import yaw_of
 from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
 from dec_interfaces.msg import AttentionState, FaceDetection
 from dec_interfaces.srv import SetAttentionMode
@@ -65,6 +67,30 @@ def test_follows_visitor_seeks_gaze_and_goes_home(tmp_path):
         assert wait_for(lambda: seen["state"].mode == "seeking" and seen["state"].seeking_status == "succeeded", 10.0)
         assert seen["state"].gaze_established
 
+        # location mode: a point behind the robot is beyond the head's reach, so the base turns toward it
+        # until the head can look there; then the base stops
+        poses = []
+        node.create_subscription(Odometry, "/sim/robot_pose", poses.append, 10)
+        assert wait_for(lambda: poses, 5.0)
+        p0 = poses[-1].pose.pose
+        heading0 = yaw_of(p0.orientation)
+        behind = (p0.position.x - 2.0 * math.cos(heading0), p0.position.y - 2.0 * math.sin(heading0), 1.0)
+        call = ServiceCall(mode, SetAttentionMode.Request(mode="location", location_x=behind[0], location_y=behind[1],
+                                                          location_z=behind[2]), server_timeout=5.0)
+        assert call.wait() is CallState.SUCCEEDED and call.response.success
+
+        def turned():
+            return abs(math.remainder(yaw_of(poses[-1].pose.pose.orientation) - heading0, 2 * math.pi))
+
+        assert wait_for(lambda: turned() > math.pi - 1.6, 20.0), turned()
+        time.sleep(1.5)
+        settled = turned()
+        time.sleep(1.0)
+        assert abs(turned() - settled) < 0.02                       # stopped, not still turning
+        head = dict(zip(seen["joints"].name, seen["joints"].position))
+        assert abs(math.remainder(heading0 + math.pi - yaw_of(poses[-1].pose.pose.orientation) - head["HeadYaw"],
+                                  2 * math.pi)) < 0.25               # base plus head face the point
+
         enable = node.create_client(SetBool, "/overt_attention/set_enabled")
         call = ServiceCall(enable, SetBool.Request(data=False), server_timeout=5.0)
         assert call.wait() is CallState.SUCCEEDED and call.response.success
@@ -86,7 +112,8 @@ def test_scans_salient_places_in_an_empty_room(tmp_path):
                                ros_args=["-p", "process_hz:=4.0", "-p", "publish_map:=false"]), \
             NodeProcess.module("overt_attention.overt_attention_node",
                                ros_args=attention_args("scanning", "saliency_max_dwell:=1.5",
-                                                       "saliency_min_cooldown:=0.5")), \
+                                                       "saliency_min_cooldown:=0.5", "seeking_timeout:=8.0",
+                                                       "seeking_scan_dwell:=0.5", "seeking_yaw_range:=0.8")), \
             RosHarness() as harness:
         node = harness.make_node("attention_scan_probe")
         states, yaws = [], []
@@ -111,3 +138,12 @@ def test_scans_salient_places_in_an_empty_room(tmp_path):
         # each place the head moves on from is inhibited, and the next place is a different one
         for a, b in zip(attended, attended[1:]):
             assert math.hypot(a[1] - b[1], a[2] - b[2]) > math.radians(5.0), attended
+
+        # seeking in the empty room: the head sweeps the seeking range looking for someone, then fails
+        mode = node.create_client(SetAttentionMode, "/overt_attention/set_mode")
+        call = ServiceCall(mode, SetAttentionMode.Request(mode="seeking"), server_timeout=5.0)
+        assert call.wait() is CallState.SUCCEEDED and call.response.success
+        yaws.clear()
+        assert wait_for(lambda: states and states[-1].mode == "seeking" and states[-1].seeking_status == "failed",
+                        15.0)
+        assert min(yaws) < -0.5 and max(yaws) > 0.5, (min(yaws), max(yaws))     # it looked both ways
