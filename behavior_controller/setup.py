@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer="pepper-tour maintainers",
     maintainer_email="maintainers@pepper-tour.dev",
-    description="The tour orchestrator: BehaviorTree.CPP v4 missions executed on py_trees, DEC node library, knowledge bases.",
+    description="The tour orchestrator: BehaviorTree.CPP v4 missions executed on py_trees, DEC node library, "
+                "knowledge bases.",
     license="Apache-2.0",
     entry_points={"console_scripts": ["behavior_controller = behavior_controller.behavior_controller_node:main"]},
 )

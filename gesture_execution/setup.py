@@ -20,5 +20,6 @@ setup(
     maintainer_email="maintainers@pepper-tour.dev",
     description="Named gestures, deictic pointing with inverse kinematics, bows and nods for Pepper.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["gesture_execution = gesture_execution.gesture_execution_node:main", "gesture_plot = gesture_execution.plot:main"]},
+    entry_points={"console_scripts": ["gesture_execution = gesture_execution.gesture_execution_node:main",
+                                      "gesture_plot = gesture_execution.plot:main"]},
 )

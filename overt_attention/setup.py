@@ -17,5 +17,7 @@ setup(
     maintainer_email="maintainers@pepper-tour.dev",
     description="Overt attention for Pepper: Boolean Map Saliency and attention arbitration (in progress).",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["saliency_node = overt_attention.saliency_node:main", "overt_attention = overt_attention.overt_attention_node:main", "attention_visualization = overt_attention.attention_visualization:main"]},
+    entry_points={"console_scripts": ["saliency_node = overt_attention.saliency_node:main",
+                                      "overt_attention = overt_attention.overt_attention_node:main",
+                                      "attention_visualization = overt_attention.attention_visualization:main"]},
 )

@@ -4,8 +4,7 @@ from pathlib import Path
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 
-from dec_common.messages import (MessageError, fill_message, get_interface, message_from_yaml,
-                                 message_to_dict)
+from dec_common.messages import MessageError, fill_message, get_interface, message_from_yaml, message_to_dict
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("dec_interfaces", "naoqi_bridge_msgs")

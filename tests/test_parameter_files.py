@@ -22,7 +22,7 @@ def parameter_table(node_name: str):
     module = importlib.import_module(scripts[node_name].value.split(":")[0])
     tables = [c.PARAMETERS for _, c in inspect.getmembers(module, inspect.isclass)
               if c.__module__ == module.__name__ and getattr(c, "PARAMETERS", None)]
-    tables += [getattr(module, "PARAMETERS")] if hasattr(module, "PARAMETERS") else []
+    tables += [module.PARAMETERS] if hasattr(module, "PARAMETERS") else []
     assert len(tables) == 1, f"{module.__name__}: expected one parameter table, found {len(tables)}"
     return {spec.name: spec for spec in with_common(tables[0])}
 

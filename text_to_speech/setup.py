@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer="pepper-tour maintainers",
     maintainer_email="maintainers@pepper-tour.dev",
-    description="Speech synthesis for Pepper: espeak-ng, Kokoro-82M, ElevenLabs or NAOqi, played locally or on the robot.",
+    description="Speech synthesis for Pepper: espeak-ng, Kokoro-82M, ElevenLabs or NAOqi, played locally or on "
+                "the robot.",
     license="Apache-2.0",
     entry_points={"console_scripts": ["text_to_speech = text_to_speech.text_to_speech_node:main"]},
 )

@@ -54,7 +54,8 @@ def soak(tours: int, timeout_per_tour: float = 240.0) -> dict:
         proc = subprocess.Popen(
             [sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir", str(run_dir),
              "--set", f"behavior_controller.environment_knowledge_base={kb}",
-             "--set", "behavior_controller.exit_when_done=false", "--set", "behavior_controller.restart_when_done=true"],
+             "--set", "behavior_controller.exit_when_done=false",
+             "--set", "behavior_controller.restart_when_done=true"],
             stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
         snapshots: list[dict] = []
         try:
@@ -84,7 +85,7 @@ def report(result: dict) -> tuple[str, bool]:
     first, last = snaps[0], snaps[-1]
     ok = True
     lines = [f"tours {first['tour']} -> {last['tour']}",
-             f"| node | RSS first (MB) | RSS last (MB) | growth | fds | threads | restarted |",
+             "| node | RSS first (MB) | RSS last (MB) | growth | fds | threads | restarted |",
              "|---|---|---|---|---|---|---|"]
     for node, a in sorted(first["nodes"].items()):
         b = last["nodes"].get(node)

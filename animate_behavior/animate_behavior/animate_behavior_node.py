@@ -4,6 +4,7 @@ from __future__ import annotations
 import threading
 import time
 from typing import Any, Optional
+
 from geometry_msgs.msg import Twist
 from rclpy.callback_groups import ReentrantCallbackGroup
 from sensor_msgs.msg import JointState

@@ -1,6 +1,7 @@
 """Benchmark: the animation loop's period jitter at 30 Hz (the loop thread, with a publishing callback)."""
 import json
 import time
+from pathlib import Path
 
 import numpy as np
 import rclpy
@@ -9,7 +10,6 @@ from animate_behavior.animator import Animator, AnimatorSettings
 from animate_behavior.limbs import load_limbs
 from dec_common.periodic import PeriodicThread
 from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
-from pathlib import Path
 
 
 def main():

@@ -73,7 +73,7 @@ def test_base_turns_alternate(data):
     ticks = run(animator, 20.0, rate=50.0)
     turning = [(t, wz) for t, (_, _, wz) in ticks if wz]
     signs = []
-    for t, wz in turning:
+    for _t, wz in turning:
         if not signs or math.copysign(1, wz) != signs[-1]:
             signs.append(math.copysign(1, wz))
     assert signs[:3] == [1.0, -1.0, 1.0]
@@ -134,6 +134,7 @@ def test_idle_breathes_slowly_with_a_small_motion_and_leaves_the_head_alone(data
 
 def test_an_empty_behavior_type_means_all_and_idle_is_accepted():
     from types import SimpleNamespace
+
     from animate_behavior.animate_behavior_node import AnimateBehaviorNode
     goal = SimpleNamespace(behavior_type="", selected_range=0.5, duration_seconds=0.0)
     assert AnimateBehaviorNode._validate(goal) is None

@@ -167,7 +167,8 @@ class Gesture(ActionLeaf):
             what = " ".join(w for w in (kind, self.get_input("gesture_name")) if w)
         self.context.host.event("info", self.path, "robot_gesture", what)
         return G.Goal(gesture_type=kind, gesture_name=self.get_input("gesture_name"),
-                      gesture_duration=self.get_input("gesture_duration"), bow_nod_angle=self.get_input("bow_nod_angle"),
+                      gesture_duration=self.get_input("gesture_duration"),
+                      bow_nod_angle=self.get_input("bow_nod_angle"),
                       location_x=self.get_input("location_x"), location_y=self.get_input("location_y"),
                       location_z=self.get_input("location_z"))
 

@@ -6,7 +6,8 @@ Supported: statements separated by ``;`` (or newlines); literals (integers, hex 
 exponent, ``'strings'``, ``true`` / ``false``); variables (blackboard keys, ``@key`` for the root
 blackboard, registered enums); ``:=`` (create or assign), ``=`` (assign an existing entry), ``+= -= *= /=``;
 ``+ - * /``, ``..`` (string concatenation; ``+`` joins two strings too), ``& | ^ ~``, ``== != < > <= >=``
-(chained like BT.CPP: ``a < b < c``), ``&& || !`` (``&&`` binds tighter), ``cond ? a : b``, parentheses. Numbers compare with a
+(chained like BT.CPP: ``a < b < c``), ``&& || !`` (``&&`` binds tighter), ``cond ? a : b``, parentheses.
+Numbers compare with a
 tolerance; a string compared with a number is read as a number (``'true'`` / ``'false'`` as 1 / 0)."""
 from __future__ import annotations
 

@@ -67,7 +67,8 @@ class TourRecord:
             lines.append(f"  tree ticks: {t['ticks']}, period p50 {t['p50_ms']:.1f} ms, p99 {t['p99_ms']:.1f} ms, "
                          f"max {t['max_ms']:.1f} ms, jitter {t['jitter_ms']:.1f} ms")
         if self.run_dir is not None:
-            audio = sorted((self.run_dir / "robot_audio").glob("*.wav")) if (self.run_dir / "robot_audio").is_dir() else []
+            audio_dir = self.run_dir / "robot_audio"
+            audio = sorted(audio_dir.glob("*.wav")) if audio_dir.is_dir() else []
             lines.append(f"  run folder: {self.run_dir} (tour_events.jsonl, transcript.txt, "
                          f"{len(audio)} robot audio file(s))")
             (self.run_dir / "summary.txt").write_text("\n".join(lines) + "\n", encoding="utf-8")

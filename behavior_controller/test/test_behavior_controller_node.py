@@ -1,16 +1,15 @@
 """The behaviour controller node in-process against fake action servers: leaves send goals and the tree
 goes on, a server that is not up fails its leaf with a TourEvent naming it, deactivate cancels the running
 goal, activate starts again from the root, a broken mission fails configure."""
-import time
 
 from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
 
+from behavior_controller.behavior_controller_node import BehaviorControllerNode, tick_statistics
 from dec_common.action_server import DecActionServer
 from dec_common.testing import RosHarness, wait_for
 from dec_interfaces.action import TTS, Gesture
 from dec_interfaces.msg import TourEvent
-from behavior_controller.behavior_controller_node import BehaviorControllerNode, tick_statistics
 
 MISSION = '''<root BTCPP_format="4" main_tree_to_execute="Main">
   <BehaviorTree ID="Main">

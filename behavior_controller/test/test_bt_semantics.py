@@ -1,13 +1,28 @@
 """Controls and decorators against BehaviorTree.CPP's semantics, with scripted children."""
-import pytest
 from py_trees.common import Status
 
-from behavior_controller.blackboard import Blackboard
 from behavior_controller.bt_node import IDLE, BtNode, TreeContext
-from behavior_controller.controls import (Fallback, IfThenElse, Parallel, ReactiveFallback, ReactiveSequence,
-                                          Sequence, SequenceWithMemory, WhileDoElse)
-from behavior_controller.decorators import (Delay, ForceFailure, ForceSuccess, Inverter, KeepRunningUntilFailure,
-                                            Repeat, RetryUntilSuccessful, Sleep, Timeout)
+from behavior_controller.controls import (
+    Fallback,
+    IfThenElse,
+    Parallel,
+    ReactiveFallback,
+    ReactiveSequence,
+    Sequence,
+    SequenceWithMemory,
+    WhileDoElse,
+)
+from behavior_controller.decorators import (
+    Delay,
+    ForceFailure,
+    ForceSuccess,
+    Inverter,
+    KeepRunningUntilFailure,
+    Repeat,
+    RetryUntilSuccessful,
+    Sleep,
+    Timeout,
+)
 
 S, F, R = Status.SUCCESS, Status.FAILURE, Status.RUNNING
 

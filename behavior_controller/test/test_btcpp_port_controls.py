@@ -6,10 +6,27 @@ import pytest
 from py_trees.common import Status
 
 from behavior_controller.bt_node import IDLE, SKIPPED, ControlNode, StatefulAction, TreeContext
-from behavior_controller.bt_testing import (AsyncActionTest, ConditionTest, FakeClock, KeepRunning, Observer,
-                                            SyncActionTest, load_text, register_test_tick)
-from behavior_controller.controls import (SWITCHES, Fallback, IfThenElse, Parallel, ReactiveFallback,
-                                          ReactiveSequence, Sequence, SequenceWithMemory, WhileDoElse)
+from behavior_controller.bt_testing import (
+    AsyncActionTest,
+    ConditionTest,
+    FakeClock,
+    KeepRunning,
+    Observer,
+    SyncActionTest,
+    load_text,
+    register_test_tick,
+)
+from behavior_controller.controls import (
+    SWITCHES,
+    Fallback,
+    IfThenElse,
+    Parallel,
+    ReactiveFallback,
+    ReactiveSequence,
+    Sequence,
+    SequenceWithMemory,
+    WhileDoElse,
+)
 from behavior_controller.library import DEC_LIBRARY
 from behavior_controller.mission_loader import MissionError, Registry
 

@@ -5,8 +5,14 @@ import pytest
 from py_trees.common import Status
 
 from behavior_controller.bt_node import IDLE, SKIPPED, TreeContext
-from behavior_controller.bt_testing import (AsyncActionTest, FakeClock, Observer, SyncActionTest,
-                                            load_text, register_test_tick)
+from behavior_controller.bt_testing import (
+    AsyncActionTest,
+    FakeClock,
+    Observer,
+    SyncActionTest,
+    load_text,
+    register_test_tick,
+)
 from behavior_controller.decorators import Inverter, Repeat, RetryUntilSuccessful, Timeout
 from behavior_controller.library import DEC_LIBRARY
 from behavior_controller.mission_loader import MissionError, Registry

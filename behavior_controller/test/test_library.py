@@ -8,7 +8,6 @@ import pytest
 from py_trees.common import Status
 
 from behavior_controller.bt_node import TreeContext
-from behavior_controller.controls import Sequence
 from behavior_controller.knowledge import KnowledgeManager
 from behavior_controller.library import DEC_LIBRARY, is_affirmative
 from behavior_controller.mission_loader import MissionLoader, Registry

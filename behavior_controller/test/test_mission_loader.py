@@ -1,6 +1,5 @@
 """Loading BT.CPP v4 missions: the shipped ones load (under 200 ms), SubTree remapping and _autoremap,
 include, TreeNodesModel defaults; broken missions are refused with file, line and node path."""
-from pathlib import Path
 
 import pytest
 from py_trees.common import Status

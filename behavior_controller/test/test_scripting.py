@@ -255,7 +255,7 @@ def test_parser_chained_comparison_and_ternary_precedence():
 
 # ---------------------------------------------------------------------- the module's own checks
 def test_syntax_errors_name_the_column():
-    with pytest.raises(ScriptError, match="column 10 \(found the end\)"):
+    with pytest.raises(ScriptError, match=r"column 10 \(found the end\)"):
         parse("a := (1 +")
     with pytest.raises(ScriptError, match="unexpected"):
         parse("a := #")

@@ -14,6 +14,7 @@ from .knowledge import KnowledgeError
 
 def _default_knowledge() -> list[Path]:
     from dec_common.paths import config_dir
+
     from .conversation_manager_node import DEFAULT_KNOWLEDGE
     return [config_dir() / name for name in DEFAULT_KNOWLEDGE]
 

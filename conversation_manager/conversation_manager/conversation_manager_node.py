@@ -119,7 +119,8 @@ class ConversationManagerNode(DecLifecycleNode):
             self.get_logger().warning(f"${settings.api_key_env} is not set: calling {settings.base_url} without "
                                       f"an API key")
         group = ReentrantCallbackGroup()
-        self.tts_pub = self.create_lifecycle_publisher(String, self.interface("tts_input"), self.interface_qos("tts_input"))
+        self.tts_pub = self.create_lifecycle_publisher(String, self.interface("tts_input"),
+                                                       self.interface_qos("tts_input"))
         self.server = DecActionServer(self, ConversationManager, self.interface("conversation_action"), self._execute,
                                       validate=self._validate, callback_group=group)
         self.our_services = [

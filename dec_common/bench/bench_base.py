@@ -6,11 +6,10 @@ import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
-
 from std_msgs.msg import String
 
 from dec_common.qos import COMMAND_QOS
-from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
+from dec_common.testing import LifecycleClient, NodeProcess, RosHarness
 
 
 def percentile(values, q):
@@ -53,7 +52,7 @@ def round_trip(count=300):
 
 def lifecycle_startup():
     t0 = time.perf_counter()
-    with NodeProcess.module("dec_common.heartbeat_node") as proc, RosHarness() as harness:
+    with NodeProcess.module("dec_common.heartbeat_node"), RosHarness() as harness:
         client = LifecycleClient(harness.make_node("probe"), "heartbeat")
         client.wait_for_services(20.0)
         client.change_state("configure")

@@ -7,7 +7,6 @@ import subprocess
 import wave
 from math import gcd
 from pathlib import Path
-from typing import Optional
 
 import numpy as np
 

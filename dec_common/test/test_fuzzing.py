@@ -2,9 +2,7 @@
 import math
 
 import pytest
-
 from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from dec_common.fuzzing import field_strategy, message_strategy
 from dec_common.interfaces import InterfaceRegistry
@@ -52,8 +50,9 @@ def test_field_values_stay_in_the_type(d, f, names, matrix, small):
 def test_hostile_values_are_drawn():
     """Across draws the strategies reach NaN, infinity, empty and non-ASCII strings and unequal arrays."""
     seen = set()
-    from dec_interfaces.action import Gesture
     from sensor_msgs.msg import JointState
+
+    from dec_interfaces.action import Gesture
 
     @settings(max_examples=400, deadline=None, database=None)
     @given(message_strategy(Gesture.Goal), message_strategy(JointState))

@@ -4,8 +4,17 @@ import math
 import numpy as np
 import pytest
 
-from dec_common.mic_array import (FRONT_LEFT, FRONT_RIGHT, PEPPER_CHANNEL_MAP, REAR_LEFT, SPEED_OF_SOUND,
-                                  arrival, azimuth_deg, microphone_positions, render_source, to_head_frame)
+from dec_common.mic_array import (
+    FRONT_LEFT,
+    FRONT_RIGHT,
+    PEPPER_CHANNEL_MAP,
+    SPEED_OF_SOUND,
+    arrival,
+    azimuth_deg,
+    microphone_positions,
+    render_source,
+    to_head_frame,
+)
 
 
 def test_positions_follow_the_channel_map():

@@ -3,8 +3,8 @@ import time
 from types import SimpleNamespace
 
 import pytest
-
 from builtin_interfaces.msg import Time
+
 from dec_common.time_stamps import now_stamp, stamp_from_ns, stamp_ns, stamp_seconds, to_stamp
 
 

@@ -3,17 +3,14 @@ import json
 import os
 import re
 import signal
-import subprocess
 import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
 
 import numpy as np
 from sensor_msgs.msg import Image
 
-from dec_common.qos import SENSOR_QOS
 from dec_common.testing import NodeProcess, RosHarness, wait_for
 from dec_launch.bag import BagPlayer, BagRecorder
 from dec_launch.graph import CliNode
@@ -42,7 +39,7 @@ def launch_benchmarks(folder: Path) -> list:
         for attempt in range(3):
             t1 = time.monotonic()
             os.kill(pid, signal.SIGKILL)
-            marker = f"restart {attempt + 1} of 5"
+            f"restart {attempt + 1} of 5"
             done = wait_for(lambda: (run_dir / "launch.log").read_text().count("node_3 restarted and active")
                             > attempt, 30.0)
             restarts.append(time.monotonic() - t1 if done else float("nan"))

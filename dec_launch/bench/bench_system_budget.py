@@ -7,8 +7,9 @@ and QoS read from the live graph) and callbacks that do nothing, spun the same w
 DecExecutor). Its CPU is what the middleware alone costs for that node's inputs on this machine, its RSS what
 an rclpy process costs before any module code. The subscriptions are read from the graph once, when the
 window opens: a node that subscribes only during goals (OnDemandSubscription) gets a floor with them if a
-goal runs at that moment, so its floor can exceed its own average (each floor's topics are in the JSON). The table puts each node's floor beside its target; a node
-over its target but near its floor is bound by the middleware, not by its own work.
+goal runs at that moment, so its floor can exceed its own average (each floor's topics are in the JSON).
+The table puts each node's floor beside its target; a node over its target but near its floor is bound by
+the middleware, not by its own work.
 
 Peak RSS summed over the nodes counts the shared libraries (Python, rclpy, the DDS) once per process; the
 proportional set size (PSS, shared pages split between their users) is reported beside it as the memory the
@@ -141,7 +142,8 @@ def floor_node(name: str, subscriptions_json: str) -> None:
             for topic, type_name, reliable, transient, depth in subscriptions:
                 qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=max(1, depth),
                                  reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-                                 durability=DurabilityPolicy.TRANSIENT_LOCAL if transient else DurabilityPolicy.VOLATILE)
+                                 durability=(DurabilityPolicy.TRANSIENT_LOCAL if transient
+                                             else DurabilityPolicy.VOLATILE))
                 self.subs.append(self.create_subscription(get_interface(type_name), topic, lambda m: None, qos))
             return TransitionCallbackReturn.SUCCESS
 

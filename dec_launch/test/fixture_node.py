@@ -3,7 +3,6 @@
 Run as a script: python fixture_node.py --ros-args ...
 """
 import sys
-import time
 
 from std_msgs.msg import String
 from std_srvs.srv import SetBool

@@ -109,7 +109,7 @@ def test_play_options_rate_topics_offset(tmp_path):
 def test_cli_record_info_play(tmp_path):
     out = tmp_path / "cli_bag"
     with NodeProcess([sys.executable, "-m", "dec_launch.cli", "topic", "pub", "/bag_cli", "std_msgs/msg/String",
-                      "{data: from cli}", "--rate", "20"]) as pub:
+                      "{data: from cli}", "--rate", "20"]):
         rec = subprocess.run([sys.executable, "-m", "dec_launch.cli", "bag", "record", "/bag_cli", "-o", str(out),
                               "-s", "sqlite3", "--duration", "3"], capture_output=True, text=True, timeout=60)
     assert rec.returncode == 0, rec.stdout + rec.stderr

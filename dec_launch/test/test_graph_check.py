@@ -1,7 +1,7 @@
 """graph check's comparison on constructed graphs (no ROS): every status it can report."""
 from dec_common.interfaces import InterfaceRegistry
-
 from dec_launch.graph_check import Endpoints, GraphSnapshot, check, format_rows
+
 
 def registry():
     return InterfaceRegistry.from_dict({

@@ -98,7 +98,8 @@ class GestureExecutionNode(DecLifecycleNode):
         publisher = self.create_lifecycle_publisher
         self.traj_pub = publisher(JointAnglesTrajectory, self.interface("joint_angles_trajectory"),
                                   self.interface_qos("joint_angles_trajectory"))
-        self.head_pub = publisher(JointAnglesWithSpeed, self.interface("joint_angles"), self.interface_qos("joint_angles"))
+        self.head_pub = publisher(JointAnglesWithSpeed, self.interface("joint_angles"),
+                                  self.interface_qos("joint_angles"))
         self.cmd_pub = publisher(Twist, self.interface("cmd_vel"), self.interface_qos("cmd_vel"))
         self.marker_pub = publisher(Marker, self.interface("gesture_marker"), self.interface_qos("gesture_marker"))
         group = ReentrantCallbackGroup()

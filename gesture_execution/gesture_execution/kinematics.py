@@ -10,7 +10,7 @@ from typing import Mapping, Optional
 import numpy as np
 
 from dec_common import pepper_body
-from dec_common.pepper import JOINTS, REST_POSE
+from dec_common.pepper import JOINTS
 
 SHOULDER = (-0.057, 0.14974, 0.08682)     # torso frame, left arm (right: y negated)
 ELBOW_OFFSET = (0.1812, 0.015, 0.00013)   # bicep frame, left (right: y negated)
@@ -54,7 +54,8 @@ def _arm(side: str) -> str:
 
 def pepper_arms_urdf() -> str:
     """The kinematic URDF of Pepper's torso and both arms (no inertias or meshes)."""
-    return f'<?xml version="1.0"?>\n<robot name="pepper_arms">\n  <link name="torso"/>{_arm("L")}{_arm("R")}\n</robot>\n'
+    return (f'<?xml version="1.0"?>\n<robot name="pepper_arms">\n  <link name="torso"/>'
+            f'{_arm("L")}{_arm("R")}\n</robot>\n')
 
 
 @dataclass

@@ -33,7 +33,7 @@ def render(name: str, gestures_file: str, output: str, duration_ms: int = 0) -> 
     fig, (ax_j, ax_p) = plt.subplots(1, 2, figsize=(13, 5))
     for joint in trajectory.joints:
         ax_j.plot(ts, samples[joint], label=joint)
-    for joint, keys, times in zip(trajectory.joints, trajectory.keyframes, trajectory.times):
+    for keys, times in zip(trajectory.keyframes, trajectory.times):
         ax_j.plot(times, keys, "k.", markersize=4)
     ax_j.set(xlabel="time (s)", ylabel="angle (rad)", title=f"{name}: joint trajectories (dots: keyframes)")
     ax_j.legend(fontsize=7, ncol=2)

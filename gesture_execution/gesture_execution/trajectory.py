@@ -9,7 +9,6 @@ import numpy as np
 from dec_common.curves import KeyframeCurve
 from dec_common.pepper import JOINTS, REST_POSE
 
-
 INTERPOLATIONS = ("bezier", "linear", "minimum_jerk")
 MIN_JERK_RATE = 20.0   # keyframes per second of a minimum-jerk trajectory (sent as linear segments)
 

@@ -9,15 +9,15 @@ from sensor_msgs.msg import JointState
 from visualization_msgs.msg import Marker
 
 from dec_common.calls import ActionCall, CallState, DecActionClient
-from dec_common.qos import LATCHED_QOS
 from dec_common.pepper import REST_POSE
+from dec_common.qos import LATCHED_QOS
 from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
 from dec_interfaces.action import Gesture
 from dec_interfaces.msg import AttentionState
 from dec_interfaces.srv import SetAttentionMode
-from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
-from gesture_execution.gestures import load_gestures
 from gesture_execution.gesture_execution_node import _package_file
+from gesture_execution.gestures import load_gestures
+from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 
 pytestmark = pytest.mark.process
 ARM_JOINTS = [f"{s}{j}" for s in "LR" for j in ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll")]

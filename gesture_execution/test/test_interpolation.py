@@ -3,8 +3,15 @@ import numpy as np
 import pytest
 
 from dec_common.pepper import JOINTS, REST_POSE
-from gesture_execution.trajectory import (INTERPOLATIONS, JointTrajectory, TrajectoryError, minimum_jerk, sample,
-                                          shaped, validate)
+from gesture_execution.trajectory import (
+    INTERPOLATIONS,
+    JointTrajectory,
+    TrajectoryError,
+    minimum_jerk,
+    sample,
+    shaped,
+    validate,
+)
 
 START = dict(REST_POSE, RElbowRoll=0.2)
 ONE = JointTrajectory(["RElbowRoll"], [[1.0, 0.4]], [[1.0, 2.0]])

@@ -8,8 +8,7 @@ import pytest
 from dec_common.curves import KeyframeCurve
 from dec_common.pepper import JOINTS, REST_POSE
 from gesture_execution.gestures import load_gestures
-from gesture_execution.kinematics import (ELBOW_OFFSET, SHOULDER, arms, head_angles, pepper_arms_urdf,
-                                          world_to_torso)
+from gesture_execution.kinematics import ELBOW_OFFSET, SHOULDER, arms, head_angles, pepper_arms_urdf, world_to_torso
 from gesture_execution.trajectory import TrajectoryError, plan, sample, validate
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "gesture.yaml"
@@ -41,8 +40,8 @@ def test_pitch_down_and_roll_out_move_the_arm_as_naoqi_defines_them(model):
 def test_mirror_symmetry(model):
     angles_r = {"RShoulderPitch": 0.4, "RShoulderRoll": -0.5, "RElbowYaw": 1.0, "RElbowRoll": 0.6, "RWristYaw": 0.3}
     angles_l = {"LShoulderPitch": 0.4, "LShoulderRoll": 0.5, "LElbowYaw": -1.0, "LElbowRoll": -0.6, "LWristYaw": -0.3}
-    r, l = model.position("RPointer", angles_r), model.position("LPointer", angles_l)
-    assert np.allclose(r, l * [1, -1, 1], atol=1e-9)
+    right, left = model.position("RPointer", angles_r), model.position("LPointer", angles_l)
+    assert np.allclose(right, left * [1, -1, 1], atol=1e-9)
 
 
 def test_fk_ik_round_trip(model):

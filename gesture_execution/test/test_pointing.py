@@ -5,8 +5,15 @@ import numpy as np
 import pytest
 
 from gesture_execution.kinematics import TORSO_HEIGHT, world_to_torso
-from gesture_execution.pointing import (HOLD_FRACTIONS, MIN_TURN_SPEED, BaseTurns, arm_name, azimuth_of,
-                                        hold_keyframes, torso_to_world)
+from gesture_execution.pointing import (
+    HOLD_FRACTIONS,
+    MIN_TURN_SPEED,
+    BaseTurns,
+    arm_name,
+    azimuth_of,
+    hold_keyframes,
+    torso_to_world,
+)
 
 TURNS = BaseTurns(max_arm_azimuth=math.radians(75.0), turn_to_azimuth=math.radians(30.0), max_speed=0.4,
                   tolerance=math.radians(2.0))

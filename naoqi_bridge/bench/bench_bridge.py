@@ -12,7 +12,7 @@ from dec_common.time_stamps import stamp_seconds
 
 def joint_states_rate() -> list:
     from sensor_msgs.msg import JointState
-    with NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=["-p", "camera_fps:=15.0"]) as proc, \
+    with NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=["-p", "camera_fps:=15.0"]), \
             RosHarness() as harness:
         node = harness.make_node("bench_probe")
         stamps = []
@@ -41,6 +41,7 @@ def joint_states_rate() -> list:
 
 def qi_round_trip() -> list:
     import qi
+
     from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

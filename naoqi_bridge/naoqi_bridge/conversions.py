@@ -8,7 +8,6 @@ import time
 from typing import Callable, Optional, Sequence
 
 import numpy as np
-
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
 from nav_msgs.msg import Odometry
@@ -154,7 +153,8 @@ def imu(reading: ImuReading, frame: str) -> Imu:
     """sensor_msgs/Imu of an inertial reading: orientation from roll, pitch, yaw, or unknown (orientation
     covariance -1, as REP 145 says) when the unit does not estimate it; other covariances unknown: 0."""
     msg = Imu(header=header(frame))
-    msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = (float(v) for v in reading.angular_velocity)
+    w = msg.angular_velocity
+    w.x, w.y, w.z = (float(v) for v in reading.angular_velocity)
     msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z = (
         float(v) for v in reading.linear_acceleration)
     if reading.orientation_rpy is None:

@@ -5,11 +5,10 @@ from __future__ import annotations
 
 from typing import Any, Optional
 
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
-
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image, Imu, JointState, LaserScan, Range
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -25,8 +24,19 @@ from naoqi_bridge_msgs.msg import AudioBuffer, JointAnglesTrajectory, JointAngle
 from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer, UnloadAudioFile
 
 from .audio_files import AudioFiles, stream_frames
-from .commands import (BaseWatchdog, CommandError, SpeechQueue, backend_call, joint_angles, joint_trajectory,
-                       led_goal_error, play_goal_error, run_led, speak, speech_goal_error)
+from .commands import (
+    BaseWatchdog,
+    CommandError,
+    SpeechQueue,
+    backend_call,
+    joint_angles,
+    joint_trajectory,
+    led_goal_error,
+    play_goal_error,
+    run_led,
+    speak,
+    speech_goal_error,
+)
 from .guarded import GuardedCalls
 from .parameters import PARAMETERS as BRIDGE_PARAMETERS
 from .streams import SensorStreams

@@ -6,7 +6,6 @@ import time
 from typing import Any, Callable, Optional
 
 import numpy as np
-
 from diagnostic_msgs.msg import KeyValue
 
 from dec_common.robot_backend import RobotBackend

@@ -5,9 +5,9 @@ import time
 
 import numpy as np
 import pytest
+from diagnostic_msgs.msg import KeyValue
 from geometry_msgs.msg import Twist, Vector3
 from nav_msgs.msg import Odometry
-from diagnostic_msgs.msg import KeyValue
 from sensor_msgs.msg import Image, Imu, JointState, LaserScan, Range
 from std_msgs.msg import ColorRGBA, String
 
@@ -56,7 +56,8 @@ def test_naoqi_backend_against_fake_naoqi(module_domain, tmp_path):
             node.create_subscription(Image, "/naoqi_driver/camera/front/image_raw",
                                      lambda m: got.__setitem__("image", m), SENSOR_QOS)
             for kind, topic, key in ((LaserScan, "/naoqi_driver/laser", "laser"),
-                                     (Imu, "/naoqi_driver/imu/torso", "imu"), (Range, "/naoqi_driver/sonar/front", "sonar")):
+                                     (Imu, "/naoqi_driver/imu/torso", "imu"),
+                                     (Range, "/naoqi_driver/sonar/front", "sonar")):
                 node.create_subscription(kind, topic, lambda m, k=key: got.__setitem__(k, m), SENSOR_QOS)
             contacts = []
             node.create_subscription(KeyValue, "/naoqi_driver/contacts", contacts.append, 10)

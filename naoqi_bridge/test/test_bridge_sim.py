@@ -9,7 +9,7 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image, Imu, JointState
-from std_msgs.msg import ColorRGBA, String
+from std_msgs.msg import ColorRGBA
 
 from dec_common.audio import wav_bytes
 from dec_common.calls import ActionCall, CallState, DecActionClient, ServiceCall

@@ -10,8 +10,14 @@ import pytest
 
 from dec_common.robot_backend import BackendError
 from dec_common.testing import wait_for
-from naoqi_bridge.naoqi_backend import (DEPTH_OPTICAL_FRAME, NAOQI_LASER, NaoqiBackend, bezier_keys, laser_ranges,
-                                        naoqi_url)
+from naoqi_bridge.naoqi_backend import (
+    DEPTH_OPTICAL_FRAME,
+    NAOQI_LASER,
+    NaoqiBackend,
+    bezier_keys,
+    laser_ranges,
+    naoqi_url,
+)
 from pepper_sim.fake_naoqi import LASER_KEY, LASER_MOUNTS, FakeClient, laser_points, spawn
 
 pytestmark = pytest.mark.process

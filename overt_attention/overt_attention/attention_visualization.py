@@ -40,7 +40,7 @@ def draw_overlay(rgb: np.ndarray, faces: Optional[FaceDetection], peaks: Optiona
             label.append(f"{f.centroid.z:.1f} m")
         label.append("gaze" if f.mutual_gaze else "no gaze")
         cv2.putText(img, " ".join(label), (x0, max(12, y0 - 4)), cv2.FONT_HERSHEY_SIMPLEX, 0.45, color, 1)
-    for i, p in enumerate(peaks.peaks if peaks else []):
+    for _i, p in enumerate(peaks.peaks if peaks else []):
         cv2.drawMarker(img, (int(p.x), int(p.y)), (255, 0, 255), cv2.MARKER_CROSS, 16, 2)
         cv2.putText(img, f"{p.score:.2f}", (int(p.x) + 8, int(p.y) - 8), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
                     (255, 0, 255), 1)

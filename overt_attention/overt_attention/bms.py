@@ -191,7 +191,7 @@ def _reconstruct(seed: np.ndarray, mask: np.ndarray, dilate: bool, check_every: 
     """Grayscale geodesic reconstruction (8-connected) by repeated dilation (erosion) clipped by the mask:
     OpenCV's 3x3 morphology is a few microseconds at 160x120, so iterating to convergence is cheap."""
     current = seed.copy()
-    for i in range(10_000):
+    for _i in range(10_000):
         for _ in range(check_every):
             if dilate:
                 current = np.minimum(cv2.dilate(current, _CROSS8), mask)

@@ -22,8 +22,7 @@ from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks, Sal
 from dec_interfaces.srv import SetAttentionMode
 from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 
-from .attention import (AttentionController, Candidate, HeadHistory, Settings, face_candidates,
-                        peak_candidates)
+from .attention import AttentionController, Candidate, HeadHistory, Settings, face_candidates, peak_candidates
 from .location import LocationTurn, location_angles, location_error
 from .seeking import Seeking
 
@@ -98,11 +97,13 @@ class OvertAttentionNode(DecLifecycleNode):
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
         publisher = self.create_lifecycle_publisher
-        self.head_pub = publisher(JointAnglesWithSpeed, self.interface("joint_angles"), self.interface_qos("joint_angles"))
+        self.head_pub = publisher(JointAnglesWithSpeed, self.interface("joint_angles"),
+                                  self.interface_qos("joint_angles"))
         self.cmd_pub = publisher(Twist, self.interface("cmd_vel"), self.interface_qos("cmd_vel"))
         self.turn = LocationTurn(params["location_max_head_yaw"], params["location_turn_speed"])
         self.target_pub = publisher(Vector3, self.interface("attention_target"), self.interface_qos("attention_target"))
-        self.state_pub = publisher(AttentionState, self.interface("attention_state"), self.interface_qos("attention_state"))
+        self.state_pub = publisher(AttentionState, self.interface("attention_state"),
+                                   self.interface_qos("attention_state"))
         group = ReentrantCallbackGroup()
         self.srvs = [self.create_service(SetBool, self.interface("attention_set_enabled"), self._set_enabled,
                                          callback_group=group),

@@ -3,8 +3,16 @@ import math
 
 import pytest
 
-from overt_attention.attention import (EXPLORE_ID, AttentionController, Candidate, HeadHistory,
-                                       InhibitionOfReturn, Settings, angular_distance, pixel_to_head)
+from overt_attention.attention import (
+    EXPLORE_ID,
+    AttentionController,
+    Candidate,
+    HeadHistory,
+    InhibitionOfReturn,
+    Settings,
+    angular_distance,
+    pixel_to_head,
+)
 
 
 def face(id_, yaw, gaze=False, depth=2.0, score=0.9):

@@ -133,7 +133,8 @@ def test_scans_salient_places_in_an_empty_room(tmp_path):
             return len(attended)
 
         assert wait_for(lambda: collect() >= 4, 40.0), attended
-        print("attended", [(round(t - attended[0][0], 2), round(math.degrees(y)), round(math.degrees(p))) for t, y, p in attended])
+        print("attended", [(round(t - attended[0][0], 2), round(math.degrees(y)), round(math.degrees(p)))
+                           for t, y, p in attended])
         assert max(yaws) - min(yaws) > math.radians(10), (min(yaws), max(yaws))   # the head really moved
         # each place the head moves on from is inhibited, and the next place is a different one
         for a, b in zip(attended, attended[1:]):

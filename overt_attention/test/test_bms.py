@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from skimage import data
 
-from overt_attention.bms import BmsSettings, _border_levels, _channels, depth_weights, find_peaks, saliency_map
+from overt_attention.bms import _border_levels, _channels, depth_weights, find_peaks, saliency_map
 
 
 def reference_surrounded(mask: np.ndarray) -> np.ndarray:
@@ -72,6 +72,7 @@ def test_compiled_paths_equal_the_numpy_ones():
     numpy reconstruction and the BLAS sum give, on photos and on noise."""
     import cv2
     from skimage import data
+
     from overt_attention import bms
     assert bms.HAVE_NUMBA
     rng = np.random.default_rng(1)

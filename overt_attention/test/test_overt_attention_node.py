@@ -3,6 +3,7 @@ enable/disable behave, bad requests are refused."""
 import math
 
 from geometry_msgs.msg import Point
+from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import CameraInfo, JointState
 from std_srvs.srv import SetBool
@@ -14,7 +15,6 @@ from dec_interfaces.msg import AttentionState, Face, FaceDetection
 from dec_interfaces.srv import SetAttentionMode
 from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 from overt_attention.overt_attention_node import OvertAttentionNode
-from rclpy.lifecycle import TransitionCallbackReturn
 
 
 def test_face_tracking_modes_and_services():

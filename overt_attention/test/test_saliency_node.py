@@ -1,6 +1,6 @@
 """saliency_node through ROS: a salient square in a published image comes back as the top peak."""
-import numpy as np
 import cv2
+import numpy as np
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import CompressedImage, Image
 
@@ -12,7 +12,7 @@ from overt_attention.saliency_node import SaliencyNode
 
 def test_saliency_node_publishes_peaks_and_map():
     with RosHarness() as harness:
-        node = harness.add_node(SaliencyNode(context=harness.context, parameter_overrides=[
+        harness.add_node(SaliencyNode(context=harness.context, parameter_overrides=[
             Parameter("process_hz", value=5.0), Parameter("use_depth_weighting", value=False)]))
         probe = harness.make_node("saliency_probe")
         got, maps = [], []

@@ -14,8 +14,16 @@ from dec_common.audio import espeak
 from dec_common.mic_array import render_in_room
 from dec_common.paths import resolve_config_path, workspace_root
 from dec_common.pepper import PEPPER_LASER, REST_POSE, CameraModel, LaserGeometry, colour_camera
-from dec_common.robot_backend import (BackendError, CameraFrame, GroundTruth, ImuReading, Log, Odometry,
-                                      RobotBackend, VisitorTruth)
+from dec_common.robot_backend import (
+    BackendError,
+    CameraFrame,
+    GroundTruth,
+    ImuReading,
+    Log,
+    Odometry,
+    RobotBackend,
+    VisitorTruth,
+)
 from dec_common.speech_words import WordProgress, spoken_text
 
 from .audio import CHANNEL_MAP, MIC_RATE, MicrophoneSim, SpeakerSim

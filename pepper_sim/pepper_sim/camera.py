@@ -18,7 +18,7 @@ from dec_common.occupancy_map import FREE, OccupancyMap
 from dec_common.pepper import CameraModel
 from dec_common.robot_backend import ImageFace
 
-from .scene import Quad, Scene
+from .scene import Scene
 
 TORSO_HEIGHT = pepper_body.TORSO_HEIGHT   # torso above the floor at zero hip/knee angles (m)
 NECK_OFFSET = pepper_body.NECK_OFFSET

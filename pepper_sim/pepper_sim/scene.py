@@ -8,7 +8,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
-from typing import Optional
 
 import numpy as np
 import yaml
@@ -158,7 +157,8 @@ def visitor_texture(photo: str, view: str = "front", shirt: tuple = (60, 70, 120
         upper[y0:y1, x0:x1] = warped
     # crop to the mask's bounding box and scale to 2.5 px/cm: the photo covers the top 0.75 m of the person
     ys, xs = np.nonzero(mask)
-    upper, mask = upper[ys.min():ys.max() + 1, xs.min():xs.max() + 1], mask[ys.min():ys.max() + 1, xs.min():xs.max() + 1]
+    rows, cols = slice(ys.min(), ys.max() + 1), slice(xs.min(), xs.max() + 1)
+    upper, mask = upper[rows, cols], mask[rows, cols]
     top_h = int(0.75 * 250)
     scale = top_h / upper.shape[0]
     top_w = int(upper.shape[1] * scale)

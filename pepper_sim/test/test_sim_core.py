@@ -1,6 +1,5 @@
 """The simulator's core without ROS: joints, base, map, renderer, scenario, LEDs, audio."""
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -43,7 +42,7 @@ def test_trajectory_passes_keyframes_at_their_times(bezier):
     keys, times = [1.2, 0.5, 1.3], [1.0, 2.0, 3.0]
     assert sim.set_trajectory(["RElbowRoll"], [keys], [times], bezier) == 3.0
     seen = []
-    for step in range(300):
+    for _step in range(300):
         sim.step(0.01)
         seen.append(sim.angles["RElbowRoll"])
     for key, t in zip(keys, times):

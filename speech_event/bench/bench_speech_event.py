@@ -92,7 +92,6 @@ def node_cpu_listening(seconds: float = 20.0, node_args: tuple = ()) -> tuple[fl
     """CPU (fractions of a core) of the speech_event process listening to the simulated bridge's empty,
     quietly noisy room (message delivery, VAD, the per-frame publications), and of its floor beside it: an
     empty lifecycle node with the same subscriptions (dec_launch's system budget benchmark's floor node)."""
-    import subprocess
 
     from dec_common.testing import NodeProcess, RosHarness, bring_up
     bridge_args = ["-p", "camera_fps:=0.0", "-p", "laser_rate:=0.0", "-p", "scenario:=empty_room"]
@@ -164,7 +163,7 @@ def main() -> None:
                            words_per_minute=165)          # a 3 s utterance
     speech = visitor(samples, rate)
     latencies, cpu_transcribing, cpu_seconds = [], [], []
-    for run in range(5):
+    for _run in range(5):
         probe = Probe()
         lis = listener(probe)
         block = room(len(speech) / RATE + 1.6, 0.003, rng)

@@ -61,14 +61,14 @@ class Outcome:
 class SpeechListener:
     """Voice activity, recognition and direction over a stream of interleaved int16 buffers."""
 
-    def __init__(self, vad, recognizer, config: VadConfig = VadConfig(), callbacks: Callbacks = Callbacks(),
+    def __init__(self, vad, recognizer, config: Optional[VadConfig] = None, callbacks: Optional[Callbacks] = None,
                  channel_mode: str = "front_pair", language: str = "en", direction_enabled: bool = True,
                  direction_period_s: float = 0.25, noise_reduction: str = "off",
                  clock: Callable[[], float] = time.monotonic):
         self.vad = vad
         self.recognizer = recognizer
-        self.config = config
-        self.cb = callbacks
+        self.config = config or VadConfig()
+        self.cb = callbacks or Callbacks()
         self.channel_mode = channel_mode
         self.language = language
         self.direction_enabled = direction_enabled

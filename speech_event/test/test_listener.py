@@ -159,7 +159,7 @@ def test_nobody_speaks_and_short_sounds_do_not_end_the_goal(vad, say):
     result = {}
     goal = threading.Thread(target=lambda: result.update(o=listener.recognize(8.0)))
     goal.start()
-    click = (0.5 * np.sin(2 * np.pi * 300 * np.arange(2400) / 16000)).astype(np.float32)   # 150 ms "ah"
+    (0.5 * np.sin(2 * np.pi * 300 * np.arange(2400) / 16000)).astype(np.float32)   # 150 ms "ah"
     feed(listener, np.concatenate([silence(0.3), say("ah")[:3000], silence(1.2)]), realtime=0.01)
     time.sleep(0.3)
     assert goal.is_alive()                                 # a dropped sound does not answer the goal

@@ -98,8 +98,9 @@ def vad():
     return SileroVad()
 
 
-def segments(vad, audio, config=VadConfig()):
+def segments(vad, audio, config=None):
     """(onset s, end s, transcribe) of each utterance in 16 kHz audio."""
+    config = config or VadConfig()
     vad.reset()
     seg = Segmenter(config)
     out, start = [], None
@@ -151,7 +152,8 @@ def test_noise_alone_is_not_speech(vad):
 
 def test_speech_in_noise_and_clipped_speech_are_found(vad, say):
     speech = say("Please tell me more about this painting")
-    noisy = pad(quiet(1.0, 0.02, 1), speech + np.random.default_rng(2).normal(0, 0.02, len(speech)), quiet(1.5, 0.02, 4))
+    noisy = pad(quiet(1.0, 0.02, 1), speech + np.random.default_rng(2).normal(0, 0.02, len(speech)),
+                quiet(1.5, 0.02, 4))
     assert len(segments(vad, noisy)) == 1
     clipped = np.clip(speech * 20.0, -1.0, 1.0)          # hard clipping, like a visitor shouting into the head
     assert len(segments(vad, pad(quiet(1.0), clipped, quiet(1.5)))) == 1

@@ -6,8 +6,8 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-
 from action_msgs.msg import GoalStatus
+
 from naoqi_bridge_msgs.action import PlayAudio
 from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer, UnloadAudioFile
 from text_to_speech import bridge_audio

@@ -1,7 +1,5 @@
 """The engines produce intelligible speech (length, energy, and what Whisper hears); configuration errors
 say what to install or set; HTTP errors fail the sentence with a clear message."""
-import math
-import os
 
 import numpy as np
 import pytest

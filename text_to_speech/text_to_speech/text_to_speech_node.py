@@ -6,6 +6,7 @@ import os
 import tempfile
 from pathlib import Path
 from typing import Any, Optional
+
 from rclpy.callback_groups import ReentrantCallbackGroup
 from std_msgs.msg import Bool, String
 from std_srvs.srv import SetBool
@@ -18,12 +19,12 @@ from dec_interfaces.action import TTS
 from naoqi_bridge_msgs.action import PlayAudio
 from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer, UnloadAudioFile
 
+from .bridge_audio import BridgeFiles, BridgeStream
 from .elevenlabs_engine import DEFAULT_BASE_URL, OUTPUT_FORMATS, ElevenLabsEngine
 from .engine import EngineError
 from .espeak_engine import EspeakEngine
 from .kokoro_engine import KokoroEngine
 from .pipeline import Hooks, RobotSpeech, SpeechQueue, Utterance, speak
-from .bridge_audio import BridgeFiles, BridgeStream
 from .sinks import AplaySink, WavSink, sound_card_available
 
 ENGINES = ("naoqi_ros", "espeak_local", "espeak_pepper", "kokoro_local", "kokoro_pepper", "elevenlabs_local",
@@ -155,7 +156,8 @@ class TextToSpeechNode(DecLifecycleNode):
     def start(self) -> None:
         self.queue = SpeechQueue(self._speak)
         self.subs = [
-            self.create_subscription(String, self.interface("tts_input"), self._on_text, self.interface_qos("tts_input")),
+            self.create_subscription(String, self.interface("tts_input"), self._on_text,
+                                     self.interface_qos("tts_input")),
             self.create_subscription(Bool, self.interface("voice_activity"), self._on_voice_activity,
                                      self.interface_qos("voice_activity")),
         ]

@@ -4,8 +4,19 @@ from __future__ import annotations
 import argparse
 import time
 
-from ._common import (EXIT_FAIL, EXIT_OK, CliError, add_spin_time, add_subverbs, cli_node, fill, format_message,
-                      get_type, print_names, wait_done)
+from ._common import (
+    EXIT_FAIL,
+    EXIT_OK,
+    CliError,
+    add_spin_time,
+    add_subverbs,
+    cli_node,
+    fill,
+    format_message,
+    get_type,
+    print_names,
+    wait_done,
+)
 
 HELP = "actions"
 USAGE = "dec action list|info|send_goal [--feedback]"
@@ -74,6 +85,7 @@ def _action_ends(cli, name: str) -> tuple[list[str], list[str]]:
 
 def _send_goal(cli, args: argparse.Namespace) -> int:
     from action_msgs.msg import GoalStatus
+
     from dec_common.calls import DecActionClient
     action = get_type(args.action_type)
     goal = fill(action.Goal, args.goal)

@@ -4,8 +4,18 @@ from __future__ import annotations
 import argparse
 import time
 
-from ._common import (EXIT_OK, CliError, add_spin_time, add_subverbs, call_service, cli_node, fill, format_message,
-                      get_type, print_names)
+from ._common import (
+    EXIT_OK,
+    CliError,
+    add_spin_time,
+    add_subverbs,
+    call_service,
+    cli_node,
+    fill,
+    format_message,
+    get_type,
+    print_names,
+)
 
 HELP = "services"
 USAGE = "dec service list|type|call"

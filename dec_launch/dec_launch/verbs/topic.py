@@ -8,8 +8,21 @@ import time
 from collections import deque
 from typing import Any, Optional
 
-from ._common import (EXIT_FAIL, EXIT_OK, EXIT_USAGE, CliError, add_spin_time, add_subverbs, cli_node, dump, fill,
-                      format_message, get_type, print_names, truncate)
+from ._common import (
+    EXIT_FAIL,
+    EXIT_OK,
+    EXIT_USAGE,
+    CliError,
+    add_spin_time,
+    add_subverbs,
+    cli_node,
+    dump,
+    fill,
+    format_message,
+    get_type,
+    print_names,
+    truncate,
+)
 
 HELP = "topics"
 USAGE = "dec topic list|echo|pub|hz|info"
