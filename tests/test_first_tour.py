@@ -1,8 +1,9 @@
 """The first simulated tour end to end, through the same launch profile as `make tour` (tour_sim), with a
 two-exhibit environment knowledge base so it stays short: every node comes up, the running graph matches
 the interface registry (`dec graph check --profile tour_sim`), the mission greets, points at and describes
-each exhibit, says goodbye and ends the launch with exit 0; the run folder keeps the TourEvents, the
-transcript, the summary and the robot's audio."""
+each exhibit, says goodbye and ends the launch with exit 0; on the way it asks whether the visitor wants a
+tour and routes on the intent of the spoken answer, and answers the visitor's question at the end; the run
+folder keeps the TourEvents, the transcript, the summary and the robot's audio."""
 import json
 import subprocess
 import sys
@@ -75,6 +76,12 @@ def test_first_tour_runs_to_the_end(tmp_path):
     for expected in ("mission_started", "visitor_discovered", "robot_gesture", "exhibit_selected",
                      "exhibit_presented", "tour_finished", "mission_finished"):
         assert expected in names, expected
+    # asked whether they want a tour, the visitor's answer was heard and understood as a yes
+    intents = [e["message"] for e in events if e["event"] == "visitor_intent"]
+    assert intents == ["AFFIRMATIVE"], [e for e in events if e["event"] in ("visitor_speech", "visitor_intent")]
+    assert any(e["event"] == "visitor_speech" and "tour" in e["message"].lower() for e in events)
+    # and their question at the end was answered from the knowledge base
+    assert [e["message"] for e in events if e["event"] == "question_answered"], _why(run_dir)
     presented = [e["message"] for e in events if e["event"] == "exhibit_presented"]
     assert presented == ["Smart farming kiosk", "Drone delivery model"]
     finished = [e for e in events if e["event"] == "mission_finished"][-1]

@@ -1,9 +1,11 @@
 <?xml version="1.0"?>
 <!-- The first simulated tour (make tour): what the modules that exist can do. Wait for a visitor while
-     animating, greet with the welcome gesture and speech, present each exhibit from the start pose by
-     pointing at it while describing it, say goodbye. Navigation, listening and conversation join this
-     mission (see dec_tour.xml) as their modules land. Phrases come from the culture knowledge base
-     ({phrase_greeting}, {utility_phrase_1}, ...), exhibits from the environment knowledge base. -->
+     animating, greet with the welcome gesture and speech, ask whether they want a tour and route on the
+     intent of the answer (speech_event hears it, conversation_manager classifies it), present each exhibit
+     from the start pose by pointing at it while describing it, take one question and answer it from the
+     knowledge base, say goodbye. Navigation joins this mission (see dec_tour.xml) when it lands. Phrases
+     come from the culture knowledge base ({phrase_greeting}, {utility_phrase_1}, ...), exhibits from the
+     environment knowledge base. -->
 <root BTCPP_format="4" main_tree_to_execute="FirstTour">
   <BehaviorTree ID="FirstTour">
     <Sequence name="Tour">
@@ -11,7 +13,12 @@
       <SetOvertAttentionMode mode="scanning"/>
       <SubTree ID="DetectVisitor" _autoremap="true"/>
       <SubTree ID="EngageVisitor" _autoremap="true"/>
-      <SubTree ID="PresentExhibits" _autoremap="true"/>
+      <!-- a visitor who declines gets a friendly word instead of the tour; no answer: the tour goes on -->
+      <IfThenElse>
+        <ScriptCondition code="tour_intent != 'NEGATIVE'"/>
+        <SubTree ID="PresentExhibits" _autoremap="true"/>
+        <TTS text="No problem. Enjoy the exhibition, and ask me if you need anything."/>
+      </IfThenElse>
       <SubTree ID="EndTour" _autoremap="true"/>
     </Sequence>
   </BehaviorTree>
@@ -35,7 +42,20 @@
         </ForceSuccess>
         <TTS text="{phrase_greeting}"/>
       </Parallel>
-      <TTS text="Let me show you what we have in this hall."/>
+      <Script code="tour_intent := ''"/>
+      <TTS text="Would you like a tour of the hall?"/>
+      <ForceSuccess>
+        <Sequence name="AskForTour">
+          <GetVisitorResponse timeout="10" visitor_response="{tour_answer}"/>
+          <ConversationManager prompt="{tour_answer}" response="{tour_reply}" intent="{tour_intent}"/>
+          <LogEvent event="visitor_intent" message="{tour_intent}"/>
+        </Sequence>
+      </ForceSuccess>
+      <IfThenElse>
+        <ScriptCondition code="tour_intent != 'NEGATIVE'"/>
+        <TTS text="Let me show you what we have in this hall."/>
+        <AlwaysSuccess/>
+      </IfThenElse>
     </Sequence>
   </BehaviorTree>
 
@@ -71,6 +91,17 @@
   <BehaviorTree ID="EndTour">
     <Sequence>
       <TTS text="{utility_phrase_4}"/>
+      <!-- one question from the visitor, answered from the knowledge base -->
+      <ForceSuccess>
+        <Sequence name="TakeAQuestion">
+          <TTS text="Do you have a question for me?"/>
+          <GetVisitorResponse timeout="10" visitor_response="{question}"/>
+          <ConversationManager prompt="{question}" response="{answer}" intent="{question_intent}"/>
+          <ScriptCondition code="question_intent != 'NEGATIVE' &amp;&amp; question_intent != 'STOP'"/>
+          <LogEvent event="question_answered" message="{question}"/>
+          <TTS text="{answer}"/>
+        </Sequence>
+      </ForceSuccess>
       <Parallel name="Goodbye" success_count="-1" failure_count="1">
         <ForceSuccess>
           <Gesture gesture_type="goodbye" gesture_duration="3000"/>

@@ -30,6 +30,8 @@ overt_attention:
     saliency_pitch_dn: -0.3
     face_max_dwell: 6.0
     face_timeout: 2.0
+    sound_min_confidence: 0.3       # social mode, nobody in view: turn to a located voice this sure
+    sound_max_age: 0.5
     engaged_priority_bonus: 2.0
     face_switch_cooldown: 1.0
     prefer_closer_faces: true

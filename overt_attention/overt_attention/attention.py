@@ -84,6 +84,19 @@ def peak_candidates(peaks: Iterable[Any], intrinsics: Intrinsics, head: tuple[fl
     return out
 
 
+HEAD_YAW_LIMIT = 2.0857
+
+
+def sound_target(azimuth_deg: float, confidence: float, age_s: float, head_yaw: float, min_confidence: float = 0.3,
+                 max_age_s: float = 0.5) -> Optional[float]:
+    """The absolute head yaw that turns towards a voice heard ``age_s`` s ago at ``azimuth_deg`` in the head
+    frame (positive left) while the head was at ``head_yaw``; None when the estimate is too old or unsure."""
+    if not (math.isfinite(azimuth_deg) and math.isfinite(confidence)) or confidence < min_confidence or \
+            age_s > max_age_s:
+        return None
+    return max(-HEAD_YAW_LIMIT, min(HEAD_YAW_LIMIT, head_yaw + math.radians(azimuth_deg)))
+
+
 class HeadHistory:
     """Recent head angles by time, so image detections are turned into head angles with the pose the
     head had when the image was taken (not the pose it has reached since)."""

@@ -6,7 +6,7 @@ import threading
 import time
 from typing import Any, Optional
 
-from geometry_msgs.msg import Twist, Vector3
+from geometry_msgs.msg import Twist, Vector3, Vector3Stamped
 from nav_msgs.msg import Odometry
 from rclpy.callback_groups import ReentrantCallbackGroup
 from sensor_msgs.msg import CameraInfo, JointState
@@ -22,7 +22,15 @@ from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks, Sal
 from dec_interfaces.srv import SetAttentionMode
 from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
 
-from .attention import AttentionController, Candidate, HeadHistory, Settings, face_candidates, peak_candidates
+from .attention import (
+    AttentionController,
+    Candidate,
+    HeadHistory,
+    Settings,
+    face_candidates,
+    peak_candidates,
+    sound_target,
+)
 from .location import LocationTurn, location_angles, location_error
 from .seeking import Seeking
 
@@ -48,6 +56,10 @@ class OvertAttentionNode(DecLifecycleNode):
         ParamSpec("face_max_dwell", 6.0, "A face attended this long without mutual gaze enters inhibition of return "
                   "and is not attended again for its IOR time (s).", minimum=0.5, maximum=120.0),
         ParamSpec("face_timeout", 2.0, "No face for this long: back to saliency (s).", minimum=0.1, maximum=30.0),
+        ParamSpec("sound_min_confidence", 0.3, "Social mode with nobody in view turns to a voice whose direction "
+                  "is at least this sure (0..1).", minimum=0.0, maximum=1.0),
+        ParamSpec("sound_max_age", 0.5, "Oldest sound direction the head still turns to (s).", minimum=0.05,
+                  maximum=5.0),
         ParamSpec("engaged_priority_bonus", 2.0, "Priority factor of mutual-gaze faces.", minimum=1.0, maximum=10.0),
         ParamSpec("face_switch_cooldown", 1.0, "Least time before another face (s).", minimum=0.0, maximum=30.0),
         ParamSpec("prefer_closer_faces", True, "Nearer faces rank higher."),
@@ -87,6 +99,8 @@ class OvertAttentionNode(DecLifecycleNode):
         self._lock = threading.Lock()
         self.faces: Optional[FaceDetection] = None
         self.faces_t = -math.inf
+        self.sound: Optional[Vector3Stamped] = None     # speech_event's latest voice direction
+        self.sound_t = -math.inf
         self.peaks: Optional[SaliencyPeaks] = None
         self.info: Optional[CameraInfo] = None
         self.head_history = HeadHistory()
@@ -122,6 +136,7 @@ class OvertAttentionNode(DecLifecycleNode):
             self._subscribe(SaliencyPeaks, "saliency_peaks", lambda m: setattr(self, "peaks", m)),
             self._subscribe(JointState, "joint_states", self._on_joints),
             self._subscribe(Odometry, "localization", lambda m: setattr(self, "pose", m)),
+            self._subscribe(Vector3Stamped, "speech_direction", self._on_sound),
         ]
         # the intrinsics do not change from frame to frame: camera_info (15 Hz) is taken once, then
         # refreshed every INFO_REFRESH s, instead of costing a subscription all the time
@@ -173,6 +188,17 @@ class OvertAttentionNode(DecLifecycleNode):
 
     def _on_faces(self, msg: FaceDetection) -> None:
         self.faces, self.faces_t = msg, time.monotonic()
+
+    def _on_sound(self, msg: Vector3Stamped) -> None:
+        self.sound, self.sound_t = msg, time.monotonic()
+
+    def _sound_yaw(self, now: float) -> Optional[float]:
+        """Social mode, nobody in view: the head yaw towards the last voice speech_event located."""
+        if self.sound is None:
+            return None
+        return sound_target(self.sound.vector.x, self.sound.vector.z, now - self.sound_t,
+                            self._head_at(self.sound.header.stamp)[0], self.params["sound_min_confidence"],
+                            self.params["sound_max_age"])
 
     def _on_joints(self, msg: JointState) -> None:
         pos = dict(zip(msg.name, msg.position))
@@ -227,6 +253,9 @@ class OvertAttentionNode(DecLifecycleNode):
                 state.target_kind, state.target_id = chosen.kind, chosen.id
                 if mode == "seeking":
                     self._seek(chosen, now)
+            elif mode == "social" and (yaw := self._sound_yaw(now)) is not None:
+                self._send(self.controller.head_command((yaw, self.params["default_pitch"]), "face"), 0.5)
+                state.target_kind, state.target_id = "sound", "voice"
             elif mode == "seeking":
                 self._seek(None, now)
                 point = self.seeking.scan_point(now)

@@ -177,3 +177,12 @@ def test_an_inhibited_face_alone_is_not_attended_again_at_once():
     assert c.select([anna], 2.5, faces_only=True) is None
     assert c.select([anna], 4.0, faces_only=True) is None
     assert c.select([face("anna", -0.6)], 4.5, faces_only=True).yaw == -0.6   # elsewhere: a new place
+
+
+def test_sound_target_turns_towards_a_fresh_confident_voice():
+    from overt_attention.attention import sound_target
+    assert sound_target(30.0, 0.8, 0.1, 0.2) == pytest.approx(0.2 + math.radians(30.0))
+    assert sound_target(-150.0, 0.9, 0.1, -1.5) == pytest.approx(-2.0857)        # clamped to the joint
+    assert sound_target(30.0, 0.1, 0.1, 0.0) is None                             # unsure
+    assert sound_target(30.0, 0.8, 2.0, 0.0) is None                             # too old
+    assert sound_target(float("nan"), 0.8, 0.1, 0.0) is None

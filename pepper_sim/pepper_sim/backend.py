@@ -35,6 +35,8 @@ from .scenario import Scenario, ScenarioRunner, load_scenario
 from .scene import Scene, face_in_texture, load_scene, visitor_texture
 
 WHEEL_RADIUS = 0.07
+#: seconds to wait for the robot's audio to start before a visitor takes an utterance as said
+ROBOT_AUDIO_WAIT = 1.5
 GRAVITY = 9.80665
 PEPPER_VOICE = "en-us+m3"
 
@@ -60,6 +62,7 @@ class SimBackend(RobotBackend):
         self.front_camera = colour_camera(camera_type, width, height)
         self.renderer = Renderer(scene, self.front_camera, background_scale=render_scale)
         self._last_render: Optional[tuple] = None   # (camera pose and billboards, (rgb, depth))
+        self._heard: list[list] = []      # [text, when the robot began saying it, its audio was heard playing]
         self.mic = MicrophoneSim(noise_rms=scenario.room_noise, seed=scenario.seed, chunk_frames=mic_chunk_frames)
         self.speakers = SpeakerSim(Path(run_dir) / "robot_audio" if run_dir else None,
                                    on_sound=self._echo if speaker_echo_gain > 0 else None)
@@ -150,6 +153,7 @@ class SimBackend(RobotBackend):
                 for wheel in self.wheels:
                     self.wheels[wheel] += spin + b.wz * 0.17 / WHEEL_RADIUS * self.physics_dt
                 self.sim_time = now - self._t_start
+                self._hear_robot(now)
                 speech = self.runner.step(self.sim_time, (b.x, b.y), self.physics_dt)
             for visitor, text in speech:
                 self._visitor_speaks(visitor, text)
@@ -230,9 +234,23 @@ class SimBackend(RobotBackend):
         return played
 
     def robot_said(self, text: str) -> None:
-        """Tell the scripted visitors what the robot just finished saying (they may answer)."""
+        """The robot began to say ``text``: the scripted visitors answer once its audio has ended (they do not
+        talk over the robot), or ROBOT_AUDIO_WAIT s later when no robot audio plays (Pepper's own speech)."""
         with self._lock:
-            self.runner.robot_said(text, self.sim_time)
+            self._heard.append([text, time.monotonic(), False])
+
+    def _hear_robot(self, now: float) -> None:
+        """(Physics loop, lock held.) Hand the visitors what the robot has finished saying."""
+        if not self._heard:
+            return
+        playing = self.speakers.playing
+        for item in list(self._heard):
+            text, since, seen = item
+            if playing:
+                item[2] = True
+            elif seen or now - since > ROBOT_AUDIO_WAIT:
+                self._heard.remove(item)
+                self.runner.robot_said(text, self.sim_time)
 
     def led(self, target, mode, rgb, intensity, duration) -> None:
         from naoqi_bridge_msgs.action import RunLed
