@@ -14,7 +14,7 @@ from dec_common.lifecycle_node import NodeInterfaces, declare_parameter_table, s
 from dec_common.parameters import ParamSpec
 from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks
 
-from .saliency_node import image_to_rgb
+from .saliency_node import image_msg_to_rgb
 
 
 def draw_overlay(rgb: np.ndarray, faces: Optional[FaceDetection], peaks: Optional[SaliencyPeaks],
@@ -102,7 +102,7 @@ class AttentionVisualization(Node):
 
     def _on_image(self, msg: Image) -> None:
         try:
-            rgb = image_to_rgb(msg)
+            rgb = image_msg_to_rgb(msg)
         except ValueError as exc:
             self.get_logger().error(str(exc), throttle_duration_sec=5.0)
             return

@@ -10,6 +10,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image
 
+from dec_common import images
 from dec_common.lifecycle_node import NodeInterfaces, declare_parameter_table, spin_node
 from dec_common.parameters import ParameterError, ParamSpec
 from dec_interfaces.msg import SaliencyPeaks, SalientPoint
@@ -21,23 +22,20 @@ PEAK_SPACING_PX = 50.0       # fixed minimum distance between peaks in the full 
 OVERLAY_ALPHA = 0.4
 
 
-def image_to_rgb(msg: Image) -> np.ndarray:
-    """RGB uint8 array of a sensor_msgs/Image (rgb8, bgr8, mono8); ValueError naming the encoding."""
-    data = np.frombuffer(bytes(msg.data), np.uint8)
-    if msg.encoding in ("rgb8", "bgr8"):
-        img = data.reshape(msg.height, msg.step)[:, : msg.width * 3].reshape(msg.height, msg.width, 3)
-        return img if msg.encoding == "rgb8" else img[:, :, ::-1]
-    if msg.encoding == "mono8":
-        return np.repeat(data.reshape(msg.height, msg.step)[:, : msg.width, None], 3, axis=2)
-    raise ValueError(f"unsupported image encoding '{msg.encoding}' (rgb8, bgr8, mono8)")
+def image_msg_to_rgb(msg: Image | CompressedImage) -> np.ndarray:
+    """RGB uint8 array of a raw or compressed colour message (dec_common.images; ValueError on bad input)."""
+    if isinstance(msg, CompressedImage):
+        return images.compressed_to_rgb(msg.data)
+    return images.image_to_rgb(msg.encoding, msg.height, msg.width, msg.step, msg.data)
 
 
-def depth_to_m(msg: Image) -> np.ndarray:
-    if msg.encoding == "16UC1":
-        return np.frombuffer(bytes(msg.data), "<u2").reshape(msg.height, msg.width).astype(np.float32) / 1000.0
-    if msg.encoding == "32FC1":
-        return np.frombuffer(bytes(msg.data), "<f4").reshape(msg.height, msg.width)
-    raise ValueError(f"unsupported depth encoding '{msg.encoding}' (16UC1 mm, 32FC1 m)")
+def depth_msg_to_m(msg: Image | CompressedImage) -> np.ndarray:
+    """Depth in metres (0 where invalid) of a raw or compressedDepth message."""
+    if isinstance(msg, CompressedImage):
+        depth = images.compressed_depth_to_m(msg.format, msg.data)
+    else:
+        depth = images.depth_to_m(msg.encoding, msg.height, msg.width, msg.step, msg.data)
+    return np.nan_to_num(depth, nan=0.0)
 
 
 class SaliencyNode(Node):
@@ -73,9 +71,10 @@ class SaliencyNode(Node):
                                      names.qos("color_image"))
         else:
             self.create_subscription(Image, color, lambda m: self._store("color", m), names.qos("color_image"))
-        if p["use_depth_weighting"]:
-            self.create_subscription(Image, names.name("depth_image"), lambda m: self._store("depth", m),
-                                     names.qos("depth_image"))
+        if p["use_depth_weighting"]:   # compressed input: the compressedDepth stream beside the depth image
+            self.create_subscription(CompressedImage if p["use_compressed"] else Image,
+                                     names.name("depth_image", compressed=p["use_compressed"]),
+                                     lambda m: self._store("depth", m), names.qos("depth_image"))
         self.peaks_pub = self.create_publisher(SaliencyPeaks, names.name("saliency_peaks"), names.qos("saliency_peaks"))
         self.map_pub = self.create_publisher(CompressedImage, names.name("saliency_map"), names.qos("saliency_map")) \
             if p["publish_map"] else None
@@ -92,13 +91,7 @@ class SaliencyNode(Node):
         if color is None:
             return
         try:
-            if isinstance(color, CompressedImage):
-                bgr = cv2.imdecode(np.frombuffer(bytes(color.data), np.uint8), cv2.IMREAD_COLOR)
-                if bgr is None:
-                    raise ValueError("compressed image could not be decoded")
-                rgb = bgr[:, :, ::-1]
-            else:
-                rgb = image_to_rgb(color)
+            rgb = image_msg_to_rgb(color)
         except ValueError as exc:
             self.get_logger().error(f"saliency: {exc}", throttle_duration_sec=5.0)
             return
@@ -109,7 +102,7 @@ class SaliencyNode(Node):
         if self.map_pub is not None:
             self.map_pub.publish(self._overlay(rgb, sal, peaks, color.header))
 
-    def compute(self, rgb: np.ndarray, depth_msg: Optional[Image]) -> tuple[list, np.ndarray]:
+    def compute(self, rgb: np.ndarray, depth_msg: Optional[Image | CompressedImage]) -> tuple[list, np.ndarray]:
         """(peaks as (x, y, score, depth) in full-image pixels, saliency map at 160x120)."""
         h, w = rgb.shape[:2]
         small = cv2.resize(np.ascontiguousarray(rgb), MAP_SIZE, interpolation=cv2.INTER_AREA)
@@ -117,7 +110,7 @@ class SaliencyNode(Node):
         depth_full = None
         if depth_msg is not None and self.params["use_depth_weighting"]:
             try:
-                depth_full = depth_to_m(depth_msg)
+                depth_full = depth_msg_to_m(depth_msg)
                 depth_small = cv2.resize(depth_full, MAP_SIZE, interpolation=cv2.INTER_NEAREST)
                 sal = sal * depth_weights(depth_small, self.params["depth_min_m"], self.params["depth_max_m"],
                                           self.params["depth_weight_min"])

@@ -92,3 +92,23 @@ def test_compiled_paths_equal_the_numpy_ones():
     flat = (rng.random((500, 40)) > 0.6).astype(np.uint8)
     flat[:, 3] = 0                                          # an empty map adds nothing
     assert np.allclose(bms._normalised_sum(flat), bms._normalised_sum_numpy(flat), atol=1e-5)
+
+
+def test_saliency_reads_raw_and_compressed_colour_and_depth():
+    from sensor_msgs.msg import CompressedImage, Image
+
+    from dec_common.images import encode_compressed_depth
+    from overt_attention.saliency_node import depth_msg_to_m, image_msg_to_rgb
+    mm = np.full((24, 32), 1500, np.uint16)
+    mm[0, 0] = 0                                             # invalid pixel
+    raw = Image(height=24, width=32, encoding="16UC1", step=64, data=mm.tobytes())
+    packed = CompressedImage(format="16UC1; compressedDepth png", data=encode_compressed_depth(mm))
+    for msg in (raw, packed):
+        depth = depth_msg_to_m(msg)
+        assert depth.shape == (24, 32) and depth[0, 0] == 0.0 and np.allclose(depth[1:, 1:], 1.5)
+    rgb = np.zeros((24, 32, 3), np.uint8)
+    rgb[..., 0] = 200
+    ok, jpeg = cv2.imencode(".png", rgb[..., ::-1])
+    for msg in (Image(height=24, width=32, encoding="rgb8", step=96, data=rgb.tobytes()),
+                CompressedImage(format="png", data=jpeg.tobytes())):
+        assert image_msg_to_rgb(msg)[5, 5, 0] == 200
