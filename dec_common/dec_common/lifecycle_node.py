@@ -7,6 +7,9 @@ A subclass lists its parameters once in ``PARAMETERS`` and implements four hooks
 * ``stop()``           - on_deactivate: cancel what ``start`` began
 * ``release()``        - on_cleanup and on_shutdown: destroy what ``acquire`` created
 
+In verbose mode every subscription and lifecycle publisher also logs what it receives and publishes, one line
+per topic every 2 s (``dec_common.verbose``).
+
 Cross-node names come from the interface registry (config/interfaces.yaml): ``self.interface("tts_action")``
 gives the ROS name for this node (camera topics by its ``camera_type`` parameter, per-node
 ``interface_overrides`` applied) and ``self.interface_qos(...)`` its QoS profile.
@@ -29,6 +32,7 @@ from .interfaces import InterfaceError, InterfaceRegistry
 from .log_levels import log_at
 from .parameters import ParameterError, ParamSpec, validate_all, with_common
 from .qos import profile as qos_profile
+from .verbose import TrafficLog
 
 _TRANSITION_IDS = {
     Transition.TRANSITION_CONFIGURE, Transition.TRANSITION_CLEANUP, Transition.TRANSITION_ACTIVATE,
@@ -122,6 +126,23 @@ class DecLifecycleNode(LifecycleNode):
         if self.interfaces is None:
             raise RuntimeError("interface() is available from configure on")
         return self.interfaces.name(logical, compressed)
+
+    # ------------------------------------------------------------------ verbose mode's traffic log
+    def create_subscription(self, msg_type, topic, callback, qos_profile, **kwargs):
+        """rclpy's, with what arrives logged (throttled per topic) in verbose mode."""
+        if self.verbose:
+            callback = self._traffic().wrap_callback(self.resolve_topic_name(topic), callback)
+        return super().create_subscription(msg_type, topic, callback, qos_profile, **kwargs)
+
+    def create_lifecycle_publisher(self, *args, **kwargs):
+        """rclpy's, with what is published logged (throttled per topic) in verbose mode."""
+        publisher = super().create_lifecycle_publisher(*args, **kwargs)
+        return self._traffic().wrap_publisher(publisher) if self.verbose else publisher
+
+    def _traffic(self) -> TrafficLog:
+        if getattr(self, "_traffic_log", None) is None:
+            self._traffic_log = TrafficLog(self.get_logger().info)
+        return self._traffic_log
 
     def interface_qos(self, logical: str):
         """The QoS profile the registry gives a topic."""

@@ -101,6 +101,9 @@ class AttentionVisualization(Node):
         self.saliency = grey
 
     def _on_image(self, msg: Image) -> None:
+        # the overlay is a debug image: drawn only for a subscriber or in verbose mode
+        if not self.params["verbose_mode"] and self.pub.get_subscription_count() == 0:
+            return
         try:
             rgb = image_msg_to_rgb(msg)
         except ValueError as exc:

@@ -99,7 +99,8 @@ class SaliencyNode(Node):
         msg = SaliencyPeaks(header=color.header)
         msg.peaks = [SalientPoint(x=float(x), y=float(y), score=float(s), depth=float(d)) for x, y, s, d in peaks]
         self.peaks_pub.publish(msg)
-        if self.map_pub is not None:
+        # the annotated map is a debug image: drawn only for a subscriber or in verbose mode
+        if self.map_pub is not None and (self.params["verbose_mode"] or self.map_pub.get_subscription_count() > 0):
             self.map_pub.publish(self._overlay(rgb, sal, peaks, color.header))
 
     def compute(self, rgb: np.ndarray, depth_msg: Optional[Image | CompressedImage]) -> tuple[list, np.ndarray]:
