@@ -21,8 +21,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def find_benchmarks(pattern: str) -> list[Path]:
+    """Benchmark scripts whose path contains one of the comma-separated ``pattern`` parts."""
     found = sorted(ROOT.glob("*/bench/bench_*.py"))
-    return [p for p in found if pattern in str(p.relative_to(ROOT))]
+    parts = [part for part in pattern.split(",") if part] or [""]
+    return [p for p in found if any(part in str(p.relative_to(ROOT)) for part in parts)]
 
 
 def script_timeout(path: Path, default: float) -> float:
@@ -67,7 +69,7 @@ def kept_history(results_md: Path) -> str:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("-k", "--filter", default="", help="only benchmarks whose path contains this")
+    parser.add_argument("-k", "--filter", default="", help="only benchmarks whose path contains this (comma-separated: any of them)")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per benchmark script")
     args = parser.parse_args()
     benches = find_benchmarks(args.filter)
