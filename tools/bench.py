@@ -69,7 +69,8 @@ def kept_history(results_md: Path) -> str:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("-k", "--filter", default="", help="only benchmarks whose path contains this (comma-separated: any of them)")
+    parser.add_argument("-k", "--filter", default="",
+                        help="only benchmarks whose path contains this (comma-separated: any of them)")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per benchmark script")
     args = parser.parse_args()
     benches = find_benchmarks(args.filter)
