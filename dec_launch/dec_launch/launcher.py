@@ -212,8 +212,8 @@ class Launcher:
         deadline = time.monotonic() + DISCOVERY_WAIT
         while time.monotonic() < deadline and found != wanted:
             names = {(ns.rstrip("/") + "/" + n) for n, ns in self._ros_node.get_node_names_and_namespaces()}
-            if wanted & names and not found:   # the others follow within one announcement period (3 s)
-                deadline = time.monotonic() + DISCOVERY_WAIT
+            if wanted & names and not found:   # the others follow within an announcement period or two
+                deadline = time.monotonic() + 2 * DISCOVERY_WAIT
             found = wanted & names
             time.sleep(0.1)
         if found:

@@ -87,7 +87,7 @@ def _streams(backend, seconds: float) -> list[Check]:
                         f"{seen} of {backend.laser_geometry().beams} beams with a return, {rate:.1f} scans/s read",
                         "the laser keys are missing in ALMemory: is the base's laser enabled (Settings)?"))
     try:
-        gyro, accel, _ = backend.imu("torso")
+        accel = backend.imu("torso").linear_acceleration
         sonar = backend.sonars()
         checks.append(Check("IMU and sonars", "ok", f"gravity {accel[2]:.2f} m/s2, sonar front "
                                                     f"{sonar['front']:.2f} m, back {sonar['back']:.2f} m"))
