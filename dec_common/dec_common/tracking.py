@@ -239,3 +239,24 @@ class ByteTracker:
         track.hits += 1
         track.frames_since_update = 0
         track.detection_index = int(di)
+
+
+def tracker_parameters(frame_rate: float = 30.0, what: str = "track") -> tuple:
+    """The tracker's keys as a node's ParamSpecs (track_threshold, track_buffer, match_threshold,
+    frame_rate), so person and face detection declare them alike."""
+    from .parameters import ParamSpec
+    return (
+        ParamSpec("track_threshold", 0.45, f"ByteTrack: scores from here are confident (a new {what} needs 0.1 "
+                  "more).", minimum=0.05, maximum=0.95),
+        ParamSpec("track_buffer", 30, f"ByteTrack: frames a lost {what} is kept (at frame_rate 30).",
+                  minimum=1, maximum=600),
+        ParamSpec("match_threshold", 0.8, "ByteTrack: largest 1 - IoU of a match.", minimum=0.05, maximum=1.0),
+        ParamSpec("frame_rate", frame_rate, "ByteTrack: frame rate the buffer is scaled by.", minimum=1.0,
+                  maximum=120.0),
+    )
+
+
+def tracker_settings(params: dict) -> TrackerSettings:
+    """TrackerSettings from a node's tracker_parameters values."""
+    return TrackerSettings(params["track_threshold"], params["track_buffer"], params["match_threshold"],
+                           params["frame_rate"])

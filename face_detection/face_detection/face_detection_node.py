@@ -21,7 +21,7 @@ from sensor_msgs.msg import CompressedImage, Image
 from dec_common.images import compressed_depth_to_m, compressed_to_rgb, depth_to_m, image_to_rgb
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
-from dec_common.tracking import TrackerSettings
+from dec_common.tracking import tracker_parameters, tracker_settings
 from dec_interfaces.msg import Face, FaceDetection, PersonDetection
 
 from .headpose import GAZE_MODES, PITCH_BIAS_DEG
@@ -84,12 +84,7 @@ class FaceDetectionNode(DecLifecycleNode):
         ParamSpec("sixdrep_model", "", "SixDRepNet360 ONNX file (algorithm sixdrep)."),
         ParamSpec("face_detector_model", "", "Face detector ONNX file (algorithm sixdrep; see README)."),
         ParamSpec("onnx_threads", 1, "onnxruntime threads per model (no spinning).", minimum=1, maximum=4),
-        ParamSpec("track_threshold", 0.45, "ByteTrack (without person detection): confident score.",
-                  minimum=0.05, maximum=0.95),
-        ParamSpec("track_buffer", 30, "ByteTrack: frames a lost face track is kept (at frame_rate 30).",
-                  minimum=1, maximum=600),
-        ParamSpec("match_threshold", 0.8, "ByteTrack: largest 1 - IoU of a match.", minimum=0.05, maximum=1.0),
-        ParamSpec("frame_rate", 15.0, "ByteTrack: the camera's frame rate.", minimum=1.0, maximum=120.0),
+        *tracker_parameters(frame_rate=15.0, what="face track (without person detection)"),
     )
 
     def __init__(self, **kwargs: Any):
@@ -117,8 +112,7 @@ class FaceDetectionNode(DecLifecycleNode):
             prioritize_face_depth=p["prioritize_face_depth"], depth_min_m=p["depth_min_m"],
             depth_max_m=p["depth_max_m"], sixdrep_model=p["sixdrep_model"],
             face_detector_model=p["face_detector_model"], onnx_threads=p["onnx_threads"],
-            tracker=TrackerSettings(p["track_threshold"], p["track_buffer"], p["match_threshold"],
-                                    p["frame_rate"]))
+            tracker=tracker_settings(p))
         self.pipeline = FacePipeline(settings)
         pub = self.create_lifecycle_publisher
         self.faces_pub = pub(FaceDetection, self.interface("faces"), self.interface_qos("faces"))

@@ -21,7 +21,7 @@ from dec_common.images import ImageError, compressed_depth_to_m, compressed_to_r
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
-from dec_common.tracking import ByteTracker, TrackerSettings
+from dec_common.tracking import ByteTracker, tracker_parameters, tracker_settings
 from dec_interfaces.msg import Person, PersonDetection
 
 from .detectors import load_detector
@@ -58,12 +58,7 @@ class PersonDetectionNode(DecLifecycleNode):
                   minimum=0.0, maximum=1.0),
         ParamSpec("depth_core_fraction", 0.4, "Central fraction of a box whose median depth is used.",
                   minimum=0.05, maximum=1.0),
-        ParamSpec("track_threshold", 0.45, "ByteTrack: scores from here are confident (new tracks need 0.1 more).",
-                  minimum=0.05, maximum=0.95),
-        ParamSpec("track_buffer", 30, "ByteTrack: frames a lost track is kept (at frame_rate 30).",
-                  minimum=1, maximum=600),
-        ParamSpec("match_threshold", 0.8, "ByteTrack: largest 1 - IoU of a match.", minimum=0.05, maximum=1.0),
-        ParamSpec("frame_rate", 30.0, "ByteTrack: frame rate the buffer is scaled by.", minimum=1.0, maximum=120.0),
+        *tracker_parameters(frame_rate=30.0, what="track"),
     )
 
     def __init__(self, **kwargs: Any):
@@ -88,8 +83,7 @@ class PersonDetectionNode(DecLifecycleNode):
         model = params["model_path"] or str(package_data_file("person_detection", SHIPPED_MODEL, __file__))
         detector = load_detector(model, params["confidence_threshold"], params["nms_iou_threshold"],
                                  params["target_classes"], params["num_threads"])
-        settings = TrackerSettings(params["track_threshold"], params["track_buffer"], params["match_threshold"],
-                                   params["frame_rate"])
+        settings = tracker_settings(params)
         detector.detect(np.zeros((480, 640, 3), np.uint8))     # the first run allocates: not on a live frame
         self.pipeline = PersonPipeline(detector, ByteTracker(settings), params["depth_core_fraction"])
         self.pairer = StampPairer(params["sync_max_interval"], params["image_timeout"],
