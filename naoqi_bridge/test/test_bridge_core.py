@@ -140,7 +140,8 @@ def test_sensor_streams_over_the_simulator(tmp_path):
     assert published["color"].width == 160 and published["color_info"].k[2] == pytest.approx(79.5)
     assert len(published["laser"].ranges) == 121 and len(published["sim_visitors"].persons) >= 1
     assert published["odom"].header.frame_id == "odom" and "HeadYaw" in published["joint_states"].name
-    backend.robot_said("Would you like a tour?")        # the hook reaches the scripted visitors
+    backend.robot_said("Would you like a tour?")        # the hook reaches the scripted visitors ...
+    backend._hear_robot(time.monotonic() + 2.0)          # ... once the robot is done (no audio played here)
     assert [text for _, _, text in backend.runner._pending] == ["Yes please, I would love a tour"]
     backend.stop()
 

@@ -111,7 +111,9 @@ def test_map_server_localization_and_navigator(tmp_path):
         probe.create_subscription(OccupancyGrid, "/keepout_filter_mask", lambda m: got.__setitem__("mask", m),
                                   LATCHED_QOS)
         probe.create_subscription(Odometry, "/localization", lambda m: got.__setitem__("loc", m), 10)
-        probe.create_subscription(TFMessage, "/tf", lambda m: got.__setitem__("tf", m), 10)
+        # localization's map -> odom (the toy bridge publishes odom -> base_footprint on /tf too)
+        probe.create_subscription(TFMessage, "/tf", lambda m: got.__setitem__("tf", m) if m.transforms and
+                                  m.transforms[0].header.frame_id == "map" else None, 10)
         probe.create_subscription(Path, "/plan", lambda m: got.__setitem__("plan", m), 10)
         bridge = ToyBridge(probe, room, 1.5, 4.5, 0.0)
         try:

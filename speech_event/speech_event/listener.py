@@ -260,11 +260,17 @@ class SpeechListener:
                     first, target, rec = target + 1, None, None
                 if rec is None and self.clock() >= deadline:
                     return Outcome("timeout", message=f"nobody spoke within {wait:.1f} s")
-                if rec is not None and rec.status in ("done", "error"):
-                    if rec.status == "error":
-                        return Outcome("error", message=rec.reason, utterance=rec.id)
-                    return Outcome("ok", rec.text, rec.confidence, utterance=rec.id)
-                now_status = STATUS_WAITING if rec is None else rec.status
+                outcome = None
+                if rec is not None and rec.status == "error":
+                    outcome = Outcome("error", message=rec.reason, utterance=rec.id)
+                elif rec is not None and rec.status == "done":
+                    outcome = Outcome("ok", rec.text, rec.confidence, utterance=rec.id)
+                if outcome is None:
+                    now_status = STATUS_WAITING if rec is None else rec.status
+                elif status != STATUS_TRANSCRIBING:   # a quick transcription still reports its stage
+                    now_status = STATUS_TRANSCRIBING
+                else:
+                    return outcome
                 if now_status == status:
                     self._lock.wait(poll)
                     continue
