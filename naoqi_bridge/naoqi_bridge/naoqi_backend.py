@@ -14,7 +14,15 @@ What the real API requires, and this backend does (each checked against pepper_s
 - a reconnection unsubscribes the previous video subscribers first; a stream whose subscription fails is
   disabled alone;
 - the microphone channel map follows the head (``ALRobotModel._getMicrophoneConfig``);
-- NAOqi 2.9 is ``tcps://ip:9503`` with a user and password;
+- NAOqi 2.9 is ``tcps://ip:9503`` with a user and password (libqi's client authenticator: ``user`` and
+  ``token``); a refused login is reported as such;
+- ``sendRemoteBufferToOutput`` takes an ALValue (qi signature ``(im)``): the Python binding sends bytes as a
+  binary-safe qi string inside it (naoqi_driver2, in C++, sends a qi::Buffer);
+- joint velocities and efforts are ALMotion's ``Motion/Velocity/Sensor/<joint>`` and
+  ``Motion/Torque/Sensor/<joint>`` ALMemory keys (as naoqi_driver2); without them the velocities are
+  low-passed differences of the positions (VelocityEstimate) and the efforts the motor currents;
+- a link that goes silent (no reply for ``link_timeout``) counts as lost at once: commands are refused with
+  the reason while it is down (nothing is queued to be replayed when it returns) and the bridge reconnects;
 - the robot is woken up (stiff) on activation (``activate(True)``, again after a reconnection while active) and
   put to rest on cleanup; autonomous life and basic awareness are set by parameters on connection."""
 from __future__ import annotations
@@ -48,6 +56,8 @@ MIC_CHANNEL_MAPS = {1: [3, 5, 0, 2], 0: [5, 3, 0, 2]}
 #: names older code used that are not ALLeds names
 LED_ALIASES = {"FaceLedsRight": "RightFaceLeds", "FaceLedsLeft": "LeftFaceLeds", "ChestLed": "ChestLeds",
                "ChestLedRed": "ChestLeds", "ChestLedGreen": "ChestLeds", "ChestLedBlue": "ChestLeds"}
+VELOCITY_KEY, TORQUE_KEY = "Motion/Velocity/Sensor/{}", "Motion/Torque/Sensor/{}"
+CURRENT_KEY = "Device/SubDeviceList/{}/ElectricCurrent/Sensor/Value"
 LASER_KEY = "Device/SubDeviceList/Platform/LaserSensor/{side}/Horizontal/Seg{seg:02d}/{axis}/Sensor/Value"
 #: each laser's pose in base_footprint (x, y, yaw), as naoqi_driver2 places them
 LASER_MOUNTS = {"Right": (-0.018, -0.0899, -1.757), "Front": (0.0562, 0.0, 0.0), "Left": (-0.018, 0.0899, 1.757)}
@@ -134,8 +144,36 @@ def buffer_bytes(value) -> bytes:
         if value.startswith(("b'", 'b"')):   # bytes that went through an untyped (dynamic) signature
             import ast
             return ast.literal_eval(value)
-        return value.encode("latin-1")
+        return value.encode("utf-8", "surrogateescape")   # the binding decodes a valid UTF-8 string to str
     return bytes(value)
+
+
+class VelocityEstimate:
+    """Joint velocities from successive positions, for a robot whose ALMemory has no velocity keys: each
+    reading is stamped at the middle of its call (half the round trip is on each side), the difference over
+    the time between two readings is low-passed with time constant ``tau`` (a 50 Hz difference of sensor
+    angles is noisy), and a gap longer than ``max_gap`` (the link was lost) restarts the estimate at zero."""
+
+    def __init__(self, tau: float = 0.05, max_gap: float = 0.5):
+        self.tau, self.max_gap = tau, max_gap
+        self._angles: dict[str, float] = {}
+        self._velocities: dict[str, float] = {}
+        self._stamp: Optional[float] = None
+
+    def update(self, names: list[str], angles: list[float], stamp: float) -> list[float]:
+        """The velocities (rad/s) at ``stamp`` (s, monotonic) of the joints read at that time."""
+        dt = None if self._stamp is None else stamp - self._stamp
+        if dt is None or dt <= 0 or dt > self.max_gap:
+            if dt is None or dt > self.max_gap or dt < 0:
+                self._velocities = {}
+                self._angles, self._stamp = dict(zip(names, angles)), stamp
+            return [self._velocities.get(n, 0.0) for n in names]
+        alpha = 1.0 - math.exp(-dt / self.tau)
+        for n, a in zip(names, angles):
+            raw = (a - self._angles.get(n, a)) / dt
+            self._velocities[n] = self._velocities.get(n, 0.0) + alpha * (raw - self._velocities.get(n, 0.0))
+        self._angles, self._stamp = dict(zip(names, angles)), stamp
+        return [self._velocities[n] for n in names]
 
 
 def _make_audio_client(backend: "NaoqiBackend"):
@@ -168,7 +206,7 @@ class NaoqiBackend(RobotBackend):
                  reconnect_max_delay: float = 10.0, camera_size: tuple[int, int] = (640, 480), camera_fps: int = 15,
                  microphones: bool = True, cameras: bool = True, call_timeout: float = 2.0, depth: bool = True,
                  wake_up: bool = True, rest_on_cleanup: bool = True, autonomous_life: str = "keep",
-                 basic_awareness: str = "keep"):
+                 basic_awareness: str = "keep", link_timeout: Optional[float] = None):
         self.url = url
         self.user, self.password = user, password
         self.log = log or (lambda level, text: None)
@@ -178,6 +216,8 @@ class NaoqiBackend(RobotBackend):
         self.want_microphones = microphones
         self.want_cameras = cameras
         self.call_timeout = call_timeout
+        # a link with no reply for this long is lost (long enough for a loaded computer's slow replies)
+        self.link_timeout = link_timeout or max(3.0, 1.5 * call_timeout)
         self.want_depth = depth
         self.wake_up, self.rest_on_cleanup = wake_up, rest_on_cleanup
         self.autonomous_life, self.basic_awareness = autonomous_life, basic_awareness
@@ -197,8 +237,11 @@ class NaoqiBackend(RobotBackend):
         self._body_names: list[str] = []
         self._camera_handles: dict[str, str] = {}
         self._mic_callback = None
-        self._last_angles: dict[str, float] = {}
-        self._last_angles_t = 0.0
+        self._velocity_keys: list[str] = []
+        self._effort_keys: list[str] = []
+        self.effort_source = "none"
+        self._estimate = VelocityEstimate()
+        self._last_reply = 0.0   # time.monotonic() of the last reply from the robot
         self.connect_count = 0
 
     @classmethod
@@ -233,7 +276,8 @@ class NaoqiBackend(RobotBackend):
         delay = 0.5
         while not self._stop.is_set():
             if self._connected.is_set():
-                self._stop.wait(0.2)
+                self._watch_link()
+                self._stop.wait(0.1)
                 continue
             self._close_session()
             try:
@@ -245,16 +289,44 @@ class NaoqiBackend(RobotBackend):
                 self._stop.wait(delay)
                 delay = min(self.reconnect_max_delay, delay * 2)
 
+    def _watch_link(self) -> None:
+        """Ask the robot when nothing came back for a while; a link silent for ``link_timeout`` is lost (a
+        network cut leaves the socket open: libqi would notice only much later)."""
+        silent = time.monotonic() - self._last_reply
+        if silent < self.link_timeout / 3:
+            return
+        try:
+            self._call("ALMotion", "robotIsWakeUp", timeout=self.link_timeout)
+        except BackendError:
+            pass
+        silent = time.monotonic() - self._last_reply
+        if silent >= self.link_timeout and self._connected.is_set():
+            self.log("warn", f"the NAOqi link is silent (no reply for {silent:.1f} s): lost; commands are refused "
+                             "until it is back, reconnecting")
+            self._connected.clear()
+
+    def _sync(self, call: Callable, *args, timeout: Optional[float] = None):
+        """A setup call on a proxy, waited at most ``timeout`` (a robot that stops answering cannot hang it)."""
+        return call(*args, _async=True).value(int(1000 * (timeout or max(self.call_timeout, 5.0))))
+
     def _connect(self) -> None:
         import qi
         session = qi.Session()
+        with self._lock:
+            self._session = session   # closed by _close_session if the connection fails
         if self.user:
             session.setClientAuthenticatorFactory(_AuthenticatorFactory(self.user, self.password))
-        session.connect(self.url)
+        try:
+            self._sync(session.connect, self.url)
+        except RuntimeError as exc:
+            if self.url.startswith("tcps") and ("uthenticat" in str(exc) or str(exc).strip() == "disconnected"):
+                raise BackendError(f"NAOqi refused the login of user '{self.user or '(none)'}' ({exc}): check "
+                                   "naoqi_bridge's user and password (NAOqi 2.9 robots need both)") from exc
+            raise
         services = {}
         for name in self.SERVICES:
             try:
-                services[name] = session.service(name)
+                services[name] = self._sync(session.service, name)
             except RuntimeError:
                 if name in ("ALMotion",):
                     raise
@@ -266,22 +338,25 @@ class NaoqiBackend(RobotBackend):
         self._set_robot_state(services)
         if "ALAudioDevice" in services:
             # before any buffer is streamed: the output rate may be left at 16 kHz by another application
-            self._try(lambda: services["ALAudioDevice"].setParameter("outputSampleRate", AUDIO_RATE),
+            self._try(lambda: self._sync(services["ALAudioDevice"].setParameter, "outputSampleRate", AUDIO_RATE),
                       "set the speakers' outputSampleRate to 48000")
         if self.want_microphones and "ALAudioDevice" in services:
-            session.listen(self.LISTEN_URL)   # NAOqi calls processRemote back through this endpoint
-            session.registerService(self.AUDIO_CLIENT, _make_audio_client(self))
+            self._sync(session.listen, self.LISTEN_URL)   # NAOqi calls processRemote back through this endpoint
+            self._sync(session.registerService, self.AUDIO_CLIENT, _make_audio_client(self))
             audio = services["ALAudioDevice"]
-            audio.setClientPreferences(self.AUDIO_CLIENT, AUDIO_RATE, 0, 0)  # all channels, not deinterleaved
-            audio.subscribe(self.AUDIO_CLIENT)
+            self._sync(audio.setClientPreferences, self.AUDIO_CLIENT, AUDIO_RATE, 0, 0)  # all channels, interleaved
+            self._sync(audio.subscribe, self.AUDIO_CLIENT)
         if self.want_cameras and "ALVideoDevice" in services:
             self._subscribe_cameras(services["ALVideoDevice"])
         self.connect_count += 1
+        self._estimate = VelocityEstimate()
+        self._last_reply = time.monotonic()
         self._connected.set()
         # after the connected flag: an activation during the connection either sees it or is seen here (a
         # robot that rebooted while the bridge was active wakes up again); a second wakeUp does nothing
         if self.wake_up and self._active:
-            self._try(services["ALMotion"].wakeUp, "wake the robot up (motion is refused while it rests)")
+            self._try(lambda: self._sync(services["ALMotion"].wakeUp, timeout=20.0),
+                      "wake the robot up (motion is refused while it rests)")
         self.log("info", f"connected to NAOqi at {self.url} (NAOqi {self.naoqi_version or '?'}, "
                          f"{len(services)} services, {self.head} head)")
 
@@ -295,32 +370,54 @@ class NaoqiBackend(RobotBackend):
 
     def _describe_robot(self, services: dict) -> None:
         """Body names, version, LED names, head type and microphone map of the robot just connected."""
-        self._body_names = list(services["ALMotion"].getBodyNames("Body"))
+        self._body_names = list(self._sync(services["ALMotion"].getBodyNames, "Body"))
         if "ALSystem" in services:
-            self.naoqi_version = str(self._try(services["ALSystem"].systemVersion, "read the NAOqi version") or "")
+            self.naoqi_version = str(self._try(lambda: self._sync(services["ALSystem"].systemVersion),
+                                               "read the NAOqi version") or "")
         if "ALLeds" in services:
-            groups = self._try(services["ALLeds"].listGroups, "list the LED groups") or []
-            leds = self._try(services["ALLeds"].listLEDs, "list the LEDs") or []
+            groups = self._try(lambda: self._sync(services["ALLeds"].listGroups), "list the LED groups") or []
+            leds = self._try(lambda: self._sync(services["ALLeds"].listLEDs), "list the LEDs") or []
             self.led_names = set(groups) | set(leds)
         if "ALRobotModel" in services:
-            config = self._try(services["ALRobotModel"]._getMicrophoneConfig, "read the microphone configuration")
+            config = self._try(lambda: self._sync(services["ALRobotModel"]._getMicrophoneConfig),
+                               "read the microphone configuration")
             self.channel_map = list(MIC_CHANNEL_MAPS.get(int(config) if config is not None else 1,
                                                          MIC_CHANNEL_MAPS[1]))
         if "ALVideoDevice" in services:
-            model = self._try(lambda: services["ALVideoDevice"].getCameraModel(CAMERA_DEPTH), "read the head type")
+            model = self._try(lambda: self._sync(services["ALVideoDevice"].getCameraModel, CAMERA_DEPTH),
+                              "read the head type")
             self.head = "xtion" if model == CAMERA_MODEL_XTION else "stereo" if model is not None else "unknown"
+        if "ALMemory" in services:
+            memory = services["ALMemory"]
+            self._velocity_keys = self._present(memory, [VELOCITY_KEY.format(n) for n in self._body_names])
+            self._effort_keys = self._present(memory, [TORQUE_KEY.format(n) for n in self._body_names])
+            self.effort_source = "torque" if self._effort_keys else "none"
+            if not self._effort_keys:
+                self._effort_keys = self._present(memory, [CURRENT_KEY.format(n) for n in self._body_names])
+                self.effort_source = "current" if self._effort_keys else "none"
+            if not self._velocity_keys:
+                self.log("info", "no Motion/Velocity/Sensor keys in ALMemory: joint velocities are estimated "
+                                 "from the positions")
+
+    def _present(self, memory, keys: list[str]) -> list[str]:
+        """``keys`` when ALMemory has every one of them, else []."""
+        try:
+            self._sync(memory.getListData, keys)
+            return keys
+        except RuntimeError:
+            return []
 
     def _set_robot_state(self, services: dict) -> None:
         """Autonomous life and basic awareness as the parameters say (the wake-up follows activation)."""
         life = services.get("ALAutonomousLife")
         if life is not None and self.autonomous_life != "keep":
-            if self._try(lambda: life.getState(), "read the autonomous life state") != self.autonomous_life:
-                self._try(lambda: life.setState(self.autonomous_life),
+            if self._try(lambda: self._sync(life.getState), "read the autonomous life state") != self.autonomous_life:
+                self._try(lambda: self._sync(life.setState, self.autonomous_life, timeout=20.0),
                           f"set autonomous life to {self.autonomous_life}")
         awareness = services.get("ALBasicAwareness")
         if awareness is not None and self.basic_awareness != "keep":
             # basic awareness turns the head towards people and sounds, against overt_attention
-            self._try(lambda: awareness.setEnabled(self.basic_awareness == "on"),
+            self._try(lambda: self._sync(awareness.setEnabled, self.basic_awareness == "on"),
                       f"turn basic awareness {self.basic_awareness}")
 
 
@@ -331,7 +428,8 @@ class NaoqiBackend(RobotBackend):
         stale = set(self._camera_handles.values()) | {f"{name}{suffix}" for name in VIDEO_NAMES
                                                       for suffix in ("", *(f"_{i}" for i in range(8)))}
         for handle in sorted(stale):
-            self._try(lambda h=handle: video.unsubscribe(h), f"unsubscribe the old video subscriber {handle}")
+            self._try(lambda h=handle: self._sync(video.unsubscribe, h),
+                      f"unsubscribe the old video subscriber {handle}")
         self._camera_handles, self.disabled_streams = {}, {}
         res = RESOLUTIONS.get(tuple(self.camera_size), 2)
         streams = {"front": ("pepper_tour_front", CAMERA_TOP, res, COLORSPACE_RGB)}
@@ -342,8 +440,8 @@ class NaoqiBackend(RobotBackend):
             self.log("warn", f"depth stream off: {self.disabled_streams['depth']}")
         for which, (name, camera, resolution, colorspace) in streams.items():
             try:
-                self._camera_handles[which] = video.subscribeCamera(name, camera, resolution, colorspace,
-                                                                    self.camera_fps)
+                self._camera_handles[which] = self._sync(video.subscribeCamera, name, camera, resolution,
+                                                         colorspace, self.camera_fps)
             except RuntimeError as exc:
                 self.disabled_streams[which] = str(exc)
                 self.log("warn", f"{which} camera stream off: ALVideoDevice refused it: {exc}")
@@ -367,7 +465,7 @@ class NaoqiBackend(RobotBackend):
             session, self._session, self._services = self._session, None, {}
         if session is not None:
             try:
-                session.close()
+                session.close(_async=True)   # a robot that stopped answering must not hold the reconnection up
             except Exception:
                 pass
 
@@ -375,17 +473,19 @@ class NaoqiBackend(RobotBackend):
         self._stop.set()
         if self._connected.is_set():
             audio = self._services.get("ALAudioDevice")
+            wait = self.call_timeout
             if audio is not None and self.want_microphones:
-                self._try(lambda: audio.unsubscribe(self.AUDIO_CLIENT), "unsubscribe the microphones")
+                self._try(lambda: self._sync(audio.unsubscribe, self.AUDIO_CLIENT, timeout=wait),
+                          "unsubscribe the microphones")
             video = self._services.get("ALVideoDevice")
             for handle in self._camera_handles.values():
-                self._try(lambda h=handle: video.unsubscribe(h), f"unsubscribe {handle}")
+                self._try(lambda h=handle: self._sync(video.unsubscribe, h, timeout=wait), f"unsubscribe {handle}")
             self._camera_handles = {}
             motion = self._services.get("ALMotion")
             if motion is not None:
-                self._try(lambda: motion.move(0.0, 0.0, 0.0), "stop the base")
+                self._try(lambda: self._sync(motion.move, 0.0, 0.0, 0.0, timeout=wait), "stop the base")
                 if self.rest_on_cleanup:
-                    self._try(motion.rest, "put the robot to rest")
+                    self._try(lambda: self._sync(motion.rest, timeout=10.0), "put the robot to rest")
         self._connected.clear()
         self._close_session()
         if self._thread is not None:
@@ -393,11 +493,22 @@ class NaoqiBackend(RobotBackend):
 
     def _service(self, name: str):
         if not self._connected.is_set():
-            raise BackendError(f"not connected to NAOqi at {self.url}")
+            raise BackendError(f"not connected to NAOqi at {self.url} (nothing is queued for later)")
         svc = self._services.get(name)
         if svc is None:
             raise BackendError(f"NAOqi service {name} is not available on this robot")
         return svc
+
+    def _command_link(self, what: str) -> None:
+        """Refuse a command at once while the link is down or silent: a command sent into a silent link would
+        reach the robot whenever the link came back, stale (TCP keeps what it could not deliver)."""
+        if not self._connected.is_set():
+            raise BackendError(f"{what} refused: not connected to NAOqi at {self.url} (the link is down; "
+                               "nothing is queued for later)")
+        silent = time.monotonic() - self._last_reply
+        if silent > self.link_timeout:
+            raise BackendError(f"{what} refused: the NAOqi link has been silent for {silent:.1f} s (nothing is "
+                               "queued for later)")
 
     def _call(self, service: str, method: str, *args, _async: bool = False, timeout: Optional[float] = None):
         """Call a NAOqi method; waits at most ``timeout`` (default call_timeout) unless _async."""
@@ -406,7 +517,9 @@ class NaoqiBackend(RobotBackend):
             future = getattr(svc, method)(*args, _async=True)
             if _async:
                 return future
-            return future.value(int(1000 * (timeout or self.call_timeout)))
+            value = future.value(int(1000 * (timeout or self.call_timeout)))
+            self._last_reply = time.monotonic()
+            return value
         except RuntimeError as exc:
             text = str(exc)
             if "connect" in text.lower() or "socket" in text.lower():
@@ -415,13 +528,16 @@ class NaoqiBackend(RobotBackend):
 
     # ------------------------------------------------------------------ state
     def joint_states(self):
-        angles = list(self._call("ALMotion", "getAngles", "Body", True))
+        """Positions (getAngles with sensors), velocities from ALMotion's velocity keys where the robot has
+        them (naoqi_driver2's source), else estimated from the positions."""
+        t0 = time.monotonic()
+        angles = [float(a) for a in self._call("ALMotion", "getAngles", "Body", True)]
+        stamp = (t0 + time.monotonic()) / 2.0
         names = self._body_names[:len(angles)]
-        now = time.monotonic()
-        dt = now - self._last_angles_t
-        velocities = [(a - self._last_angles.get(n, a)) / dt if 0 < dt < 1.0 else 0.0 for n, a in zip(names, angles)]
-        self._last_angles, self._last_angles_t = dict(zip(names, angles)), now
-        return names, angles, velocities
+        keys = self._velocity_keys
+        if keys and len(keys) >= len(names):
+            return names, angles, [float(v) for v in self._memory(keys[:len(names)])]
+        return names, angles, self._estimate.update(names, angles, stamp)
 
     def odometry(self) -> Odometry:
         x, y, theta = self._call("ALMotion", "getRobotPosition", True)[:3]
@@ -438,9 +554,11 @@ class NaoqiBackend(RobotBackend):
     # ------------------------------------------------------------------ commands
     def set_angles(self, names, angles, speed, relative) -> None:
         method = "changeAngles" if relative else "setAngles"
+        self._command_link("joint command")
         self._call("ALMotion", method, list(names), [float(a) for a in angles], float(speed))
 
     def trajectory(self, names, keyframes, times, bezier) -> float:
+        self._command_link("trajectory")
         names = list(names)
         keyframes = [[float(a) for a in k] for k in keyframes]
         times = [[float(t) for t in ts] for ts in times]
@@ -470,6 +588,8 @@ class NaoqiBackend(RobotBackend):
         future.addCallback(report)
 
     def move(self, vx, vy, wz) -> None:
+        if vx or vy or wz:
+            self._command_link("base velocity")
         self._call("ALMotion", "move", float(vx), float(vy), float(wz))
 
     def _tts_progress(self) -> Optional[tuple[str, str]]:
@@ -485,6 +605,7 @@ class NaoqiBackend(RobotBackend):
 
     def say(self, text, animated=False, body_language="contextual", should_stop=lambda: False,
             on_word=None) -> float:
+        self._command_link("speech")
         t0 = time.monotonic()
         last = self._tts_progress() if on_word is not None else None   # what the previous utterance left
         if animated:
@@ -524,6 +645,7 @@ class NaoqiBackend(RobotBackend):
         goal = RunLed.Goal
         r, g, b = (float(c) for c in rgb)
         target = self.led_name(target)
+        self._command_link("LED command")
         fade_wait = float(duration) + self.call_timeout   # ALLeds returns when the fade is over
         if mode == goal.MODE_SET_INTENSITY:
             self._call("ALLeds", "setIntensity", target, float(intensity))
@@ -563,8 +685,10 @@ class NaoqiBackend(RobotBackend):
 
     def stream(self, pcm_stereo) -> None:
         pcm = np.ascontiguousarray(pcm_stereo, dtype="<i2")
+        self._command_link("audio")
         for start in range(0, len(pcm), MAX_BUFFER_FRAMES):
             part = pcm[start:start + MAX_BUFFER_FRAMES]
+            # bytes: the binding sends them as a binary-safe qi string inside the ALValue
             self._call("ALAudioDevice", "sendRemoteBufferToOutput", int(len(part)), part.tobytes())
 
     # ------------------------------------------------------------------ sensors
@@ -628,6 +752,8 @@ class NaoqiBackend(RobotBackend):
         return {name: float(v) > 0.5 for name, v in zip(CONTACT_KEYS, self._memory(list(CONTACT_KEYS.values())))}
 
     def joint_efforts(self) -> dict[str, float]:
-        """Each joint's motor current (A), naoqi_driver2's effort."""
-        keys = [f"Device/SubDeviceList/{n}/ElectricCurrent/Sensor/Value" for n in self._body_names]
-        return dict(zip(self._body_names, (float(v) for v in self._memory(keys))))
+        """Each joint's torque (N.m) from ALMotion's Motion/Torque/Sensor keys (naoqi_driver2's effort), or
+        on a robot without them its motor current (A; ``effort_source`` says which); {} with neither."""
+        if not self._effort_keys:
+            return {}
+        return dict(zip(self._body_names, (float(v) for v in self._memory(self._effort_keys))))

@@ -1,6 +1,7 @@
 """The NAOqi backend against pepper_sim's faithful fake NAOqi (its own process, the real qi protocol): each test
 checks one way the real API differs from what a lenient fake would accept, and fails without the fix."""
 import math
+import signal
 import socket
 import threading
 import time
@@ -14,6 +15,7 @@ from naoqi_bridge.naoqi_backend import (
     DEPTH_OPTICAL_FRAME,
     NAOQI_LASER,
     NaoqiBackend,
+    VelocityEstimate,
     bezier_keys,
     laser_ranges,
     naoqi_url,
@@ -59,9 +61,9 @@ def port_of(backend: NaoqiBackend) -> int:
     return int(backend.url.rsplit(":", 1)[1])
 
 
-def connect(port: int, logs=None, active: bool = True, **kwargs) -> NaoqiBackend:
+def connect(port: int, logs=None, active: bool = True, url: str = "", **kwargs) -> NaoqiBackend:
     log = (lambda level, text: logs.append((level, text))) if logs is not None else None
-    backend = NaoqiBackend(f"tcp://127.0.0.1:{port}", log=log, reconnect_max_delay=1.0, camera_size=(320, 240),
+    backend = NaoqiBackend(url or f"tcp://127.0.0.1:{port}", log=log, reconnect_max_delay=1.0, camera_size=(320, 240),
                            camera_fps=5, basic_awareness="off", **kwargs)
     backend.start()
     assert backend.wait_connected(20.0), logs
@@ -273,3 +275,138 @@ def test_naoqi_29_uses_tls_on_9503():
     auth = _AuthenticatorFactory("nao", "secret").newAuthenticator().initialAuthData()
     assert auth == {"user": "nao", "token": "secret"}
     assert math.isfinite(NAOQI_LASER.increment)
+
+
+def test_naoqi_29_tcps_login_end_to_end():
+    port = free_port()
+    fake = spawn(port, "--tcps", "nao", "s3cret")
+    try:
+        logs, mics = [], Mics()
+        backend = connect(port, logs, url=naoqi_url("tcps", "127.0.0.1", port), user="nao", password="s3cret")
+        backend.set_microphone_callback(mics)
+        client = FakeClient(port, login=("nao", "s3cret"))   # the test's own view goes through the login too
+        try:
+            assert backend.url.startswith("tcps://")
+            assert len(backend.joint_states()[0]) == 20 and backend.camera("front") is not None
+            backend.set_angles(["HeadYaw"], [0.2], 0.5, False)
+            assert client.calls("setAngles")[-1][3][0] == ["HeadYaw"]
+            assert wait_for(lambda: mics.blocks, 10.0)     # the robot still calls the listening client back
+            assert len(client.calls("login")) >= 2 and not client.calls("refused")
+        finally:
+            backend.stop()
+        for user, password in (("nao", "wrong"), ("", "")):
+            logs = []
+            backend = NaoqiBackend(naoqi_url("tcps", "127.0.0.1", port), user, password,
+                                   log=lambda level, text: logs.append((level, text)), reconnect_max_delay=1.0)
+            backend.start()
+            try:
+                assert not backend.wait_connected(4.0)
+                assert any("refused the login of user" in text and "password" in text for _, text in logs), logs
+            finally:
+                backend.stop()
+        reasons = [c[3][0] for c in client.calls("refused")]
+        assert any("wrong user or password" in r for r in reasons) and any("no user and token" in r for r in reasons)
+        client.close()
+    finally:
+        fake.stop()
+        fake.cleanup_log()
+
+
+def test_speaker_buffers_are_binary_as_the_robot_takes_them(robot):
+    backend, client, logs, _ = robot
+    method = next(m for m in client.session.service("ALAudioDevice").metaObject()["methods"].values()
+                  if m["name"] == "sendRemoteBufferToOutput")
+    assert method["parametersSignature"] == "(im)"     # the robot's: an ALValue holding a binary
+    client.recorder.clearCalls()
+    silence = np.zeros((100, 2), np.int16)
+    utf8_like = np.frombuffer("\u00e9\u00e9".encode() * 100, dtype="<i2").reshape(-1, 2)   # valid UTF-8 bytes
+    noise = np.random.default_rng(1).integers(-30000, 30000, (256, 2)).astype(np.int16)
+    for pcm in (silence, utf8_like, noise):
+        backend.stream(pcm)
+    sent = [c[3] for c in client.calls("sendRemoteBufferToOutput")]
+    assert sent == [[100, 400, "string"], [100, 400, "string"], [256, 1024, "string"]]
+
+
+def test_joint_velocities_come_from_the_robots_velocity_keys(robot):
+    backend, client, _, _ = robot
+    head = backend.joint_states()[0].index("HeadYaw")
+    backend.set_angles(["HeadYaw"], [-1.0], 0.1, False)    # 10 % of 7.34 rad/s
+    backend.set_angles(["HeadYaw"], [1.0], 0.1, False)
+    moving = []
+    deadline = time.monotonic() + 2.0
+    while time.monotonic() < deadline:
+        moving.append(backend.joint_states()[2][head])
+        time.sleep(0.05)
+    assert max(moving) == pytest.approx(0.734, rel=0.01)    # the robot's own figure, not a difference
+    assert backend.effort_source == "torque" and backend.joint_efforts()["HeadYaw"] > 0.0
+
+
+def test_without_velocity_keys_velocities_are_filtered_differences():
+    port = free_port()
+    fake = spawn(port, "--no-motion-keys")
+    try:
+        backend = connect(port)
+        try:
+            head = backend.joint_states()[0].index("HeadYaw")
+            backend.set_angles(["HeadYaw"], [-1.5], 0.1, False)
+            estimates = []
+            deadline = time.monotonic() + 2.5
+            while time.monotonic() < deadline:
+                estimates.append(backend.joint_states()[2][head])
+                time.sleep(0.02)
+            assert np.median(estimates[len(estimates) // 3:]) == pytest.approx(-0.734, rel=0.25)
+            assert backend.effort_source == "current" and backend.joint_efforts()["HeadYaw"] > 0.0
+        finally:
+            backend.stop()
+    finally:
+        fake.stop()
+        fake.cleanup_log()
+
+
+def test_velocity_estimate_follows_the_slope_and_restarts_after_a_gap():
+    estimate = VelocityEstimate(tau=0.05, max_gap=0.5)
+    rng = np.random.default_rng(3)
+    stamp, out = 0.0, []
+    for _ in range(100):   # 0.5 rad/s, readings 20 ms apart with jitter
+        stamp += 0.02 + rng.uniform(-0.006, 0.006)
+        out = estimate.update(["HeadYaw"], [0.5 * stamp], stamp)
+    assert out[0] == pytest.approx(0.5, rel=0.02)
+    assert estimate.update(["HeadYaw"], [10.0], stamp + 2.0) == [0.0]   # after a lost link: no jump
+    assert estimate.update(["HeadYaw"], [10.0 + 0.5 * 0.02], stamp + 2.02)[0] == pytest.approx(0.5 * 0.33, rel=0.1)
+
+
+def test_a_silent_link_is_lost_commands_fail_fast_and_nothing_stale_runs_later():
+    port = free_port()
+    fake = spawn(port)
+    try:
+        logs = []
+        backend = connect(port, logs, call_timeout=1.0, link_timeout=1.5)
+        client = FakeClient(port)
+        try:
+            fake.signal(signal.SIGSTOP)    # the network is cut: the socket stays open, nothing answers
+            assert wait_for(lambda: not backend.connected, 10.0), logs
+            assert any("link is silent" in text for _, text in logs)
+            from naoqi_bridge_msgs.action import RunLed
+            t0 = time.monotonic()
+            for command in (lambda: backend.set_angles(["HeadYaw"], [0.66], 0.5, False),
+                            lambda: backend.led("FaceLeds", RunLed.Goal.MODE_ON, (0.0, 0.0, 0.0), 1.0, 0.0),
+                            lambda: backend.say("while the link is cut"),
+                            lambda: backend.move(0.1, 0.0, 0.0)):
+                with pytest.raises(BackendError, match="nothing is queued"):
+                    command()
+            assert time.monotonic() - t0 < 1.0    # refused at once, not after a call timeout each
+            fake.signal(signal.SIGCONT)            # the link is back
+            assert wait_for(lambda: backend.connected and backend.connect_count >= 2, 20.0), logs
+            backend.set_angles(["HeadYaw"], [-0.4], 0.5, False)
+            assert wait_for(lambda: client.calls("setAngles"), 5.0)
+            assert [c[3][1] for c in client.calls("setAngles")] == [[-0.4]]   # only the command sent after
+            assert not client.calls("say") and not client.calls("on") and not client.calls("move")
+            assert backend.camera("front") is not None and len(backend.joint_states()[0]) == 20
+        finally:
+            backend.stop()
+            client.close()
+    finally:
+        if fake.alive():
+            fake.signal(signal.SIGCONT)
+        fake.stop()
+        fake.cleanup_log()

@@ -5,23 +5,28 @@ is exercised. Every call is recorded; ``FakeRecorder.getCalls()`` returns them.
 
 It reproduces the robot's formats and refusals, so a client that only works against a lenient fake fails here:
 - motion (setAngles, trajectories, move) is refused until ``ALMotion.wakeUp()``; ``getBodyNames("Body")``
-  lists the 20 joints with the three wheels;
+  lists the 20 joints with the three wheels; setAngles / changeAngles move at their fraction of each joint's
+  maximum speed (trajectories end at once);
 - ``angleInterpolationBezier`` takes only Bezier keys ``[angle, [type, dTime, dAngle], [type, dTime, dAngle]]``
   with increasing times;
 - ALLeds knows only the robot's LED and group names (``listGroups``, ``listLEDs``) and ``fade``/``fadeRGB``
   block for their duration;
 - ALAudioDevice calls ``processRemote`` only on clients that listen (its callback reaches the client through
-  the endpoints the client listens on); ``sendRemoteBufferToOutput(int nbOfFrames, buffer)`` takes a binary
-  buffer of 16-bit stereo frames (its length must match nbOfFrames) and plays it at ``outputSampleRate``
+  the endpoints the client listens on); ``sendRemoteBufferToOutput(int nbOfFrames, ALValue buffer)`` (qi
+  signature ``(im)``) takes a binary buffer of 16-bit stereo frames, sent as a qi string (Python bytes) or a
+  qi::Buffer (C++) (its length must match nbOfFrames) and plays it at ``outputSampleRate``
   (16000 until set), which the microphones hear back (a 1 kHz tone sent at 48 kHz is heard at 333 Hz until
   the rate is set);
 - ALVideoDevice returns the 12-field image with raw bytes, knows every resolution id, renames a subscriber
   whose name is taken (``name_0``), refuses more than 8 subscribers, and refuses depth (colour space 17) on
   a stereo head (``--head stereo``);
-- ALMemory serves the laser segments, IMU, sonar, bumper, touch and joint current keys;
+- ALMemory serves the laser segments, IMU, sonar, bumper, touch and joint current keys, and ALMotion's
+  ``Motion/Velocity/Sensor/<joint>`` and ``Motion/Torque/Sensor/<joint>`` (naoqi_driver2's joint velocity and
+  effort; ``--no-motion-keys`` leaves them out);
+- ``--tcps USER PASSWORD`` makes it a NAOqi 2.9 robot: TLS on ``--port`` with a login (TlsLoginFront);
 - the robot's clock is ``--clock-offset`` seconds ahead of the host's (image timestamps are robot time).
 
-Run: python -m pepper_sim.fake_naoqi --port 9559
+Run: python -m pepper_sim.fake_naoqi --port 9559   (a 2.9 robot: --port 9503 --tcps nao PASSWORD)
 """
 from __future__ import annotations
 
@@ -30,6 +35,7 @@ import json
 import math
 import signal
 import socket
+import struct
 import sys
 import threading
 import time
@@ -107,6 +113,10 @@ class FakeALMotion:
     def __init__(self, rec: Recorder):
         self.rec = rec
         self.angles = {n: REST_POSE[n] for n in BODY}
+        self.velocities = {n: 0.0 for n in BODY}
+        self._targets: dict = {}   # joint -> (target angle, rad/s): setAngles moves at a fraction of the maximum
+        self._moved_at = time.monotonic()
+        self._lock = threading.RLock()
         self.stiff = False
         self.awake = False
         self.pose = [0.0, 0.0, 0.0]
@@ -134,6 +144,30 @@ class FakeALMotion:
         self.pose = [self.pose[0] + (c * vx - s * vy) * dt, self.pose[1] + (s * vx + c * vy) * dt,
                      self.pose[2] + wz * dt]
 
+    def advance(self) -> None:
+        """Move each joint with a setAngles target towards it (as the robot does, at the commanded speed)."""
+        with self._lock:
+            now = time.monotonic()
+            dt, self._moved_at = now - self._moved_at, now
+            for n in BODY:
+                self.velocities[n] = 0.0
+            for n, (target, rate) in list(self._targets.items()):
+                delta = target - self.angles[n]
+                step = rate * dt
+                if abs(delta) <= step:
+                    self.angles[n] = target
+                    del self._targets[n]
+                else:
+                    self.angles[n] += math.copysign(step, delta)
+                    self.velocities[n] = math.copysign(rate, delta)
+
+    def place(self, name: str, angle: float) -> None:
+        """Set a joint at once (trajectories, which the fake completes at once; basic awareness)."""
+        with self._lock:
+            self.advance()
+            self._targets.pop(name, None)
+            self.angles[name] = angle
+
     def wakeUp(self):  # noqa: N802
         self.rec.add("ALMotion", "wakeUp")
         self.awake = self.stiff = True
@@ -155,23 +189,31 @@ class FakeALMotion:
         return list(BODY)
 
     def getAngles(self, names, use_sensors):  # noqa: N802
+        self.advance()
         return [float(self.angles[n]) for n in self._names(names)]
+
+    def _move_to(self, names, angles, speed, relative: bool) -> None:
+        with self._lock:
+            self.advance()
+            fraction = min(1.0, max(0.01, float(speed)))
+            for n, a in zip(names, angles):
+                start = self._targets.get(n, (self.angles[n], 0.0))[0] if relative else self.angles[n]
+                target = JOINTS[n].clamp(start + a if relative else a)
+                self._targets[n] = (target, fraction * JOINTS[n].max_velocity)
 
     def setAngles(self, names, angles, speed):  # noqa: N802
         self.rec.add("ALMotion", "setAngles", names, angles, speed)
         self._need_awake("setAngles")
         names = self._names(names)
         angles = angles if isinstance(angles, list) else [angles] * len(names)
-        for n, a in zip(names, angles):
-            self.angles[n] = JOINTS[n].clamp(a)
+        self._move_to(names, angles, speed, relative=False)
 
     def changeAngles(self, names, angles, speed):  # noqa: N802
         self.rec.add("ALMotion", "changeAngles", names, angles, speed)
         self._need_awake("changeAngles")
         names = self._names(names)
         angles = angles if isinstance(angles, list) else [angles] * len(names)
-        for n, a in zip(names, angles):
-            self.angles[n] = JOINTS[n].clamp(self.angles[n] + a)
+        self._move_to(names, angles, speed, relative=True)
 
     @staticmethod
     def _check_times(times, count, name):
@@ -194,7 +236,7 @@ class FakeALMotion:
                     raise RuntimeError(f"ALMotion.angleInterpolationBezier({name}): a key is "
                                        f"[angle, [type, dTime, dAngle], [type, dTime, dAngle]], got {key!r}")
         for n, ks in zip(names, keys):
-            self.angles[n] = JOINTS[n].clamp(ks[-1][0])
+            self.place(n, JOINTS[n].clamp(ks[-1][0]))
 
     def angleInterpolation(self, names, angles, times, absolute):  # noqa: N802
         self.rec.add("ALMotion", "angleInterpolation", names, angles, times, absolute)
@@ -205,7 +247,7 @@ class FakeALMotion:
         for name, a, ts in zip(names, angles, times):
             self._check_times(ts, len(a), f"ALMotion.angleInterpolation({name})")
         for n, a in zip(names, angles):
-            self.angles[n] = JOINTS[n].clamp(a[-1] if absolute else self.angles[n] + sum(a))
+            self.place(n, JOINTS[n].clamp(a[-1] if absolute else self.angles[n] + sum(a)))
 
     def move(self, vx, vy, wz):
         self._integrate()
@@ -287,6 +329,28 @@ class FakeALLeds:
         self._check("off", name)
 
 
+def binary_argument(value, method: str) -> tuple[bytes, str]:
+    """The bytes of an ALValue binary argument and how they travelled: "string" (a qi string, what the Python
+    binding makes of bytes) or "raw" (a qi::Buffer). A Python service receives a string inside a dynamic as
+    str when it is valid UTF-8 and as the text of the bytes' repr otherwise (the binding's conversion), so
+    both are turned back into the bytes that were sent."""
+    if isinstance(value, bytearray):
+        return bytes(value), "raw"
+    if isinstance(value, bytes):
+        return value, "string"
+    if isinstance(value, str):
+        if value.startswith(("b'", 'b"')):
+            import ast
+            try:
+                literal = ast.literal_eval(value)
+            except (ValueError, SyntaxError):
+                literal = None
+            if isinstance(literal, bytes):
+                return literal, "string"
+        return value.encode("utf-8", "surrogateescape"), "string"
+    raise RuntimeError(f"{method}: the buffer must be binary (bytes), got {type(value).__name__}")
+
+
 def _listens(endpoints) -> bool:
     """Whether the robot, another machine, can reach one of a client's endpoints. libqi gives a client that
     registers a service without listen() a listener on its loopback only: unreachable from a robot. A loopback
@@ -320,16 +384,16 @@ class FakeALAudioDevice:
         self._loopback: deque = deque()
         self._lock = threading.Lock()
 
-    # NAOqi's (int nbOfFrames, binary buffer): the buffer typed as one, so the bytes arrive unchanged (a
-    # Python service cannot tell a binary from a text inside an untyped value)
-    @qi.bind(qi.Bool, [qi.Int32, qi.Buffer])
+    # NAOqi's signature is (im): an ALValue holding a binary. The Python binding sends bytes as a qi string (a
+    # binary-safe 's' inside the dynamic), naoqi_driver2 (C++) a qi::Buffer ('r'); both are accepted, nothing else
+    @qi.bind(qi.Bool, [qi.Int32, qi.Dynamic])
     def sendRemoteBufferToOutput(self, nb_frames, buffer):  # noqa: N802
-        buffer = bytes(buffer)
+        buffer, kind = binary_argument(buffer, "ALAudioDevice.sendRemoteBufferToOutput")
         if len(buffer) != 4 * int(nb_frames):
             raise RuntimeError(f"ALAudioDevice.sendRemoteBufferToOutput: {nb_frames} stereo frames are "
                                f"{4 * nb_frames} bytes, got {len(buffer)}")
         self.frames_received += int(nb_frames)
-        self.rec.add("ALAudioDevice", "sendRemoteBufferToOutput", int(nb_frames), len(buffer))
+        self.rec.add("ALAudioDevice", "sendRemoteBufferToOutput", int(nb_frames), len(buffer), kind)
         mono = np.frombuffer(bytes(buffer), dtype="<i2").reshape(-1, 2).mean(axis=1)
         # played at output_rate, heard at 48 kHz: the sound is stretched by 48000 / output_rate
         n_out = int(round(len(mono) * AUDIO_RATE / self.output_rate))
@@ -457,9 +521,10 @@ def laser_points(side: str) -> list[tuple[float, float]]:
 
 
 class FakeALMemory:
-    def __init__(self, rec: Recorder, motion: FakeALMotion):
+    def __init__(self, rec: Recorder, motion: FakeALMotion, motion_keys: bool = True):
         self.rec = rec
         self.motion = motion
+        self.motion_keys = motion_keys   # ALMotion's Motion/Velocity/Sensor and Motion/Torque/Sensor keys
         self.values: dict = {}
         for side in LASER_MOUNTS:
             for seg, (x, y) in enumerate(laser_points(side), start=1):
@@ -479,6 +544,13 @@ class FakeALMemory:
             self.values[f"Device/SubDeviceList/{key}/Sensor/Value"] = 0.0
 
     def _value(self, key):
+        if self.motion_keys and key.startswith(("Motion/Velocity/Sensor/", "Motion/Torque/Sensor/")):
+            joint = key.rsplit("/", 1)[1]
+            if joint in self.motion.angles:
+                if key.startswith("Motion/Velocity/"):
+                    self.motion.advance()
+                    return float(self.motion.velocities[joint])
+                return 0.12 if self.motion.stiff else 0.0   # N.m: holding the joint against gravity
         if key.endswith("/ElectricCurrent/Sensor/Value"):
             joint = key.split("/")[2]
             if joint in self.motion.angles:
@@ -559,14 +631,160 @@ class FakeALBasicAwareness:
         while True:
             time.sleep(1.0)
             if self.enabled and self.motion.awake:
-                self.motion.angles["HeadYaw"] = 0.5 * sign
+                self.motion.place("HeadYaw", 0.5 * sign)
                 sign = -sign
+
+QI_MAGIC = 0x42ADDE42   # 0x42dead42 on the wire
+QI_HEADER = struct.Struct("<IIIHBBIII")   # magic, id, size, version, type, flags, service, object, action
+TYPE_CALL, TYPE_ERROR, SERVICE_SERVER, ACTION_AUTHENTICATE = 1, 3, 0, 8
+
+
+def _qi_value(data: bytes, pos: int, signature: str) -> tuple[object, int]:
+    """One value of a (simple) qi signature from a binary message payload: (value, next position)."""
+    fixed = {"b": "<?", "c": "<b", "C": "<B", "w": "<h", "W": "<H", "i": "<i", "I": "<I", "l": "<q", "L": "<Q",
+             "f": "<f", "d": "<d"}
+    if signature in fixed:
+        fmt = struct.Struct(fixed[signature])
+        return fmt.unpack_from(data, pos)[0], pos + fmt.size
+    if signature in ("s", "r"):
+        (size,) = struct.unpack_from("<I", data, pos)
+        return data[pos + 4:pos + 4 + size], pos + 4 + size
+    if signature == "m":
+        inner, pos = _qi_value(data, pos, "s")
+        return _qi_value(data, pos, inner.decode())
+    raise ValueError(f"unsupported signature {signature!r} in the authentication data")
+
+
+def capability_map(payload: bytes) -> dict:
+    """A qi CapabilityMap ({sm}) from a message payload; strings as bytes."""
+    (count,) = struct.unpack_from("<I", payload, 0)
+    pos, result = 4, {}
+    for _ in range(count):
+        key, pos = _qi_value(payload, pos, "s")
+        result[key.decode()], pos = _qi_value(payload, pos, "m")
+    return result
+
+
+class TlsLoginFront:
+    """NAOqi 2.9's ``tcps`` endpoint with a login, in front of the fake's services: the Python binding cannot
+    serve TLS (its sessions have no certificate: listening on tcps fails with "SSL certificates/key missing") nor
+    check a login (no server-side authentication provider), so this front does both as the robot does. It
+    terminates TLS with a self-signed certificate made by ``openssl`` (a robot's is self-signed too; libqi does
+    not verify it), then reads the client's first message, which must be libqi's authentication call (service
+    0, action 8, a capability map with ``auth_user`` and ``auth_token``, which the client authenticator's
+    ``user`` and ``token`` become). A wrong or missing login gets the error reply libqi's server sends
+    ("Authentication failed: ...") and the connection is closed; a right one is passed on and from then on
+    the bytes flow both ways. The services' endpoints are relative (``qi:ALMotion``), so every call goes
+    through this connection."""
+
+    def __init__(self, port: int, inner_port: int, user: str, password: str, rec: Recorder):
+        import shutil
+        import ssl
+        import tempfile
+        if shutil.which("openssl") is None:
+            raise RuntimeError("the fake robot's tcps endpoint needs the openssl command for its certificate")
+        self.inner_port, self.user, self.password, self.rec = inner_port, user, password, rec
+        folder = tempfile.mkdtemp(prefix="fake_naoqi_tls_")
+        cert, key = f"{folder}/cert.pem", f"{folder}/key.pem"
+        import subprocess
+        subprocess.run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "2", "-subj",
+                        "/CN=fake-pepper", "-keyout", key, "-out", cert], check=True, capture_output=True)
+        self.context = ssl.SSLContext(ssl.PROTOCOL_TLS_SERVER)
+        self.context.load_cert_chain(cert, key)
+        shutil.rmtree(folder, ignore_errors=True)
+        self.listener = socket.create_server(("127.0.0.1", port))
+        threading.Thread(target=self._accept, name="tls-front", daemon=True).start()
+
+    def _accept(self) -> None:
+        while True:
+            try:
+                raw, _ = self.listener.accept()
+            except OSError:
+                return
+            threading.Thread(target=self._serve, args=(raw,), daemon=True).start()
+
+    @staticmethod
+    def _read(conn, size: int) -> bytes:
+        data = b""
+        while len(data) < size:
+            chunk = conn.recv(size - len(data))
+            if not chunk:
+                raise ConnectionError("closed during the authentication")
+            data += chunk
+        return data
+
+    def _login_error(self, header: tuple, payload: bytes) -> str | None:
+        """Why the first message does not log in, or None."""
+        _, _, _, _, kind, _, service, _, action = header
+        if (kind, service, action) != (TYPE_CALL, SERVICE_SERVER, ACTION_AUTHENTICATE):
+            return (f"Expected authentication (service #{SERVICE_SERVER}, type #{TYPE_CALL}, action "
+                    f"#{ACTION_AUTHENTICATE}), received service #{service}, type #{kind}, action #{action}")
+        try:
+            caps = capability_map(payload)
+        except (ValueError, struct.error) as exc:
+            return f"Authentication failed: unreadable authentication data ({exc})"
+        user, token = caps.get("auth_user"), caps.get("auth_token")
+        if user is None or token is None:
+            return "Authentication failed: no user and token (this robot needs a login)"
+        if user != self.user.encode() or token != self.password.encode():
+            return "Authentication failed: wrong user or password"
+        return None
+
+    def _serve(self, raw) -> None:
+        import select
+        conn = inner = None
+        try:
+            raw.settimeout(10.0)
+            conn = self.context.wrap_socket(raw, server_side=True)
+            head = self._read(conn, QI_HEADER.size)
+            header = QI_HEADER.unpack(head)
+            if header[0] != QI_MAGIC:
+                return
+            payload = self._read(conn, header[2])
+            error = self._login_error(header, payload)
+            if error is not None:
+                self.rec.add("TlsLoginFront", "refused", error)
+                text = error.encode()
+                body = struct.pack("<I", 1) + b"s" + struct.pack("<I", len(text)) + text   # a dynamic string
+                magic, mid, _, version, _, flags, service, obj, action = header
+                conn.sendall(QI_HEADER.pack(magic, mid, len(body), version, TYPE_ERROR, 0, service, obj, action)
+                             + body)
+                conn.settimeout(2.0)   # as libqi's server: the client reads the error, then the socket closes
+                while conn.recv(4096):
+                    pass
+                return
+            self.rec.add("TlsLoginFront", "login", header[1])
+            conn.settimeout(None)
+            inner = socket.create_connection(("127.0.0.1", self.inner_port))
+            inner.sendall(head + payload)
+            while True:   # one thread per connection: an SSL socket is not shared between threads
+                readable = [conn] if conn.pending() else select.select([conn, inner], [], [], 1.0)[0]
+                if conn in readable:
+                    data = conn.recv(65536)
+                    if not data:
+                        return
+                    inner.sendall(data)
+                if inner in readable:
+                    data = inner.recv(65536)
+                    if not data:
+                        return
+                    conn.sendall(data)
+        except (OSError, ConnectionError, ValueError):
+            return
+        finally:
+            for sock in (inner, conn or raw):
+                if sock is not None:
+                    try:
+                        sock.close()
+                    except OSError:
+                        pass
 
 
 class FakeRobot:
     """Every fake service, built on one session."""
 
-    def __init__(self, session, head: str = "xtion", mic_config: int = 1, clock_offset: float = 1000.0):
+    def __init__(self, session, head: str = "xtion", mic_config: int = 1, clock_offset: float = 1000.0,
+                 motion_keys: bool = True):
         self.rec = Recorder()
         self.motion = FakeALMotion(self.rec)
         self.audio = FakeALAudioDevice(self.rec, session, mic_config)
@@ -577,20 +795,26 @@ class FakeRobot:
             "ALMotion": self.motion, "ALTextToSpeech": FakeALTextToSpeech(self.rec),
             "ALAnimatedSpeech": FakeALAnimatedSpeech(self.rec), "ALLeds": FakeALLeds(self.rec),
             "ALAudioDevice": self.audio, "ALVideoDevice": self.video,
-            "ALMemory": FakeALMemory(self.rec, self.motion), "ALRobotModel": FakeALRobotModel(mic_config),
+            "ALMemory": FakeALMemory(self.rec, self.motion, motion_keys), "ALRobotModel": FakeALRobotModel(mic_config),
             "ALSystem": FakeALSystem(), "ALAutonomousLife": self.life, "ALBasicAwareness": self.awareness,
             "FakeRecorder": FakeRecorder(self.rec, self),
         }
 
 
-def serve(port: int, head: str = "xtion", mic_config: int = 1, clock_offset: float = 1000.0):
-    """Start the fake robot; returns (session, endpoint, robot)."""
+def serve(port: int, head: str = "xtion", mic_config: int = 1, clock_offset: float = 1000.0,
+          motion_keys: bool = True, login: tuple[str, str] | None = None):
+    """Start the fake robot; returns (session, endpoint, robot). With ``login`` (user, password) it is a NAOqi
+    2.9 robot: ``tcps`` on ``port`` with that login (TlsLoginFront), its services on a loopback tcp port."""
     session = qi.Session()
-    session.listenStandalone(f"tcp://127.0.0.1:{port}")
-    robot = FakeRobot(session, head, mic_config, clock_offset)
+    session.listenStandalone(f"tcp://127.0.0.1:{0 if login else port}")
+    robot = FakeRobot(session, head, mic_config, clock_offset, motion_keys)
     for name, obj in robot.services.items():
         session.registerService(name, obj)
-    return session, session.endpoints()[0], robot
+    endpoint = next(e for e in session.endpoints() if e.startswith("tcp://127.0.0.1:"))
+    if login:
+        robot.front = TlsLoginFront(port, int(endpoint.rsplit(":", 1)[1]), *login, robot.rec)
+        endpoint = f"tcps://127.0.0.1:{port}"
+    return session, endpoint, robot
 
 
 def spawn(port: int, *options: str, timeout: float = 20.0):
@@ -605,12 +829,27 @@ def spawn(port: int, *options: str, timeout: float = 20.0):
     return fake
 
 
-class FakeClient:
-    """A test's view of the fake robot, over qi: its call log and state."""
+class _Login:
+    """libqi's client authenticator (and its factory): the login a NAOqi 2.9 robot asks for."""
 
-    def __init__(self, port: int):
+    def __init__(self, user: str, password: str):
+        self.user, self.password = user, password
+
+    def newAuthenticator(self):  # noqa: N802 (libqi's name)
+        return self
+
+    def initialAuthData(self):  # noqa: N802 (libqi's name)
+        return {"user": self.user, "token": self.password}
+
+
+class FakeClient:
+    """A test's view of the fake robot, over qi: its call log and state (``login``: through its tcps front)."""
+
+    def __init__(self, port: int, login: tuple[str, str] | None = None):
         self.session = qi.Session()
-        self.session.connect(f"tcp://127.0.0.1:{port}")
+        if login:
+            self.session.setClientAuthenticatorFactory(_Login(*login))
+        self.session.connect(f"{'tcps' if login else 'tcp'}://127.0.0.1:{port}")
         self.recorder = self.session.service("FakeRecorder")
 
     def calls(self, method=None) -> list:
@@ -631,8 +870,13 @@ def main(argv=None) -> int:
     parser.add_argument("--mic-config", type=int, default=1, choices=(0, 1),
                         help="ALRobotModel._getMicrophoneConfig: 1 recent heads (channels 3 5 0 2), 0 older")
     parser.add_argument("--clock-offset", type=float, default=1000.0, help="robot clock minus host clock (s)")
+    parser.add_argument("--tcps", nargs=2, metavar=("USER", "PASSWORD"),
+                        help="a NAOqi 2.9 robot: tcps on --port (9503 on a robot) with this login")
+    parser.add_argument("--no-motion-keys", action="store_true",
+                        help="ALMemory without ALMotion's Motion/Velocity/Sensor and Motion/Torque/Sensor keys")
     args = parser.parse_args(argv)
-    session, endpoint, _ = serve(args.port, args.head, args.mic_config, args.clock_offset)
+    session, endpoint, _ = serve(args.port, args.head, args.mic_config, args.clock_offset,
+                                 not args.no_motion_keys, tuple(args.tcps) if args.tcps else None)
     print(f"fake Pepper listening on {endpoint}", flush=True)
     stop = threading.Event()
     signal.signal(signal.SIGINT, lambda *_: stop.set())
