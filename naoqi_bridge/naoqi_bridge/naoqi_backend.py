@@ -284,7 +284,8 @@ class NaoqiBackend(RobotBackend):
                 self._connect()
                 delay = 0.5
             except Exception as exc:
-                self.log("warn", f"cannot connect to NAOqi at {self.url}: {exc}; retrying in {delay:.1f} s")
+                self.log("warn", f"cannot connect to NAOqi at {self.url}: {str(exc).rstrip('.')}; "
+                                 f"retrying in {delay:.1f} s")
                 self._close_session()
                 self._stop.wait(delay)
                 delay = min(self.reconnect_max_delay, delay * 2)

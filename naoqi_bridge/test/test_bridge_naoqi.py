@@ -124,7 +124,7 @@ def test_naoqi_backend_against_fake_naoqi(module_domain, tmp_path):
             send = ServiceCall(node.create_client(SendAudioBuffer, "/naoqi_driver/send_audio_buffer"),
                                SendAudioBuffer.Request(audio_data=pcm.tolist()), server_timeout=10.0)
             assert send.wait() is CallState.SUCCEEDED and send.response.success
-            assert calls.calls("sendRemoteBufferToOutput")[-1][3] == [1000, 4000]
+            assert calls.calls("sendRemoteBufferToOutput")[-1][3] == [1000, 4000, "string"]
             calls.close()
 
             # the robot goes away: the node stays up, reports, and reconnects when it is back
