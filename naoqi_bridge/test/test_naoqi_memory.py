@@ -1,5 +1,7 @@
 """The NAOqi backend's speech word progress from ALMemory (no robot: stand-in NAOqi services; the IMUs are
 tested against the fake NAOqi in test_bridge_naoqi.py)."""
+import time
+
 from naoqi_bridge.naoqi_backend import NaoqiBackend
 from naoqi_bridge.parameters import PARAMETERS
 
@@ -58,6 +60,7 @@ def test_word_progress_comes_from_the_tts_memory_events():
     backend._services = {"ALMemory": memory,
                          "ALTextToSpeech": Speech(memory, [("Hello", -1), ("dear", 1), ("visitor", 1)])}
     backend._connected.set()
+    backend._last_reply = time.monotonic()   # as a connection leaves it
     heard = []
     backend.say(r"Hello \mrk=1\ dear visitor", on_word=lambda word, mark: heard.append((word, mark)))
     assert heard == [("Hello", ""), ("dear", "1"), ("visitor", "1")]
