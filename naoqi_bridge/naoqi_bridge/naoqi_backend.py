@@ -321,8 +321,10 @@ class NaoqiBackend(RobotBackend):
             self._sync(session.connect, self.url)
         except RuntimeError as exc:
             if self.url.startswith("tcps") and ("uthenticat" in str(exc) or str(exc).strip() == "disconnected"):
-                raise BackendError(f"NAOqi refused the login of user '{self.user or '(none)'}' ({exc}): check "
-                                   "naoqi_bridge's user and password (NAOqi 2.9 robots need both)") from exc
+                # libqi's client reports a refused login as "disconnected" (the server's reason is not passed on)
+                raise BackendError(f"NAOqi refused the login of user '{self.user or '(none)'}' (it closed the "
+                                   f"connection at the login: {exc}): check naoqi_bridge's user and password "
+                                   "(NAOqi 2.9 robots need both)") from exc
             raise
         services = {}
         for name in self.SERVICES:
