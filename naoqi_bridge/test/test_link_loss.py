@@ -12,11 +12,12 @@ from geometry_msgs.msg import Twist, Vector3
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import ColorRGBA, String
 
-from dec_common.calls import ActionCall, CallState, DecActionClient
+from dec_common.calls import ActionCall, CallState, DecActionClient, ServiceCall
 from dec_common.qos import SENSOR_QOS
 from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
 from naoqi_bridge_msgs.action import RunLed, SpeechWithFeedback
 from naoqi_bridge_msgs.msg import AudioBuffer, JointAnglesWithSpeed
+from naoqi_bridge_msgs.srv import SendAudioBuffer
 from pepper_sim.fake_naoqi import FakeClient, spawn
 
 pytestmark = pytest.mark.process
@@ -55,6 +56,7 @@ def test_commands_fail_fast_while_the_link_is_cut_and_streams_resume_after(tmp_p
             cmd = node.create_publisher(Twist, "/cmd_vel", 10)
             leds = DecActionClient(node, RunLed, "/naoqi_driver/run_led")
             talk = DecActionClient(node, SpeechWithFeedback, "/naoqi_driver/speech_with_feedback")
+            speakers = node.create_client(SendAudioBuffer, "/naoqi_driver/send_audio_buffer")
             lifecycle = LifecycleClient(node, "/naoqi_bridge")
             assert lifecycle.wait_for_services(20.0), bridge.output()
             assert lifecycle.change_state("configure", timeout=30.0) and lifecycle.change_state("activate")
@@ -78,6 +80,11 @@ def test_commands_fail_fast_while_the_link_is_cut_and_streams_resume_after(tmp_p
             # both end while the link is still cut (a queued goal would wait for the link and time out)
             assert led.wait() is CallState.FAILED and "refused" in led.error, (led.state, led.error)
             assert said.wait() is CallState.FAILED, (said.state, said.error)
+            # text_to_speech's audio path: the buffer is refused with the reason (its goal then fails)
+            send = ServiceCall(speakers, SendAudioBuffer.Request(audio_data=[0] * 2000), server_timeout=10.0,
+                               response_timeout=10.0)
+            assert send.wait() is CallState.SUCCEEDED and not send.response.success
+            assert "audio refused" in send.response.message, send.response.message
 
             fake.signal(signal.SIGCONT)   # the link returns
             assert wait_for(lambda: bridge.output().count("connected to NAOqi at") >= 2, 30.0), \
@@ -91,7 +98,7 @@ def test_commands_fail_fast_while_the_link_is_cut_and_streams_resume_after(tmp_p
                 assert not [c for c in calls.calls("setAngles") if c[3][1] == [pytest.approx(0.66)]]
                 assert not [c for c in calls.calls("say") if "cut link" in c[3][0]]
                 assert not [c for c in calls.calls("move") if c[3][0] > 0.0]
-                assert not calls.calls("fadeRGB")
+                assert not calls.calls("fadeRGB") and not calls.calls("sendRemoteBufferToOutput")
                 # the tour goes on: new commands reach the robot
                 command = JointAnglesWithSpeed(joint_names=["HeadYaw"], joint_angles=[-0.3], speed=0.3)
                 assert wait_for(lambda: (joints.publish(command), calls.calls("setAngles"))[1], 15.0, period=0.5)
