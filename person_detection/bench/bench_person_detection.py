@@ -1,5 +1,6 @@
-"""Benchmark: person detection + tracking time per 640x480 frame (1 and 2 onnxruntime threads), and the
-node in its own process fed at 15 fps: latency from image stamp to published message, and its CPU."""
+"""Benchmark: the model's floor (CPU per frame of onnxruntime alone, float and int8), person detection +
+tracking time per 640x480 frame (1 and 2 onnxruntime threads), and the node in its own process fed at
+15 fps: latency from image stamp to published message, and its CPU (also per frame, beside the floor)."""
 import json
 import os
 import time
@@ -18,7 +19,10 @@ from person_detection.pipeline import PersonPipeline  # noqa: E402
 cv2.setNumThreads(1)
 HERE = Path(__file__).resolve().parents[1]
 FRAME = HERE / "test" / "data" / "sim_two_visitors.jpg"
-MODEL = package_data_file("person_detection", "models/ssdlite_mobilenet_v2_person.onnx", str(HERE / "x" / "y"))
+MODELS = {precision: package_data_file("person_detection", name, str(HERE / "x" / "y"))
+          for precision, name in (("float", "models/ssdlite_mobilenet_v2_person.onnx"),
+                                  ("int8", "models/ssdlite_mobilenet_v2_person_int8.onnx"))}
+PRECISION = "int8"          # the node's default model_precision
 FPS = 15.0
 SECONDS = 20.0
 
@@ -30,11 +34,25 @@ def scene():
     return rgb, depth
 
 
-def frame_time(threads: int, repeats: int = 60) -> tuple[float, float]:
+def model_floor(precision: str, repeats: int = 60) -> float:
+    """Mean CPU ms of one onnxruntime run of the model on its prepared 300 x 300 input (1 thread): what no
+    node around it can go below."""
+    rgb, _ = scene()
+    detector = load_detector(MODELS[precision], 0.6, 0.45, ["person"], 1)
+    x = cv2.resize(rgb, (300, 300), interpolation=cv2.INTER_LINEAR)[None]
+    for _ in range(5):
+        detector.session.run(None, {detector.input_name: x})
+    cpu0 = time.process_time()
+    for _ in range(repeats):
+        detector.session.run(None, {detector.input_name: x})
+    return (time.process_time() - cpu0) * 1000.0 / repeats
+
+
+def frame_time(threads: int, precision: str = PRECISION, repeats: int = 60) -> tuple[float, float]:
     """(median wall ms, mean CPU ms) of detect + track + depth for one frame (the median resists the
     host's stalls; the CPU time shows the cost without the other processes' share of the cores)."""
     rgb, depth = scene()
-    pipeline = PersonPipeline(load_detector(MODEL, 0.6, 0.45, ["person"], threads), ByteTracker())
+    pipeline = PersonPipeline(load_detector(MODELS[precision], 0.6, 0.45, ["person"], threads), ByteTracker())
     k = (580.0, 580.0, 319.5, 239.5)
     for _ in range(5):
         pipeline.process(rgb, depth, k)
@@ -66,7 +84,8 @@ def node_at_15_fps() -> tuple[float, float, float, int, int]:
     rgb, depth = scene()
     mm = (depth * 1000).astype(np.uint16)
     latencies = []
-    with NodeProcess.module("person_detection.person_detection_node") as proc, RosHarness() as harness:
+    with NodeProcess.module("person_detection.person_detection_node",
+                            ros_args=["-p", f"model_precision:={PRECISION}"]) as proc, RosHarness() as harness:
         node = harness.make_node("person_detection_bench")
         clock = node.get_clock()
 
@@ -114,16 +133,22 @@ def node_at_15_fps() -> tuple[float, float, float, int, int]:
 
 
 def main():
+    floors = {precision: model_floor(precision) for precision in MODELS}
     (one, one_cpu), (two, _) = frame_time(1), frame_time(2)
+    _, float_cpu = frame_time(1, "float")
     p50, p95, cpu, messages, frames = node_at_15_fps()
     print(f"# {messages} messages for {frames} frames at {FPS:.0f} fps", flush=True)
-    print(json.dumps([
-        {"name": "person detection + tracking per 640x480 frame, 1 thread", "value": one, "unit": "ms",
-         "target": "-", "ok": True},
-        {"name": "person detection + tracking CPU time per 640x480 frame, 1 thread", "value": one_cpu,
+    rows = [{"name": f"person model floor ({precision}): onnxruntime CPU per frame, 1 thread", "value": ms,
+             "unit": "ms", "target": "-", "ok": True} for precision, ms in floors.items()]
+    print(json.dumps(rows + [
+        {"name": "person detection + tracking CPU time per 640x480 frame, 1 thread, float", "value": float_cpu,
          "unit": "ms", "target": "-", "ok": True},
-        {"name": "person detection + tracking per 640x480 frame, 2 threads", "value": two, "unit": "ms",
-         "target": "-", "ok": True},
+        {"name": f"person detection + tracking per 640x480 frame, 1 thread, {PRECISION}", "value": one,
+         "unit": "ms", "target": "-", "ok": True},
+        {"name": f"person detection + tracking CPU time per 640x480 frame, 1 thread, {PRECISION}",
+         "value": one_cpu, "unit": "ms", "target": "-", "ok": True},
+        {"name": f"person detection + tracking per 640x480 frame, 2 threads, {PRECISION}", "value": two,
+         "unit": "ms", "target": "-", "ok": True},
         # the better of the two: on a loaded host the second thread often costs more than it gives
         {"name": f"person detection throughput on 2 cores ({1 if one <= two else 2} thread)",
          "value": 1000.0 / min(one, two), "unit": "fps", "target": ">= 30", "ok": bool(1000.0 / min(one, two) >= 30)},
@@ -131,8 +156,11 @@ def main():
          "target": "-", "ok": True},
         {"name": "person_detection latency image stamp -> message, p95 at 15 fps", "value": p95, "unit": "ms",
          "target": "< 60", "ok": bool(p95 < 60)},
-        {"name": "person_detection CPU at 15 fps", "value": cpu, "unit": "% of a core", "target": "< 35",
-         "ok": bool(cpu < 35)},
+        {"name": f"person_detection CPU at 15 fps ({PRECISION})", "value": cpu, "unit": "% of a core",
+         "target": "< 35", "ok": bool(cpu < 35)},
+        # beside the model floor above: what the node spends per frame in all (ROS, decoding, tracking)
+        {"name": f"person_detection CPU per frame at 15 fps ({PRECISION}, beside its model floor)",
+         "value": cpu / 100.0 / FPS * 1000.0, "unit": "ms", "target": "-", "ok": True},
         {"name": "person_detection messages per frame at 15 fps", "value": messages / max(frames, 1),
          "unit": "ratio", "target": "-", "ok": True},
     ]))

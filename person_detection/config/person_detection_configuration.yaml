@@ -5,6 +5,7 @@ person_detection:
     use_compressed: false            # JPEG colour + compressedDepth
     use_depth: true
     model_path: ""                   # empty: the shipped SSDLite-MobileNetV2 person model; or a YOLOv8/11 ONNX
+    model_precision: "int8"          # shipped model: int8 (quantised) | float
     confidence_threshold: 0.6
     nms_iou_threshold: 0.45          # YOLO models (the SSD graph does its own NMS)
     target_classes: ["person"]

@@ -112,7 +112,8 @@ def letterbox(rgb: np.ndarray, width: int, height: int) -> tuple[np.ndarray, Let
 
 # ---------------------------------------------------------------------- sessions
 def make_session(path: str | Path, threads: int = 1):
-    """An onnxruntime CPU session that does not spin (several models share 2 cores)."""
+    """An onnxruntime CPU session that does not spin (several models share 2 cores): all graph
+    optimisations (the int8 model's QDQ pairs fold into quantised convolutions), sequential execution."""
     import onnxruntime as ort
     path = Path(path)
     if not path.is_file():
@@ -120,6 +121,8 @@ def make_session(path: str | Path, threads: int = 1):
     opts = ort.SessionOptions()
     opts.intra_op_num_threads = threads
     opts.inter_op_num_threads = 1
+    opts.execution_mode = ort.ExecutionMode.ORT_SEQUENTIAL
+    opts.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
     opts.add_session_config_entry("session.intra_op.allow_spinning", "0")
     opts.add_session_config_entry("session.inter_op.allow_spinning", "0")
     try:

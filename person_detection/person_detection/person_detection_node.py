@@ -28,7 +28,9 @@ from .detectors import load_detector
 from .pipeline import PersonPipeline, TrackedPerson, draw_depth, draw_persons
 from .sync import StampPairer
 
-SHIPPED_MODEL = "models/ssdlite_mobilenet_v2_person.onnx"
+#: the shipped SSDLite person models by ``model_precision`` (tools/quantize_ssdlite.py makes the int8 one)
+SHIPPED_MODELS = {"int8": "models/ssdlite_mobilenet_v2_person_int8.onnx",
+                  "float": "models/ssdlite_mobilenet_v2_person.onnx"}
 #: s: how long a colour frame waits for its depth partner while a depth stream is active
 DEPTH_WAIT = 0.25
 WORKER_POLL = 0.05          # s: how often the idle worker looks for an expired frame or a camera timeout
@@ -45,6 +47,8 @@ class PersonDetectionNode(DecLifecycleNode):
         ParamSpec("use_depth", True, "Use the aligned depth image (off: colour only, depth 0)."),
         ParamSpec("model_path", "", "Detector ONNX file: the shipped SSDLite person model when empty, or a "
                   "YOLOv8/YOLO11 export."),
+        ParamSpec("model_precision", "int8", "Shipped SSDLite model when model_path is empty: int8 (statically "
+                  "quantised, about half the CPU) or float.", choices=("int8", "float")),
         ParamSpec("confidence_threshold", 0.6, "Least detector confidence.", minimum=0.01, maximum=1.0),
         ParamSpec("nms_iou_threshold", 0.45, "IoU above which NMS drops the weaker box (YOLO models).",
                   minimum=0.05, maximum=1.0),
@@ -80,7 +84,8 @@ class PersonDetectionNode(DecLifecycleNode):
         compressed = params["use_compressed"]
         self.topics = {"color": self.interface("color_image", compressed), "color_info": self.interface("color_info"),
                        "depth": self.interface("depth_image", compressed)}
-        model = params["model_path"] or str(package_data_file("person_detection", SHIPPED_MODEL, __file__))
+        model = params["model_path"] or str(package_data_file(
+            "person_detection", SHIPPED_MODELS[params["model_precision"]], __file__))
         detector = load_detector(model, params["confidence_threshold"], params["nms_iou_threshold"],
                                  params["target_classes"], params["num_threads"])
         settings = tracker_settings(params)

@@ -18,7 +18,9 @@ from person_detection.detectors import (
 )
 
 DATA = Path(__file__).parent / "data"
-SHIPPED = Path(__file__).resolve().parents[1] / "models" / "ssdlite_mobilenet_v2_person.onnx"
+MODELS = Path(__file__).resolve().parents[1] / "models"
+SHIPPED = MODELS / "ssdlite_mobilenet_v2_person.onnx"
+SHIPPED_INT8 = MODELS / "ssdlite_mobilenet_v2_person_int8.onnx"
 
 
 def test_nms_keeps_the_best_of_overlapping_boxes():
@@ -141,8 +143,9 @@ def test_bad_models_and_classes_are_refused(tmp_path):
 
 
 # ---------------------------------------------------------------------- the shipped model
-def test_shipped_ssdlite_finds_both_visitors_of_a_simulator_frame():
-    det = load_detector(SHIPPED, 0.6, 0.45)
+@pytest.mark.parametrize("model", [SHIPPED, SHIPPED_INT8], ids=["float", "int8"])
+def test_shipped_ssdlite_finds_both_visitors_of_a_simulator_frame(model):
+    det = load_detector(model, 0.6, 0.45)
     assert isinstance(det, SsdLiteDetector)
     rgb = cv2.imread(str(DATA / "sim_two_visitors.jpg"))[:, :, ::-1]
     out = det.detect(np.ascontiguousarray(rgb))
@@ -151,4 +154,24 @@ def test_shipped_ssdlite_finds_both_visitors_of_a_simulator_frame():
     assert 120 < centres[0] < 220 and 400 < centres[1] < 500      # amina left, grace right
     assert not len(det.detect(np.full((480, 640, 3), 128, np.uint8)))
     with pytest.raises(DetectorError, match="only 'person'"):
-        load_detector(SHIPPED, 0.6, 0.45, ["car"])
+        load_detector(model, 0.6, 0.45, ["car"])
+
+
+def test_int8_model_boxes_match_the_float_model():
+    """The quantised model (tools/quantize_ssdlite.py) gives the float model's boxes on a frame it was
+    not calibrated on, and takes any image size (the node resizes to its fixed 300 x 300 input)."""
+    rgb = np.ascontiguousarray(cv2.imread(str(DATA / "sim_two_visitors.jpg"))[:, :, ::-1])
+    small = cv2.resize(rgb, (320, 240))
+    ref, got = load_detector(SHIPPED, 0.6, 0.45).detect(rgb), load_detector(SHIPPED_INT8, 0.6, 0.45)
+    assert got.session.get_inputs()[0].shape == [1, 300, 300, 3]
+    for image, scale in ((rgb, 1.0), (small, 2.0)):
+        out = got.detect(image)
+        assert len(out) == len(ref) == 2
+        for box in ref.boxes:
+            best = max(_iou(box, b * scale) for b in out.boxes)
+            assert best > 0.85, best
+
+
+def _iou(a, b) -> float:
+    inter = max(0.0, min(a[2], b[2]) - max(a[0], b[0])) * max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
+    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)

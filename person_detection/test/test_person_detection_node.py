@@ -167,6 +167,7 @@ def test_a_bad_image_is_skipped_and_the_node_goes_on():
     (Parameter("target_classes", value=["car"]), "only 'person'"),
     (Parameter("model_path", value="/nonexistent/model.onnx"), "does not exist"),
     (Parameter("confidence_threshold", value=1.5), "confidence_threshold"),
+    (Parameter("model_precision", value="int4"), "model_precision"),
 ])
 def test_bad_parameters_fail_configure(override, expected):
     with RosHarness() as harness:
