@@ -213,6 +213,18 @@ class BagRecorder:
 
 
 # ---------------------------------------------------------------------- play
+def parse_remaps(items: Iterable[str]) -> dict[str, str]:
+    """``from:=to`` pairs (as ros2 bag play --remap takes them) -> {from: to}; absolute topic names."""
+    out = {}
+    for item in items:
+        old, sep, new = item.partition(":=")
+        if not sep or not old.strip() or not new.strip():
+            raise BagError(f"remap '{item}' must be FROM:=TO")
+        old, new = ("/" + n.strip().lstrip("/") for n in (old, new))
+        out[old] = new
+    return out
+
+
 @dataclass
 class PlayStats:
     """What a play did: messages per topic, the timing error of each publish (seconds, late > 0, taken
@@ -240,7 +252,10 @@ class BagPlayer:
     """Publish a bag's recorded bytes with its timing (scaled by ``rate``)."""
 
     def __init__(self, node: Node, path: str | Path, rate: float = 1.0, topics: Optional[Iterable[str]] = None,
-                 start_offset: float = 0.0, loop: bool = False, clock_hz: Optional[float] = None):
+                 start_offset: float = 0.0, loop: bool = False, clock_hz: Optional[float] = None,
+                 remap: Optional[dict[str, str]] = None):
+        """``topics`` selects by the bag's names; ``remap`` (bag topic -> published topic) renames at play
+        time, e.g. a robot bag's /camera/color/image_raw/compressed to this system's camera topic."""
         from dec_common.messages import get_interface
         if rate <= 0:
             raise BagError("rate must be > 0")
@@ -255,6 +270,11 @@ class BagPlayer:
         if wanted and not self.connections:
             raise BagError(f"none of {sorted(wanted)} is in the bag (topics: "
                            f"{', '.join(sorted({c.topic for c in self.reader.connections}))})")
+        self.remap = dict(remap or {})
+        unknown = sorted(set(self.remap) - {c.topic for c in self.reader.connections})
+        if unknown:
+            raise BagError(f"cannot remap {', '.join(unknown)}: not in the bag (topics: "
+                           f"{', '.join(sorted({c.topic for c in self.reader.connections}))})")
         self.publishers = {}
         for conn in self.connections:
             if conn.topic in self.publishers:
@@ -263,7 +283,11 @@ class BagPlayer:
                 cls = get_interface(conn.msgtype)
             except Exception as exc:
                 raise BagError(f"cannot play {conn.topic}: type {conn.msgtype} unknown here ({exc})") from None
-            self.publishers[conn.topic] = node.create_publisher(cls, conn.topic, self._qos(conn))
+            name = self.remap.get(conn.topic, conn.topic)
+            try:
+                self.publishers[conn.topic] = node.create_publisher(cls, name, self._qos(conn))
+            except Exception as exc:       # an invalid target name
+                raise BagError(f"cannot publish {conn.topic} as {name}: {exc}") from None
         self._clock_pub = None
         self._bag_now_ns = 0
         if clock_hz:
@@ -467,7 +491,8 @@ def info_text(path: str | Path) -> str:
 
 # ---------------------------------------------------------------------- test helpers
 def replay_and_collect(path: str | Path, collect: dict[str, Any], rate: float = 1.0,
-                       settle: float = 0.5, linger: float = 0.5, harness=None) -> tuple[dict, PlayStats]:
+                       settle: float = 0.5, linger: float = 0.5, harness=None,
+                       remap: Optional[dict[str, str]] = None) -> tuple[dict, PlayStats]:
     """Replay a bag and return {topic: [(receive time in s, message), ...]} for the topics in ``collect``
     (topic -> message class), e.g. to feed recorded sensor data into nodes and read their output."""
     from dec_common.testing import RosHarness
@@ -482,7 +507,7 @@ def replay_and_collect(path: str | Path, collect: dict[str, Any], rate: float = 
             node.create_subscription(cls, topic,
                                      lambda m, info, t=topic: got[t].append((_received_ns(info) / 1e9, m)),
                                      QoSProfile(depth=1000))
-        player = BagPlayer(node, path, rate=rate)
+        player = BagPlayer(node, path, rate=rate, remap=remap)
         player.wait_for_subscribers(5.0, settle=settle)
         stats = player.play()
         player.wait_for_acknowledgements()

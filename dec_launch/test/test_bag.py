@@ -11,7 +11,15 @@ from std_msgs.msg import String
 from dec_common.messages import message_to_dict
 from dec_common.testing import NodeProcess, RosHarness, wait_for
 from dec_interfaces.msg import Face, FaceDetection
-from dec_launch.bag import BagError, BagPlayer, BagRecorder, info_text, open_reader, replay_and_collect
+from dec_launch.bag import (
+    BagError,
+    BagPlayer,
+    BagRecorder,
+    info_text,
+    open_reader,
+    parse_remaps,
+    replay_and_collect,
+)
 
 TOPICS = {"/bag_test/text": String, "/bag_test/image": Image, "/bag_test/faces": FaceDetection}
 
@@ -105,6 +113,25 @@ def test_play_options_rate_topics_offset(tmp_path):
         open_reader(tmp_path)
 
 
+def test_play_remaps_topics(tmp_path):
+    """A topic is published under its remapped name only; the other topics keep theirs."""
+    path, messages, _, _ = record(tmp_path, "sqlite3")
+    remap = parse_remaps(["/bag_test/text:=/renamed/text", "bag_test/faces:=renamed/faces"])
+    assert remap == {"/bag_test/text": "/renamed/text", "/bag_test/faces": "/renamed/faces"}
+    got, stats = replay_and_collect(path, {"/renamed/text": String, "/bag_test/text": String,
+                                           "/renamed/faces": FaceDetection, "/bag_test/image": Image},
+                                    remap=remap)
+    assert [m.data for _, m in got["/renamed/text"]] == [f"line {i}" for i in range(12)]
+    assert got["/bag_test/text"] == [] and len(got["/renamed/faces"]) == 3 and len(got["/bag_test/image"]) == 4
+    assert stats.published["/bag_test/text"] == 12      # counted under the bag's name
+    for bad in ("/bag_test/text", "a:=", ":=b"):
+        with pytest.raises(BagError, match="must be FROM:=TO"):
+            parse_remaps([bad])
+    with RosHarness() as harness:
+        with pytest.raises(BagError, match="cannot remap /nope: not in the bag"):
+            BagPlayer(harness.make_node("remap_player"), path, remap={"/nope": "/x"})
+
+
 @pytest.mark.process
 def test_cli_record_info_play(tmp_path):
     out = tmp_path / "cli_bag"
@@ -125,3 +152,10 @@ def test_cli_record_info_play(tmp_path):
                                "--wait-for-subscribers", "5"], capture_output=True, text=True, timeout=60)
         assert play.returncode == 0, play.stdout + play.stderr
         assert wait_for(lambda: len(got) == count, 5.0) and set(got) == {"from cli"}
+        renamed = []
+        harness.make_node("r").create_subscription(String, "/bag_cli_renamed", lambda m: renamed.append(m.data), 100)
+        play = subprocess.run([sys.executable, "-m", "dec_launch.cli", "bag", "play", str(out), "--remap",
+                               "/bag_cli:=/bag_cli_renamed", "--wait-for-subscribers", "5"], capture_output=True,
+                              text=True, timeout=60)
+        assert play.returncode == 0, play.stdout + play.stderr
+        assert wait_for(lambda: len(renamed) == count, 5.0) and len(got) == count

@@ -27,6 +27,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument("-r", "--rate", type=float, default=1.0)
     p.add_argument("-l", "--loop", action="store_true")
     p.add_argument("--topics", nargs="+", default=None)
+    p.add_argument("-m", "--remap", nargs="+", default=[], metavar="FROM:=TO",
+                   help="publish the bag's topic FROM as TO (e.g. a robot bag's camera topics)")
     p.add_argument("--start-offset", type=float, default=0.0)
     p.add_argument("--clock", type=float, nargs="?", const=40.0, default=None,
                    help="publish /clock at this rate in Hz (default 40 when given)")
@@ -73,11 +75,12 @@ def _record(args: argparse.Namespace) -> int:
 
 
 def _play(args: argparse.Namespace) -> int:
-    from ..bag import BagPlayer
+    from ..bag import BagPlayer, parse_remaps
     # an executor thread would cost the player's timing precision: this node only publishes
     with cli_node("dec_bag_play", spin=False) as cli:
         player = BagPlayer(cli.node, args.bag_path, rate=args.rate, topics=args.topics,
-                           start_offset=args.start_offset, loop=args.loop, clock_hz=args.clock)
+                           start_offset=args.start_offset, loop=args.loop, clock_hz=args.clock,
+                           remap=parse_remaps(args.remap))
         player.wait_for_subscribers(args.wait_for_subscribers)
         stop = threading.Event()
         try:
