@@ -2,7 +2,6 @@
 camera_info and the simulator's ground truth) replayed into the node: every visitor in view is detected
 in every frame after its track is confirmed, with one id per visitor for the whole bag and a depth within
 10 % of the ground truth."""
-import math
 from pathlib import Path
 
 from nav_msgs.msg import Odometry
@@ -14,15 +13,12 @@ from dec_common.geometry import yaw_of
 from dec_common.testing import RosHarness
 from dec_interfaces.msg import PersonDetection
 from dec_launch.bag import replay_and_collect
+from pepper_sim.projection import visitors_in_view
 from person_detection.person_detection_node import PersonDetectionNode
 
 BAG = Path(__file__).parent / "data" / "sim_visitors_bag"
 COLOR = "/naoqi_driver/camera/front/image_raw/compressed"
-# Pepper's top camera sits this far ahead of the base centre at HeadPitch -0.2 (neck -0.038 m plus the
-# camera's 0.0868 m tilted with the head): small against the 1.9-3.2 m distances, kept for honesty
-CAMERA_FORWARD_M = 0.015
 U_TOLERANCE_PX = 60.0
-EDGE_MARGIN_PX = 40.0
 
 
 def _t(stamp) -> float:
@@ -38,26 +34,11 @@ def _latest(items, t):
 def expected_visitors(visitors: PersonDetection, pose: Odometry, joints: JointState, info: CameraInfo):
     """{visitor id: (image column, optical depth)} for the visitors in view of the camera."""
     p = pose.pose.pose
-    theta = yaw_of(p.orientation)
     head = dict(zip(joints.name, joints.position))
-    psi, pitch = theta + head.get("HeadYaw", 0.0), head.get("HeadPitch", 0.0)
-    cx_w = p.position.x + CAMERA_FORWARD_M * math.cos(theta)
-    cy_w = p.position.y + CAMERA_FORWARD_M * math.sin(theta)
-    fx, cx = info.k[0], info.k[2]
-    out = {}
-    for v in visitors.persons:
-        dx, dy = v.position.x - cx_w, v.position.y - cy_w
-        ahead = dx * math.cos(psi) + dy * math.sin(psi)
-        right = dx * math.sin(psi) - dy * math.cos(psi)
-        if ahead <= 0.3:
-            continue
-        # the optical depth of the billboard at camera height (the box core's centre is within ~0.1 m of
-        # it: under 1 % of the depth)
-        depth = ahead * math.cos(pitch)
-        u = cx + fx * right / depth
-        if EDGE_MARGIN_PX <= u <= info.width - EDGE_MARGIN_PX:
-            out[v.label_id] = (u, depth)
-    return out
+    return visitors_in_view((p.position.x, p.position.y, yaw_of(p.orientation)), head.get("HeadYaw", 0.0),
+                            head.get("HeadPitch", 0.0), [(v.label_id, v.position.x, v.position.y)
+                                                         for v in visitors.persons], info.k[0], info.k[2],
+                            info.width)
 
 
 def test_replayed_simulator_bag_tracks_every_visitor_with_one_id_and_true_depth():
