@@ -92,6 +92,7 @@ interfaces:
     name: naoqi_driver/audio
     type: naoqi_bridge_msgs/msg/AudioBuffer
     qos: reliable_sensor
+    depth: 50                     # about 8 s of chunks: a listener busy transcribing loses no samples
     providers: [naoqi_bridge]
     users: [speech_event]
     description: Microphone samples, 48 kHz, 4 interleaved channels on Pepper
