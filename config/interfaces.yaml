@@ -302,6 +302,15 @@ interfaces:
     users: []
     optional: true
     description: The simulated LED colours (tests)
+  sim_contacts:
+    kind: topic
+    name: sim/contacts
+    type: diagnostic_msgs/msg/DiagnosticStatus
+    qos: reliable_sensor
+    providers: [naoqi_bridge]
+    users: []
+    optional: true
+    description: Each contact of the simulated base with a wall or a visitor, once (tests, benchmarks, report)
   sim_faces:
     kind: topic
     name: sim/face_detection/data

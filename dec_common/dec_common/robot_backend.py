@@ -71,6 +71,17 @@ class VisitorTruth:
 
 
 @dataclass
+class Contact:
+    """The simulated base touching something: when (simulator seconds), what ("wall", or "visitor <id>"),
+    where the base was (map frame) and its speed."""
+    t: float
+    what: str
+    x: float
+    y: float
+    speed: float
+
+
+@dataclass
 class GroundTruth:
     """What a simulator knows exactly, for tests and benchmarks."""
     robot: tuple[float, float, float]          # x, y, theta in the map
@@ -78,6 +89,7 @@ class GroundTruth:
     leds: dict[str, tuple[float, float, float]] = field(default_factory=dict)
     blocked: bool = False                      # the base is pressed against a wall
     sim_time: float = 0.0
+    contacts: list[Contact] = field(default_factory=list)   # every contact since the start, oldest first
 
 
 class BackendError(RuntimeError):

@@ -16,7 +16,7 @@ from std_msgs.msg import Header
 
 from dec_common.geometry import yaw_quaternion
 from dec_common.pepper import CameraModel, LaserGeometry
-from dec_common.robot_backend import CameraFrame, GroundTruth, ImageFace, ImuReading
+from dec_common.robot_backend import CameraFrame, Contact, GroundTruth, ImageFace, ImuReading
 from dec_common.robot_backend import Odometry as OdometryReading
 from dec_common.time_stamps import to_stamp
 from dec_interfaces.msg import Face, FaceDetection, Person, PersonDetection
@@ -143,6 +143,14 @@ def ground_truth(truth: GroundTruth) -> dict[str, object]:
             name="leds", message=f"{sum(1 for c in leds.values() if any(c))} of {len(leds)} lit",
             values=[KeyValue(key=k, value=" ".join(f"{c:.3f}" for c in rgb)) for k, rgb in leds.items()]),
     }
+
+
+def contact(c: Contact) -> DiagnosticStatus:
+    """A simulated contact of the base (WARN): what it touched, where, how fast, when (simulator seconds)."""
+    return DiagnosticStatus(level=DiagnosticStatus.WARN, name="sim_contact",
+                            message=f"base touched {c.what} at ({c.x:.2f}, {c.y:.2f})", hardware_id=c.what,
+                            values=[KeyValue(key=k, value=f"{v:.3f}")
+                                    for k, v in (("x", c.x), ("y", c.y), ("speed", c.speed), ("sim_time", c.t))])
 
 
 IMU_FRAMES = {"torso": "ImuTorsoAccelerometer_frame", "base": "ImuBaseAccelerometer_frame"}

@@ -50,11 +50,12 @@ PUBLISHERS = {
     "depth": (Image, "depth_image", False), "depth_info": (CameraInfo, "depth_info", False),
     "sim_pose": (Odometry, "sim_robot_pose", False), "sim_visitors": (PersonDetection, "sim_visitors", False),
     "sim_leds": (DiagnosticStatus, "sim_leds", False), "sim_faces": (FaceDetection, "sim_faces", False),
+    "sim_contacts": (DiagnosticStatus, "sim_contacts", False),
     "imu_torso": (Imu, "imu_torso", False), "imu_base": (Imu, "imu_base", False),
     "sonar_front": (Range, "sonar_front", False), "sonar_back": (Range, "sonar_back", False),
     "contacts": (KeyValue, "contacts", False),
 }
-GROUND_TRUTH = ("sim_pose", "sim_visitors", "sim_leds", "sim_faces")
+GROUND_TRUTH = ("sim_pose", "sim_visitors", "sim_leds", "sim_faces", "sim_contacts")
 
 
 class NaoqiBridgeNode(DecLifecycleNode):

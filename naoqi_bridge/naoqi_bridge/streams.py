@@ -31,6 +31,7 @@ class SensorStreams:
         self.jpeg_quality: Optional[int] = params["jpeg_quality"] if params["publish_compressed"] else None
         self.depth = params["publish_depth"]
         self._contacts: dict[str, bool] = {}
+        self._sim_contacts_sent = 0
         self._efforts_t, self._last_efforts = 0.0, None
 
     def joint_states(self) -> None:
@@ -93,3 +94,6 @@ class SensorStreams:
         truth = self.backend.ground_truth()
         if truth is not None:
             self._publish(convert.ground_truth(truth))
+            for c in truth.contacts[self._sim_contacts_sent:]:
+                self._publish({"sim_contacts": convert.contact(c)})
+            self._sim_contacts_sent = len(truth.contacts)

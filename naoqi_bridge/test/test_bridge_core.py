@@ -9,7 +9,15 @@ import pytest
 from dec_common.audio import wav_bytes
 from dec_common.paths import config_dir
 from dec_common.pepper import PEPPER_FRONT_FOV, PEPPER_LASER, CameraModel
-from dec_common.robot_backend import BackendError, CameraFrame, GroundTruth, ImageFace, ImuReading, VisitorTruth
+from dec_common.robot_backend import (
+    BackendError,
+    CameraFrame,
+    Contact,
+    GroundTruth,
+    ImageFace,
+    ImuReading,
+    VisitorTruth,
+)
 from naoqi_bridge import conversions as convert
 from naoqi_bridge.audio_files import AudioFiles, stream_frames
 from naoqi_bridge.commands import BaseWatchdog, CommandError, SpeechQueue, backend_call, joint_angles
@@ -140,6 +148,14 @@ def test_sensor_streams_over_the_simulator(tmp_path):
     assert published["color"].width == 160 and published["color_info"].k[2] == pytest.approx(79.5)
     assert len(published["laser"].ranges) == 121 and len(published["sim_visitors"].persons) >= 1
     assert published["odom"].header.frame_id == "odom" and "HeadYaw" in published["joint_states"].name
+    assert "sim_contacts" not in published                 # no contact yet
+    backend.base.contacts.append(Contact(1.5, "visitor v1", 2.0, 3.0, 0.3))
+    streams.ground_truth()
+    contact = published.pop("sim_contacts")
+    assert contact.hardware_id == "visitor v1" and contact.level == contact.WARN
+    assert {kv.key: float(kv.value) for kv in contact.values} == {"x": 2.0, "y": 3.0, "speed": 0.3, "sim_time": 1.5}
+    streams.ground_truth()
+    assert "sim_contacts" not in published                 # each contact once
     backend.robot_said("Would you like a tour?")        # the hook reaches the scripted visitors ...
     backend._hear_robot(time.monotonic() + 2.0)          # ... once the robot is done (no audio played here)
     assert [text for _, _, text in backend.runner._pending] == ["Yes please, I would love a tour"]

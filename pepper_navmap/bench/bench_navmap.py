@@ -1,7 +1,9 @@
 """Benchmark: planning time (230 x 170 and 1000 x 1000 cells), path length against the shortest 8-connected
 grid path at the same clearance, and random goals in the simulator (bridge with odometry drift, map
-server, localization, navigator): goals reached, collisions, localization error, CPU of the localization
-and navigator processes while driving.
+server, localization, navigator; the simulator runs in real time): goals reached, collisions (the
+simulator's contact reports), localization error against the true pose, CPU of the localization and
+navigator processes while driving. The figures are printed and written to the run folder
+(navmap_bench.json, with the simulator's contacts.tsv when there were contacts).
 
     ./dec python pepper_navmap/bench/bench_navmap.py [--goals 50] [--no-sim]
 """
@@ -100,6 +102,7 @@ def cpu_seconds(pid: int) -> float:
 
 def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
     import rclpy  # noqa: F401
+    from diagnostic_msgs.msg import DiagnosticStatus
     from nav_msgs.msg import Odometry
 
     from dec_common.calls import ActionCall, CallState, DecActionClient
@@ -127,14 +130,12 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
         with RosHarness() as harness:
             node = harness.make_node("bench_navmap")
             state = {"truth": None, "loc": None}
-            track, estimates, contacts = PoseTrack(keep=1_000_000), [], [0]
+            track, estimates, contacts = PoseTrack(keep=1_000_000), [], []
 
             def on_truth(msg):
                 state["truth"] = msg
                 p = msg.pose.pose.position
                 track.add(stamp_seconds(msg.header.stamp), p.x, p.y, yaw_of(msg.pose.pose.orientation))
-                if not room.disc_is_free(p.x, p.y, 0.25 - 0.03):
-                    contacts[0] += 1
 
             def on_loc(msg):
                 state["loc"] = msg
@@ -143,6 +144,8 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
                                   (p.position.x, p.position.y, yaw_of(p.orientation))))
             node.create_subscription(Odometry, "/sim/robot_pose", on_truth, RELIABLE_SENSOR_QOS)
             node.create_subscription(Odometry, "/localization", on_loc, RELIABLE_SENSOR_QOS)
+            node.create_subscription(DiagnosticStatus, "/sim/contacts", lambda m: contacts.append(m.message),
+                                     RELIABLE_SENSOR_QOS)
             for name in ("/naoqi_bridge", "/map_server", "/localization", "/navigator"):
                 bring_up(node, name)
             assert wait_for(lambda: state["loc"] is not None, 20.0), "no localization"
@@ -172,18 +175,25 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
             driving = time.monotonic() - t_start
             cpu = {k: (cpu_seconds(p.pid) - cpu0[k]) / driving * 100 for k, p in procs.items()}
             err = np.array([pose_error(pose, track.at(t)) for t, pose in estimates if track.at(t) is not None])
+            wait_for(lambda: False, 0.5)   # the last contact reports arrive
+            for text in contacts:
+                print(f"contact: {text}", file=sys.stderr)
+            heading = np.degrees(err[:, 1])
             out += [result(f"sim goals reached ({n_goals})", 100.0 * reached / n_goals, "%", ">= 95",
                         reached >= 0.95 * n_goals),
-                    result("sim contacts with walls", contacts[0], "samples", "0", contacts[0] == 0),
+                    result("sim contacts (walls and visitors)", len(contacts), "contacts", "0", not contacts),
                     result("localization error p99", np.percentile(err[:, 0], 99), "m", "< 0.10",
                            np.percentile(err[:, 0], 99) < 0.10),
                     result("localization error max", err[:, 0].max(), "m", "< 0.10", err[:, 0].max() < 0.10),
-                    result("localization heading error max", math.degrees(err[:, 1].max()), "deg", "< 3",
-                           math.degrees(err[:, 1].max()) < 3.0),
+                    result("localization heading error p99", np.percentile(heading, 99), "deg", "< 3",
+                           np.percentile(heading, 99) < 3.0),
+                    result("localization heading error max", heading.max(), "deg", "< 3", heading.max() < 3.0),
                     result("navigator CPU while driving", cpu["navigator"], "% core", "< 15", cpu["navigator"] < 15),
                     result("localization CPU while driving", cpu["localization"], "% core", "< 15",
                            cpu["localization"] < 15),
                     result("time per goal median", np.median(times), "s", "-", True)]
+            (run_dir / "navmap_bench.json").write_text(json.dumps(out, indent=1))
+            print(f"figures written to {run_dir / 'navmap_bench.json'}", file=sys.stderr)
     finally:
         for p in procs.values():
             p.stop()

@@ -1,4 +1,4 @@
-"""Benchmarks of the simulated Pepper: camera render time (colour and depth, with visitors)."""
+"""Benchmarks of the simulated Pepper: camera render time (colour and depth, with visitors), laser scan time."""
 import json
 import time
 
@@ -31,8 +31,26 @@ def render_time() -> list:
     ]
 
 
+def laser_time() -> list:
+    """One scan of Pepper's laser (exact cell-boundary casting, two visitors) at the exhibition's start."""
+    scenario = load_scenario(config_dir() / "sim" / "tour_default.yaml")
+    scene = load_scene(config_dir() / "sim" / "dec_exhibition_scene.yaml")
+    backend = SimBackend(scene, scenario, None)
+    for v in scenario.visitors:
+        v.present = True
+    times = []
+    for i in range(200):
+        backend.base.place(1.5 + 0.02 * i, 4.5, 0.03 * i)
+        t0 = time.perf_counter()
+        backend.laser()
+        times.append((time.perf_counter() - t0) * 1000.0)
+    med = float(np.median(times[10:]))
+    return [{"name": "laser scan 121 beams, 2 visitors (median)", "value": med, "unit": "ms", "target": "< 5",
+             "ok": bool(med < 5)}]
+
+
 def main():
-    print(json.dumps(render_time()))
+    print(json.dumps(render_time() + laser_time()))
 
 
 if __name__ == "__main__":

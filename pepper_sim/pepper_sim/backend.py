@@ -17,6 +17,7 @@ from dec_common.pepper import PEPPER_LASER, REST_POSE, CameraModel, LaserGeometr
 from dec_common.robot_backend import (
     BackendError,
     CameraFrame,
+    Contact,
     GroundTruth,
     ImuReading,
     Log,
@@ -39,6 +40,10 @@ WHEEL_RADIUS = 0.07
 ROBOT_AUDIO_WAIT = 1.5
 GRAVITY = 9.80665
 PEPPER_VOICE = "en-us+m3"
+#: visitors are circles of this radius for the base's collisions and the laser (m)
+VISITOR_RADIUS = 0.22
+#: the run folder's list of the base's contacts, a line each
+CONTACTS_FILE = "contacts.tsv"
 
 
 class SimBackend(RobotBackend):
@@ -68,6 +73,7 @@ class SimBackend(RobotBackend):
                                    on_sound=self._echo if speaker_echo_gain > 0 else None)
         self.speaker_echo_gain = speaker_echo_gain
         self.visitor_gain = visitor_gain
+        self.run_dir = Path(run_dir) if run_dir else None
         self.led_state = LedState()
         self.physics_dt = 1.0 / physics_rate
         self.laser_shape = laser
@@ -144,7 +150,7 @@ class SimBackend(RobotBackend):
             with self._lock:
                 self.joints.step(self.physics_dt)
                 before = (self.base.true.vx, self.base.true.vy)
-                self.base.step(self.physics_dt)
+                contacts = self.step_base(self.physics_dt, now - self._t_start)
                 b = self.base.true
                 # the base IMU: dv/dt + w x v in the base frame
                 self._base_accel = ((b.vx - before[0]) / self.physics_dt - b.wz * b.vy,
@@ -157,12 +163,36 @@ class SimBackend(RobotBackend):
                 speech = self.runner.step(self.sim_time, (b.x, b.y), self.physics_dt)
             for visitor, text in speech:
                 self._visitor_speaks(visitor, text)
+            if contacts:
+                self.write_contacts(contacts)
             while now >= next_mic:
                 next_mic += mic_period
                 block = self.mic.next_chunk()
                 cb = self._mic_callback
                 if cb is not None:
                     cb(block, MIC_RATE, CHANNEL_MAP)
+
+    def step_base(self, dt: float, t_now: float) -> list[Contact]:
+        """(Physics loop, lock held.) One base step among the present visitors; the contacts that began are
+        returned, and appended to the run folder's contacts file by the caller outside the lock."""
+        circles = [(f"visitor {v.id}", v.x, v.y, VISITOR_RADIUS) for v in self.runner.present()]
+        return self.base.step(dt, circles, t_now)
+
+    def write_contacts(self, contacts: list[Contact]) -> None:
+        """One line per contact in the run folder (a header line first)."""
+        if self.run_dir is None:
+            return
+        path = self.run_dir / CONTACTS_FILE
+        try:
+            self.run_dir.mkdir(parents=True, exist_ok=True)
+            new = not path.exists()
+            with path.open("a") as f:
+                if new:
+                    f.write("sim_time_s\tobject\tx_m\ty_m\tspeed_m_s\n")
+                for c in contacts:
+                    f.write(f"{c.t:.3f}\t{c.what}\t{c.x:.3f}\t{c.y:.3f}\t{c.speed:.3f}\n")
+        except OSError:
+            pass   # the contacts still go out on the simulator topic
 
     def _visitor_speaks(self, visitor, text: str) -> None:
         try:
@@ -207,7 +237,7 @@ class SimBackend(RobotBackend):
             visitors = [VisitorTruth(v.id, v.x, v.y, v.height, v.view, v.looks_at_robot)
                         for v in self.runner.present()]
             return GroundTruth((t.x, t.y, t.theta), visitors, self.led_state.snapshot(), self.base.blocked,
-                               self.sim_time)
+                               self.sim_time, list(self.base.contacts))
 
     # ------------------------------------------------------------------ commands
     def set_angles(self, names, angles, speed, relative) -> None:
@@ -342,6 +372,6 @@ class SimBackend(RobotBackend):
     def laser(self) -> np.ndarray:
         with self._lock:
             b = self.base.true
-            obstacles = [(v.x, v.y, 0.22) for v in self.runner.present()]
+            obstacles = [(v.x, v.y, VISITOR_RADIUS) for v in self.runner.present()]
         return laser_scan(self.scene.room, b.x, b.y, b.theta, self.laser_angles, obstacles,
                           self.laser_shape.range_max, self.laser_shape.range_min)

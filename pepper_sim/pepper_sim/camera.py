@@ -42,24 +42,45 @@ def camera_pose(x: float, y: float, theta: float, head_yaw: float, head_pitch: f
 
 def cast_rays(room: OccupancyMap, x: float, y: float, angles: np.ndarray, max_range: float,
               step: Optional[float] = None, blocked: Optional[np.ndarray] = None) -> np.ndarray:
-    """Distance from (x, y) along each angle to the first non-free cell (max_range if none)."""
-    step = step or room.resolution * 0.75
+    """Distance from (x, y) along each angle to the boundary of the first non-free cell (max_range if none).
+
+    Exact cell-boundary intersection (a vectorised DDA): the crossings of every beam with the vertical and
+    with the horizontal grid lines up to ``max_range`` are computed at once, the cell entered at each is
+    looked up, and the nearer first blocked one wins. Outside the map counts as a wall. ``step`` is
+    accepted for callers of the former sampling version and ignored."""
     grid_blocked = blocked if blocked is not None else room.grid != FREE
-    padded = _padded(grid_blocked)
+    flat = _padded(grid_blocked).ravel()
     h, w = grid_blocked.shape
-    ts = np.arange(step, max_range + step, step, dtype=np.float32) / np.float32(room.resolution)
-    angles = np.asarray(angles, dtype=np.float32)
-    c0 = np.float32((x - room.origin[0]) / room.resolution)
-    r0 = np.float32((y - room.origin[1]) / room.resolution)
-    col = (c0 + np.cos(angles)[:, None] * ts[None, :]).astype(np.int32)
-    row = (r0 + np.sin(angles)[:, None] * ts[None, :]).astype(np.int32)
-    np.clip(col, -1, w, out=col)
-    np.clip(row, -1, h, out=row)
-    hit = padded.ravel()[(row + 1) * (w + 2) + (col + 1)]   # outside the map counts as a wall
-    first = np.argmax(hit, axis=1)
-    any_hit = hit[np.arange(len(angles)), first]
-    dist = np.where(any_hit, ts[first] * np.float32(room.resolution), np.float32(max_range))
-    return dist.astype(np.float32)
+    res = float(room.resolution)
+    angles = np.asarray(angles, dtype=np.float64)
+    px = (x - room.origin[0]) / res          # the position in cell units
+    py = (y - room.origin[1]) / res
+    limit = max_range / res
+    c0, r0 = math.floor(px), math.floor(py)
+    if not (0 <= c0 < w and 0 <= r0 < h) or grid_blocked[r0, c0]:
+        return np.zeros(len(angles), dtype=np.float32)   # in a wall or off the map
+    dx, dy = np.cos(angles), np.sin(angles)
+    first = np.full(len(angles), np.float32(limit), dtype=np.float32)
+    for along, across, p_along, p_across, start, n_cells in ((dx, dy, px, py, c0, w), (dy, dx, py, px, r0, h)):
+        # the lines along = start + 1, start + 2, ... (going up) or start, start - 1, ... (going down)
+        up = along >= 0
+        inv = 1.0 / np.maximum(np.abs(along), 1e-9)
+        n = int(math.ceil(limit * float(np.abs(along).max()))) + 2
+        k = np.arange(n, dtype=np.float32)
+        t0 = np.where(up, start + 1 - p_along, p_along - start) * inv       # distance to the first line
+        t = (t0.astype(np.float32)[:, None] + k[None, :] * inv.astype(np.float32)[:, None])
+        entered = np.where(up, start + 1, start - 1)[:, None] + np.where(up, 1, -1)[:, None] * k.astype(np.int64)
+        other = np.floor(np.float32(p_across) + t * across.astype(np.float32)[:, None])
+        np.clip(entered, -1, n_cells, out=entered)
+        other_n = h if n_cells == w else w
+        other = np.clip(other, -1, other_n).astype(np.int64)
+        rows, cols = (other, entered) if n_cells == w else (entered, other)
+        hit = flat[(rows + 1) * (w + 2) + (cols + 1)]
+        idx = np.argmax(hit, axis=1)
+        ray = np.arange(len(angles))
+        got = hit[ray, idx]
+        first = np.where(got, np.minimum(first, t[ray, idx]), first)
+    return np.minimum(first * np.float32(res), np.float32(max_range)).astype(np.float32)
 
 
 _PADDED: dict = {}

@@ -5,12 +5,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Optional
 
 import yaml
 
 from .scene import PHOTOS
 
 VIEWS = ("front", "side", "back")
+#: what a scripted move may say: when (time ``at``, robot within ``robot_within`` m) and what changes
+MOVE_KEYS = {"at", "robot_within", "view", "position", "walk_to", "follow"}
 
 
 class ScenarioError(ValueError):
@@ -45,6 +48,7 @@ class Visitor:
     answers: list[Utterance] = field(default_factory=list)
     moves: list[dict] = field(default_factory=list)
     # live state
+    walk_target: Optional[tuple[float, float]] = None
     present: bool = False
     gone: bool = False
     leaving: bool = False
@@ -126,8 +130,17 @@ def load_scenario(path: str | Path) -> Scenario:
             answers=_utterances(v.get("answers"), where, "answers"),
             moves=list(v.get("moves") or []))
         for j, move in enumerate(visitor.moves):
-            if "at" not in move or not set(move) <= {"at", "view", "position", "follow"}:
-                raise ScenarioError(f"{where}: moves[{j}] needs 'at' and only view/position/follow")
+            if not ({"at", "robot_within"} & set(move)) or not set(move) <= MOVE_KEYS:
+                raise ScenarioError(f"{where}: moves[{j}] needs 'at' or 'robot_within' and only "
+                                    "view/position/walk_to/follow")
+            for key in ("at", "robot_within"):
+                if key in move:
+                    _num(move, key, f"{where}: moves[{j}]")
+            for key in ("position", "walk_to"):
+                if key in move:
+                    point = move[key] if isinstance(move[key], dict) else {}
+                    _num(point, "x", f"{where}: moves[{j}] {key}")
+                    _num(point, "y", f"{where}: moves[{j}] {key}")
             if "view" in move and move["view"] not in VIEWS:
                 raise ScenarioError(f"{where}: moves[{j}]: view must be one of {', '.join(VIEWS)}")
         if visitor.height < 0.5 or visitor.height > 2.3:
@@ -162,14 +175,20 @@ class ScenarioRunner:
                 continue
             for j, move in enumerate(v.moves):
                 key = (v.id, j)
-                if key not in self._moved and t >= float(move["at"]):
-                    self._moved.add(key)
-                    if "view" in move:
-                        v.view = move["view"]
-                    if "position" in move:
-                        v.x, v.y = float(move["position"]["x"]), float(move["position"]["y"])
-                    if "follow" in move:
-                        v.follow = bool(move["follow"])
+                if key in self._moved or t < float(move.get("at", 0.0)):
+                    continue
+                if "robot_within" in move and \
+                        math.hypot(robot_xy[0] - v.x, robot_xy[1] - v.y) > float(move["robot_within"]):
+                    continue
+                self._moved.add(key)
+                if "view" in move:
+                    v.view = move["view"]
+                if "position" in move:
+                    v.x, v.y = float(move["position"]["x"]), float(move["position"]["y"])
+                if "walk_to" in move:
+                    v.walk_target = (float(move["walk_to"]["x"]), float(move["walk_to"]["y"]))
+                if "follow" in move:
+                    v.follow = bool(move["follow"])
             if t >= v.leave_at and not v.leaving:
                 v.leaving, v.follow, v.view = True, False, "back"
             if v.leaving:
@@ -178,6 +197,8 @@ class ScenarioRunner:
                 continue
             if v.follow:
                 self._walk(v, robot_xy, v.follow_distance, dt)
+            elif v.walk_target is not None and self._walk(v, v.walk_target, 0.0, dt):
+                v.walk_target = None
             for i, utt in enumerate(v.says):
                 key = (v.id, "says", i)
                 if key not in self._said and t >= utt.at:
