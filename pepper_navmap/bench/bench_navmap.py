@@ -150,7 +150,7 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
                 bring_up(node, name)
             assert wait_for(lambda: state["loc"] is not None, 20.0), "no localization"
             client = DecActionClient(node, NavigateToPose, "/navigate_to_pose")
-            reached, times = 0, []
+            reached, times, goals = 0, [], []
             cpu0 = {k: cpu_seconds(p.pid) for k, p in procs.items()}
             t_start = time.monotonic()
             for i in range(n_goals):
@@ -170,10 +170,15 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
                 ok = done is CallState.SUCCEEDED and d <= 0.15 + 0.05 and dth <= 0.15 + 0.05
                 reached += ok
                 times.append(time.monotonic() - t0)
+                goals.append({"goal": [round(x, 3), round(y, 3), round(theta, 3)], "state": done.name, "ok": bool(ok),
+                              "off_m": round(d, 3), "off_deg": round(math.degrees(dth), 2),
+                              "seconds": round(times[-1], 1),
+                              "message": call.error or getattr(call.result, "error_msg", "")})
                 print(f"goal {i + 1}/{n_goals} ({x:.2f}, {y:.2f}, {theta:.2f}): {done.name}, off {d:.3f} m "
                       f"{math.degrees(dth):.1f} deg, {times[-1]:.1f} s", file=sys.stderr)
             driving = time.monotonic() - t_start
             cpu = {k: (cpu_seconds(p.pid) - cpu0[k]) / driving * 100 for k, p in procs.items()}
+            stamps = [t for t, _ in estimates if track.at(t) is not None]
             err = np.array([pose_error(pose, track.at(t)) for t, pose in estimates if track.at(t) is not None])
             wait_for(lambda: False, 0.5)   # the last contact reports arrive
             for text in contacts:
@@ -188,11 +193,18 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
                     result("localization heading error p99", np.percentile(heading, 99), "deg", "< 3",
                            np.percentile(heading, 99) < 3.0),
                     result("localization heading error max", heading.max(), "deg", "< 3", heading.max() < 3.0),
+                    result("localization estimates within 0.10 m and 3 deg",
+                           100.0 * np.mean((err[:, 0] < 0.10) & (heading < 3.0)), "%", "-", True),
                     result("navigator CPU while driving", cpu["navigator"], "% core", "< 15", cpu["navigator"] < 15),
                     result("localization CPU while driving", cpu["localization"], "% core", "< 15",
                            cpu["localization"] < 15),
                     result("time per goal median", np.median(times), "s", "-", True)]
-            (run_dir / "navmap_bench.json").write_text(json.dumps(out, indent=1))
+            worst = np.argsort(-(err[:, 0] / 0.10 + heading / 3.0))[:10]
+            details = {"results": out, "goals": goals, "estimates": len(err),
+                       "worst_estimates": [{"t": round(stamps[i] - stamps[0], 2), "error_m": round(err[i, 0], 3),
+                                            "error_deg": round(heading[i], 2)} for i in worst],
+                       "contacts": contacts}
+            (run_dir / "navmap_bench.json").write_text(json.dumps(details, indent=1))
             print(f"figures written to {run_dir / 'navmap_bench.json'}", file=sys.stderr)
     finally:
         for p in procs.values():
