@@ -132,9 +132,15 @@ def test_a_visitor_crossing_the_path_stops_the_robot_which_goes_on(tmp_path):
         closest = min(s[3] for s in samples)
         assert closest > 0.47 + 0.05, closest
         # the robot stopped (or nearly) while the visitor was close in front, and drove on afterwards
-        # (speed, robot x, distance to the visitor), from the true poses at 10 Hz
-        speeds = [(math.hypot(b[1] - a[1], b[2] - a[2]) / (b[0] - a[0]), b[1], b[3])
-                  for a, b in zip(samples, samples[1:]) if b[0] > a[0]]
+        # (speed, robot x, distance to the visitor), from the true poses over 0.5 s windows (a single late
+        # message on a loaded machine neither makes a stop nor a burst of speed)
+        speeds, j = [], 0
+        for a in samples:
+            while j < len(samples) and samples[j][0] < a[0] + 0.5:
+                j += 1
+            if j < len(samples):
+                b = samples[j]
+                speeds.append((math.hypot(b[1] - a[1], b[2] - a[2]) / (b[0] - a[0]), a[1], min(a[3], b[3])))
         cruising = max(v for v, _, _ in speeds)
         near = [v for v, x, d in speeds if d < 1.5 and x < 4.0 - 0.47]   # before the visitor's line
         assert cruising > 0.25, cruising
