@@ -10,3 +10,11 @@ visitors:
     position: {x: 3.0, y: 4.6}
     view: front
     leave_at: never
+test:
+  tour: [1, 2, 4]
+  expect:
+    status: SUCCESS
+    intents: []                 # nothing heard, nothing to classify: the mission takes silence as a yes
+    presented: ["Smart farming kiosk", "Drone delivery model"]
+    events: [visitor_discovered, tour_finished]
+    absent: [visitor_speech, question_answered]

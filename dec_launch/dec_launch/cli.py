@@ -42,6 +42,7 @@ VERBS = (
     "graph",
     "bag",
     "tf",
+    "report",
     "doctor",
 )
 

@@ -31,7 +31,8 @@ from .base import BaseSim
 from .camera import Billboard, FaceTruth, Renderer, camera_pose, laser_scan, project_faces
 from .joints import JointSim
 from .leds import LedState
-from .scenario import Scenario, ScenarioRunner, load_scenario
+from .run_record import SimRecord
+from .scenario import Scenario, ScenarioRunner, load_scenario, with_obstacles
 from .scene import Scene, face_in_texture, load_scene, visitor_texture
 
 WHEEL_RADIUS = 0.07
@@ -51,6 +52,7 @@ class SimBackend(RobotBackend):
                  odom_yaw_drift: float = 0.0, odom_noise: float = 0.0, mic_chunk_frames: int = 4096,
                  laser: LaserGeometry = PEPPER_LASER, visitor_gain: float = 0.6,
                  speaker_echo_gain: float = 0.0, render_scale: float = 0.5):
+        scene = with_obstacles(scene, scenario.obstacles)
         self.scene = scene
         self.scenario = scenario
         self.runner = ScenarioRunner(scenario)
@@ -67,6 +69,7 @@ class SimBackend(RobotBackend):
         self.speakers = SpeakerSim(Path(run_dir) / "robot_audio" if run_dir else None,
                                    on_sound=self._echo if speaker_echo_gain > 0 else None)
         self.speaker_echo_gain = speaker_echo_gain
+        self.record = SimRecord(run_dir)       # true poses and visitors' audio for the tour report
         self.visitor_gain = visitor_gain
         self.led_state = LedState()
         self.physics_dt = 1.0 / physics_rate
@@ -107,6 +110,10 @@ class SimBackend(RobotBackend):
         self._stop.clear()
         self._t_start = time.monotonic()
         self.sim_time = 0.0
+        self.record.world(self.scenario.name, self.scenario.scene, self.scene.room.source, self.scene.exhibits,
+                          self.scenario.robot_start,
+                          [dict(zip(("x_min", "y_min", "x_max", "y_max"), box)) for box in self.scenario.obstacles],
+                          speakers_t0_wall=time.time() - (time.monotonic() - self.speakers._t0))
         threading.Thread(target=self._presynthesize, daemon=True).start()
         self._thread = threading.Thread(target=self._physics, name="sim-physics", daemon=True)
         self._thread.start()
@@ -155,6 +162,7 @@ class SimBackend(RobotBackend):
                 self.sim_time = now - self._t_start
                 self._hear_robot(now)
                 speech = self.runner.step(self.sim_time, (b.x, b.y), self.physics_dt)
+                self.record.pose(self.sim_time, (b.x, b.y, b.theta), self.runner.present())
             for visitor, text in speech:
                 self._visitor_speaks(visitor, text)
             while now >= next_mic:
@@ -169,6 +177,7 @@ class SimBackend(RobotBackend):
             samples = self.mic.synthesize(text, visitor.voice)
         except Exception as exc:
             raise BackendError(f"cannot synthesise visitor speech: {exc}") from exc
+        self.record.visitor_said(self.sim_time, visitor.id, text, samples, MIC_RATE)
         with self._lock:
             b = self.base.true
             yaw, pitch = self.joints.angles["HeadYaw"], self.joints.angles["HeadPitch"]

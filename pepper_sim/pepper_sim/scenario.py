@@ -3,12 +3,14 @@ when they follow, turn away or leave (no rclpy). Scenario files live in config/s
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import yaml
 
-from .scene import PHOTOS
+from dec_common.occupancy_map import OCCUPIED
+
+from .scene import PHOTOS, Scene
 
 VIEWS = ("front", "side", "back")
 
@@ -62,6 +64,8 @@ class Scenario:
     seed: int
     room_noise: float
     visitors: list[Visitor]
+    # boxes the simulator adds to the room (x_min, y_min, x_max, y_max in m): not on the robot's map
+    obstacles: list[tuple[float, float, float, float]] = field(default_factory=list)
 
 
 def _num(data: dict, key: str, where: str, default=None) -> float:
@@ -133,9 +137,32 @@ def load_scenario(path: str | Path) -> Scenario:
         if visitor.height < 0.5 or visitor.height > 2.3:
             raise ScenarioError(f"{where}: height {visitor.height} m is not a plausible visitor height")
         visitors.append(visitor)
+    obstacles = []
+    for i, box in enumerate(data.get("obstacles") or []):
+        where = f"{path}: obstacles[{i}]"
+        if not isinstance(box, dict):
+            raise ScenarioError(f"{where}: needs x_min, y_min, x_max, y_max (m)")
+        x0, y0, x1, y1 = (_num(box, k, where) for k in ("x_min", "y_min", "x_max", "y_max"))
+        if x1 <= x0 or y1 <= y0:
+            raise ScenarioError(f"{where}: x_max and y_max must exceed x_min and y_min")
+        obstacles.append((x0, y0, x1, y1))
     return Scenario(name=path.stem, scene=str(data.get("scene", "dec_exhibition_scene.yaml")),
                     robot_start=robot_start, seed=int(data.get("seed", 0)),
-                    room_noise=_num(data, "room_noise", str(path), 0.003), visitors=visitors)
+                    room_noise=_num(data, "room_noise", str(path), 0.003), visitors=visitors, obstacles=obstacles)
+
+
+def with_obstacles(scene: Scene, obstacles: list[tuple[float, float, float, float]]) -> Scene:
+    """The scene with the scenario's boxes as occupied cells of its room (a copy: scenes may be shared):
+    the base stops at them, the laser and the cameras see them, the robot's own map does not have them."""
+    if not obstacles:
+        return scene
+    room = scene.room
+    grid = room.grid.copy()
+    for x0, y0, x1, y1 in obstacles:
+        r0, c0 = room.world_to_cell(x0, y0)
+        r1, c1 = room.world_to_cell(x1, y1)
+        grid[max(0, int(r0)):max(0, int(r1) + 1), max(0, int(c0)):max(0, int(c1) + 1)] = OCCUPIED
+    return replace(scene, room=replace(room, grid=grid))
 
 
 class ScenarioRunner:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from ._common import CliError
 
@@ -18,6 +19,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="do not echo node output (it is still logged)")
     parser.add_argument("--allow-duplicates", action="store_true",
                         help="start even when nodes of the same names already run in this ROS domain")
+    parser.add_argument("--no-report", action="store_true",
+                        help="do not write the tour report (report.html, report.png) of a run with TourEvents")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -28,4 +31,19 @@ def main(args: argparse.Namespace) -> int:
     except (ProfileError, FileNotFoundError) as exc:
         raise CliError(str(exc)) from None
     launcher = Launcher(profile, run_dir=args.run_dir, echo=not args.quiet, allow_duplicates=args.allow_duplicates)
-    return launcher.run(duration=args.duration)
+    code = launcher.run(duration=args.duration)
+    if not args.no_report:
+        tour_report(launcher.run_dir)
+    return code
+
+
+def tour_report(run_dir: Path) -> None:
+    """The tour report of a run whose mission wrote TourEvents; a report that fails does not fail the run."""
+    if not (run_dir / "tour_events.jsonl").is_file():
+        return
+    try:
+        from ..tour_report import write_report
+        page, image = write_report(run_dir)
+        print(f"[launch] tour report: {page}" + (f" ({image.name})" if image else ""), flush=True)
+    except Exception as exc:   # the run's own records stay; the report can be written again with dec report
+        print(f"[launch] WARNING tour report not written: {type(exc).__name__}: {exc}", flush=True)

@@ -1,0 +1,27 @@
+description: One visitor accepts the tour, follows the robot and asks a question the knowledge base answers.
+scene: dec_exhibition_scene.yaml
+robot_start: {x: 1.5, y: 4.5, theta: 0.0}
+seed: 3
+visitors:
+  - id: amina
+    photo: astronaut
+    height: 1.68
+    voice: en-us+f3
+    arrive_at: 2.0
+    position: {x: 3.1, y: 4.4}
+    view: front
+    follow: true
+    follow_distance: 1.3
+    answers:
+      - {when: "tour", text: "Yes please, I would love a tour", delay: 1.0}
+      - {when: "question", text: "How does mobile money work?", delay: 1.2}
+    leave_at: never
+# how the scenario runs as a test (tests/test_scenarios.py, make scenarios) and what the TourEvents must show
+test:
+  tour: [1, 2, 4]
+  expect:
+    status: SUCCESS
+    intents: [AFFIRMATIVE]
+    presented: ["Smart farming kiosk", "Drone delivery model"]
+    events: [visitor_discovered, visitor_speech, question_answered, tour_finished]
+    robot_says: ["mobile money"]        # the answer comes from the knowledge base
