@@ -17,7 +17,6 @@ from __future__ import annotations
 import json
 import re
 import statistics
-import wave
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional
@@ -98,17 +97,10 @@ def _jsonl(path: Path) -> list[dict]:
 
 
 def read_wav(path: Path):
-    """(mono float32 samples, rate) of a 16-bit PCM WAV."""
-    import numpy as np
-    with wave.open(str(path), "rb") as w:
-        rate, channels, width = w.getframerate(), w.getnchannels(), w.getsampwidth()
-        data = w.readframes(w.getnframes())
-    if width != 2:
-        raise ValueError(f"{path}: {8 * width}-bit samples (16-bit expected)")
-    samples = np.frombuffer(data, dtype=np.int16).astype(np.float32) / 32768.0
-    if channels > 1:
-        samples = samples.reshape(-1, channels).mean(axis=1)
-    return samples, rate
+    """(mono float32 samples, rate) of a 16-bit PCM WAV file."""
+    from dec_common.audio import read_wav as decode
+    samples, rate = decode(Path(path).read_bytes())
+    return samples.mean(axis=1) if samples.shape[1] > 1 else samples[:, 0], rate
 
 
 def wall_offset(log_path: Path) -> Optional[float]:
@@ -196,7 +188,7 @@ def _robot_clips(data: RunData) -> None:
         return
     try:
         samples, rate = read_wav(track)
-    except (OSError, ValueError, EOFError, wave.Error):
+    except (OSError, ValueError, RuntimeError):
         return
     for i, event in enumerate(said):
         start_s = event["t"] + data.wall_offset - t0_wall
@@ -253,7 +245,7 @@ def load_run(run_dir: Path) -> RunData:
         samples, rate = None, 16000
         try:
             samples, rate = read_wav(run_dir / "visitor_audio" / str(line.get("file")))
-        except (OSError, ValueError, EOFError, wave.Error):
+        except (OSError, ValueError, RuntimeError):
             pass
         data.visitor_clips.append(Clip(t if t is not None else 0.0, str(line.get("visitor", "visitor")),
                                        str(line.get("text", "")), samples, rate))
