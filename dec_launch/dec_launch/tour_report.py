@@ -104,10 +104,13 @@ def timeline(data: RunData) -> list[Entry]:
     modes = attention_modes(data.mission_path)
     counts: dict[str, int] = {}
     clips = {round(c.t, 3): c for c in data.robot_clips}
+    target = None
     for e in data.events:
         t, name, msg, src = float(e.get("t", 0.0)), e.get("event", ""), e.get("message", ""), e.get("source", "")
         level = e.get("level", "info")
         node = src.rsplit("/", 1)[-1]
+        if name == "exhibit_selected":
+            target = (data.locations.get(str(e.get("location_id", ""))) or {}).get("gesture_target")
         if name == "status":
             new = e.get("new", "")
             kind = "attention" if node in ATTENTION_NODES else "navigation" if node == "Navigate" else None
@@ -116,6 +119,8 @@ def timeline(data: RunData) -> list[Entry]:
             if new == "RUNNING":
                 label = "navigating" if kind == "navigation" else \
                     ("mode " + (e.get("mode") or _mode_for(src, modes, counts) or "set"))
+                if "{" in label and target and "x" in target and "y" in target:   # the exhibit pointed at
+                    label = re.sub(r"\(.*\)", f"({target['x']}, {target['y']})", label)
                 running[src] = Entry(t, kind, label, end=t, source=src)
                 entries.append(running[src])
             elif new in ("SUCCESS", "FAILURE") and src in running:

@@ -163,7 +163,7 @@ def test_timeline_names_what_each_module_did(run_dir):
     by_lane = {}
     for e in entries:
         by_lane.setdefault(e.lane, []).append(e)
-    assert [e.label for e in by_lane["attention"]] == ["mode scanning", "mode location ({x}, {y})", "mode social"]
+    assert [e.label for e in by_lane["attention"]] == ["mode scanning", "mode location (3.0, 3.5)", "mode social"]
     assert [e.label for e in by_lane["speech"]] == ["Hello, I am Pepper.", "Here is the tea garden model."]
     assert by_lane["speech"][0].end == pytest.approx(3.0, abs=0.1)
     assert [e.label for e in by_lane["gesture"]] == ["welcome"]
@@ -194,7 +194,7 @@ def test_report_html_and_png(run_dir):
     # the timeline: lanes and entries with their times
     for lane in ("speech", "gesture", "attention", "navigation", "listening", "answers", "problems", "mission"):
         assert f'data-lane="{lane}"' in text, lane
-    assert "mode location ({x}, {y})" in text and "navigation_failed: blocked by an obstacle" in text
+    assert "mode location (3.0, 3.5)" in text and "navigation_failed: blocked by an obstacle" in text
     assert re.search(r'data-lane="navigation" data-t="6.300" x="[\d.]+" y="[\d.]+" width="[\d.]+"', text)
     # the transcript with the robot's and the visitor's audio
     transcript = text[text.index("id='transcript'"):text.index("id='summary'")]
