@@ -257,3 +257,18 @@ def test_every_scenario_test_section_loads():
         test = load_scenario_test(name)
         assert test.tour and test.expect and test.description
     assert load_scenario_test("exhibit_blocked").requires == ["navigation"]
+
+
+def test_dec_report_verb_and_the_launchers_end_of_run_report(run_dir, tmp_path, capsys):
+    from dec_launch import cli
+    from dec_launch.verbs.launch import tour_report
+    assert cli.main(["report", str(run_dir), "--no-png"]) == 0
+    assert f"report: {run_dir / 'report.html'}" in capsys.readouterr().out
+    assert (run_dir / "report.html").is_file() and not (run_dir / "report.png").exists()
+    assert cli.main(["report", str(tmp_path / "nowhere")]) == 1
+    tour_report(run_dir)                                     # what dec launch does after the run
+    assert "tour report:" in capsys.readouterr().out and (run_dir / "report.png").is_file()
+    plain = tmp_path / "no_tour"
+    plain.mkdir()
+    tour_report(plain)                                       # a run without TourEvents gets no report
+    assert not (plain / "report.html").exists()
