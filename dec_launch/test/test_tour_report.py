@@ -3,6 +3,7 @@ and the scenario outcome checker (no ROS)."""
 import json
 import re
 import struct
+import xml.etree.ElementTree as ET
 import zlib
 
 import numpy as np
@@ -180,6 +181,8 @@ def test_report_html_and_png(run_dir):
     page, image = write_report(run_dir)
     text = page.read_text(encoding="utf-8")
     assert "<script src=" not in text and "http://" not in text.replace("http://www.w3.org/2000/svg", "")
+    for svg in ("map", "timeline"):                     # well-formed SVG, as a browser needs it
+        ET.fromstring(re.search(rf'<svg id="{svg}".*?</svg>', text, re.S).group(0))
     # the map: grid image, exhibits, stops, the obstacle, the robot's and the visitor's paths, the goal
     assert 'class="grid" href="data:image/png;base64,' in text
     for name in ("Tea garden model", "Welcome board"):
