@@ -11,7 +11,7 @@ visitors:
     position: {x: 3.0, y: 4.6}
     view: front
     answers:
-      - {when: "tour", text: "No thank you", delay: 1.0}
+      - {when: "tour", text: "No, I do not want a tour", delay: 1.0}   # heard reliably by tiny.en
     leave_at: never
 test:
   tour: [1, 2, 4]
