@@ -535,7 +535,8 @@ def write_report(run_dir: Path, png: bool = True) -> tuple[Path, Optional[Path]]
 
 
 # ---------------------------------------------------------------------- a real browser, where installed
-BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable", "firefox")
+BROWSERS = ("chromium", "chromium-headless-shell", "chromium-browser", "google-chrome", "google-chrome-stable",
+            "firefox")
 
 
 def find_browser() -> Optional[str]:
