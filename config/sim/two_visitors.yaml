@@ -27,7 +27,7 @@ visitors:
     follow: true
     follow_distance: 1.6
     answers:
-      - {when: "question", text: "How does mobile money work?", delay: 1.2}
+      - {when: "question", text: "Well, how does mobile money work?", delay: 1.2}   # a lead-in word: a late speech onset clips it, not the question
     leave_at: never
 test:
   tour: [1, 2, 4]
