@@ -46,10 +46,11 @@ def test_scenario(name, tmp_path):
         pytest.skip("needs navigation in the tour_sim profile (pepper_navmap's navigator)")
     run = run_scenario(test, _run_dir(name, tmp_path), env=ros_env())
     tail = run.output[-2500:]
-    assert run.returncode == 0, f"launch exit {run.returncode}\n{tail}"
-    assert "behavior_controller ends the launch" in run.output, tail
+    failed = [line for line in run.output.splitlines() if "[launch] FAILED" in line]
+    assert run.returncode == 0, f"launch exit {run.returncode}: {failed[-1] if failed else ''}\n{tail}"
+    assert "behavior_controller ends the launch" in run.output, f"the mission did not end the launch\n{tail}"
     problems = check_outcome(run.events, test.expect)
-    assert not problems, f"{name}: {outcome_line(run.events)}\n" + "\n".join(problems)
+    assert not problems, "; ".join(problems) + f"\n{name}: {outcome_line(run.events)}"
     report = (run.run_dir / "report.html")
     assert report.is_file() and (run.run_dir / "report.png").is_file(), tail
     assert "Transcript" in report.read_text(encoding="utf-8")

@@ -46,7 +46,7 @@ def main(argv: list[str]) -> int:
             skipped = case.find("skipped")
             if failed is not None:
                 message = (failed.get("message") or "").strip().splitlines()
-                result = "FAIL: " + ((message[1] if len(message) > 1 else message[0])[:110] if message else "")
+                result = "FAIL: " + (message[0].removeprefix("AssertionError: ")[:150] if message else "")
             elif skipped is not None:
                 result = "SKIP: " + (skipped.get("message") or "")[:100]
             else:

@@ -14,9 +14,7 @@ visitors:
     follow: true
     answers:
       - {when: "tour", text: "Sure", delay: 0.8}
-    moves:
-      - {at: 18.0, view: side}
-    leave_at: 20.0
+    leave_after: {when: "smart farming", delay: 1.0}    # turns away once the first exhibit has been described
     exit: {x: 6.5, y: 0.6}
 test:
   tour: [1, 2, 4]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Optional
 
 import yaml
 
@@ -46,6 +47,7 @@ class Visitor:
     says: list[Utterance] = field(default_factory=list)
     answers: list[Utterance] = field(default_factory=list)
     moves: list[dict] = field(default_factory=list)
+    leave_after: Optional[Utterance] = None   # leave once the robot has said this keyword (text unused)
     # live state
     present: bool = False
     gone: bool = False
@@ -129,6 +131,12 @@ def load_scenario(path: str | Path) -> Scenario:
             says=_utterances(v.get("says"), where, "says"),
             answers=_utterances(v.get("answers"), where, "answers"),
             moves=list(v.get("moves") or []))
+        if v.get("leave_after") is not None:
+            item = v["leave_after"]
+            if not isinstance(item, dict) or not isinstance(item.get("when"), str) or not item["when"].strip():
+                raise ScenarioError(f"{where}: leave_after needs 'when' (a keyword of what the robot says)")
+            visitor.leave_after = Utterance(text="", when=item["when"].lower(),
+                                            delay=_num(item, "delay", f"{where}: leave_after", 1.0))
         for j, move in enumerate(visitor.moves):
             if "at" not in move or not set(move) <= {"at", "view", "position", "follow"}:
                 raise ScenarioError(f"{where}: moves[{j}] needs 'at' and only view/position/follow")
@@ -235,6 +243,8 @@ class ScenarioRunner:
         for v in self.scenario.visitors:
             if not v.present or v.leaving:
                 continue
+            if v.leave_after is not None and v.leave_after.when in lowered:
+                v.leave_at = min(v.leave_at, ended_at + v.leave_after.delay)
             for i, ans in enumerate(v.answers):
                 key = (v.id, i)
                 if key in self._answered or ans.when not in lowered:

@@ -61,3 +61,22 @@ def test_scenario_obstacles_close_the_door_for_the_base_only_in_the_simulated_ro
     bad.write_text("obstacles:\n  - {x_min: 2, y_min: 1, x_max: 1, y_max: 3}\n")
     with pytest.raises(ScenarioError, match=r"obstacles\[0\]: x_max and y_max must exceed"):
         load_scenario(bad)
+
+
+def test_a_visitor_leaves_after_the_robot_says_a_keyword(tmp_path):
+    runner = ScenarioRunner(load_scenario(SIM / "visitor_leaves_mid_tour.yaml"))
+    runner.step(2.5, (1.5, 4.5), 0.01)
+    [leaver] = runner.present()
+    runner.robot_said("Would you like a tour of the hall?", ended_at=3.0)
+    assert [text for _, text in runner.step(4.0, (1.5, 4.5), 0.01)] == ["Sure"]
+    runner.step(30.0, (1.5, 4.5), 0.01)
+    assert not leaver.leaving                                    # stays as long as the robot has not said it
+    runner.robot_said("Over here is the smart farming kiosk.", ended_at=30.0)
+    runner.step(30.5, (1.5, 4.5), 0.01)
+    assert not leaver.leaving
+    runner.step(31.1, (1.5, 4.5), 0.01)
+    assert leaver.leaving and leaver.view == "back"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("visitors:\n  - {id: a, position: {x: 1, y: 2}, leave_after: {delay: 1}}\n")
+    with pytest.raises(ScenarioError, match="leave_after needs 'when'"):
+        load_scenario(bad)
