@@ -166,7 +166,8 @@ def run_scenario(test: ScenarioTest, run_dir: Path, duration: float = 300.0, env
     command = [sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir", str(run_dir),
                "--set", f"naoqi_bridge.scenario={test.path}",
                "--set", f"behavior_controller.environment_knowledge_base={kb}",
-               "--set", "naoqi_bridge.camera_fps=10.0", "--duration", str(duration)]
+               "--set", "naoqi_bridge.camera_fps=10.0", "--duration", str(duration),
+               "--transition-timeout", "60"]     # a loaded machine: speech_event's models take a while to load
     for item in extra_sets:
         command += ["--set", item]
     started = time.monotonic()

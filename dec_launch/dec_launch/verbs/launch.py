@@ -19,6 +19,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="do not echo node output (it is still logged)")
     parser.add_argument("--allow-duplicates", action="store_true",
                         help="start even when nodes of the same names already run in this ROS domain")
+    parser.add_argument("--transition-timeout", type=float, default=15.0, metavar="S",
+                        help="how long a node may take for one lifecycle transition (configure loads models)")
     parser.add_argument("--no-report", action="store_true",
                         help="do not write the tour report (report.html, report.png) of a run with TourEvents")
 
@@ -30,7 +32,10 @@ def main(args: argparse.Namespace) -> int:
         profile = load_profile(args.profile, parse_set(args.set))
     except (ProfileError, FileNotFoundError) as exc:
         raise CliError(str(exc)) from None
-    launcher = Launcher(profile, run_dir=args.run_dir, echo=not args.quiet, allow_duplicates=args.allow_duplicates)
+    if args.transition_timeout <= 0:
+        raise CliError("--transition-timeout must be positive")
+    launcher = Launcher(profile, run_dir=args.run_dir, echo=not args.quiet, allow_duplicates=args.allow_duplicates,
+                        transition_timeout=args.transition_timeout)
     code = launcher.run(duration=args.duration)
     if not args.no_report:
         tour_report(launcher.run_dir)
