@@ -17,7 +17,7 @@ visitors:
     follow: true
     follow_distance: 1.3
     answers:
-      - {when: "tour", text: "Yes please", delay: 1.0}
+      - {when: "tour", text: "Oh, yes please", delay: 1.0}
     leave_at: never
 test:
   tour: [1, 2, 6, 4]

@@ -13,7 +13,7 @@ visitors:
     follow: true
     follow_distance: 1.3
     answers:
-      - {when: "tour", text: "Yes please, I would love a tour", delay: 1.0}
+      - {when: "tour", text: "Oh, yes please, I would love a tour", delay: 1.0}
       - {when: "question", text: "Well, how does mobile money work?", delay: 1.2}   # a lead-in word: a late speech onset clips it, not the question
     leave_at: never
 # how the scenario runs as a test (tests/test_scenarios.py, make scenarios) and what the TourEvents must show

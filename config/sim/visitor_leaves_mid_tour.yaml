@@ -13,7 +13,7 @@ visitors:
     view: front
     follow: true
     answers:
-      - {when: "tour", text: "Sure", delay: 0.8}
+      - {when: "tour", text: "Oh sure, yes please", delay: 0.8}
     leave_after: {when: "smart farming", delay: 1.0}    # turns away once the first exhibit has been described
     exit: {x: 6.5, y: 0.6}
 test:

@@ -14,7 +14,7 @@ visitors:
     view: front
     follow: true
     answers:
-      - {when: "tour", text: "Yes please", delay: 1.0}
+      - {when: "tour", text: "Oh, yes please", delay: 1.0}
       - {when: "smart farming", text: "Stop please, I have to go", delay: 0.4}
     leave_at: never
 test:

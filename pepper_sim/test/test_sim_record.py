@@ -68,7 +68,7 @@ def test_a_visitor_leaves_after_the_robot_says_a_keyword(tmp_path):
     runner.step(2.5, (1.5, 4.5), 0.01)
     [leaver] = runner.present()
     runner.robot_said("Would you like a tour of the hall?", ended_at=3.0)
-    assert [text for _, text in runner.step(4.0, (1.5, 4.5), 0.01)] == ["Sure"]
+    assert [text for _, text in runner.step(4.0, (1.5, 4.5), 0.01)] == ["Oh sure, yes please"]
     runner.step(30.0, (1.5, 4.5), 0.01)
     assert not leaver.leaving                                    # stays as long as the robot has not said it
     runner.robot_said("Over here is the smart farming kiosk.", ended_at=30.0)
