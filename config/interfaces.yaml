@@ -281,7 +281,7 @@ interfaces:
     type: nav_msgs/msg/Odometry
     qos: reliable_sensor
     providers: [naoqi_bridge]
-    users: [gesture_execution, overt_attention]   # until localization runs in tour_sim
+    users: [gesture_execution, overt_attention]   # in the test profiles without localization only
     optional: true
     description: The simulated robot's true pose in the map frame (tests, benchmarks, report)
   sim_visitors:

@@ -1,19 +1,29 @@
-"""The first simulated tour end to end, through the same launch profile as `make tour` (tour_sim), with a
+"""The simulated tour end to end, through the same launch profile as `make tour` (tour_sim), with a
 two-exhibit environment knowledge base so it stays short: every node comes up, the running graph matches
-the interface registry (`dec graph check --profile tour_sim`), the mission greets, points at and describes
-each exhibit, says goodbye and ends the launch with exit 0; on the way it asks whether the visitor wants a
-tour and routes on the intent of the spoken answer, and answers the visitor's question at the end; the run
-folder keeps the TourEvents, the transcript, the summary and the robot's audio."""
+the interface registry (`dec graph check --profile tour_sim`), tf connects the map to the head camera
+(`dec tf echo`), the mission greets, drives to each exhibit (localised on the laser: the simulator's true
+pose, read here by the test alone, is within the goal tolerance where the navigator reported success),
+points at and describes it, drives back to the start, says goodbye and ends the launch with exit 0; on
+the way it asks whether the visitor wants a tour and routes on the intent of the spoken answer, and
+answers the visitor's question at the end; the run folder keeps the TourEvents, the transcript, the
+summary and the robot's audio."""
 import json
+import math
 import subprocess
 import sys
 import threading
 
 import pytest
 import yaml
+from nav_msgs.msg import Odometry
 
+from dec_common.geometry import yaw_of
 from dec_common.paths import config_dir
-from dec_common.testing import ros_env
+from dec_common.qos import RELIABLE_SENSOR_QOS
+from dec_common.testing import RosHarness, ros_env
+from dec_interfaces.msg import TourEvent
+
+TOLERANCE = 0.15 + 0.10          # the navigator's xy goal tolerance, and localization's error beside it
 
 pytestmark = pytest.mark.process
 
@@ -40,7 +50,7 @@ def test_first_tour_runs_to_the_end(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir", str(run_dir),
          "--set", f"behavior_controller.environment_knowledge_base={kb}",
-         "--set", "naoqi_bridge.camera_fps=10.0", "--duration", "240"],
+         "--set", "naoqi_bridge.camera_fps=10.0", "--duration", "480"],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=ros_env())
     lines, up = [], threading.Event()
 
@@ -52,12 +62,28 @@ def test_first_tour_runs_to_the_end(tmp_path):
 
     reader = threading.Thread(target=read, daemon=True)
     reader.start()
+    harness = RosHarness()
+    probe = harness.make_node("first_tour_probe")
+    truth = {"pose": None}
+    reached = []                  # (navigation_succeeded event, the true pose then)
+    probe.create_subscription(Odometry, "/sim/robot_pose", lambda m: truth.__setitem__("pose", m.pose.pose),
+                              RELIABLE_SENSOR_QOS)
+
+    def on_event(msg):
+        if msg.event == "navigation_succeeded" and truth["pose"] is not None:
+            p = truth["pose"]
+            reached.append((dict(zip(msg.keys, msg.values)), (p.position.x, p.position.y, yaw_of(p.orientation))))
+    probe.create_subscription(TourEvent, "/behavior_controller/events", on_event, 50)
     try:
         assert up.wait(150), "".join(lines)[-2500:]
         graph = subprocess.run([sys.executable, "-m", "dec_launch.cli", "graph", "check", "--profile", "tour_sim"],
                                capture_output=True, text=True, timeout=60, env=ros_env())
-        proc.wait(timeout=300)
+        tf = subprocess.run([sys.executable, "-m", "dec_launch.cli", "tf", "echo", "map", "CameraTop_optical_frame",
+                             "--times", "1", "--timeout", "30"], capture_output=True, text=True, timeout=90,
+                            env=ros_env())
+        proc.wait(timeout=540)
     finally:
+        harness.close()
         if proc.poll() is None:   # the launcher shuts its nodes down on SIGTERM
             proc.terminate()
             try:
@@ -69,6 +95,7 @@ def test_first_tour_runs_to_the_end(tmp_path):
     out = "".join(lines)
     assert graph.returncode == 0, graph.stdout[-3000:] + graph.stderr[-1000:]
     assert "present" in graph.stdout and " 0 mismatches" in graph.stdout
+    assert tf.returncode == 0 and "Translation" in tf.stdout, tf.stdout[-1000:] + tf.stderr[-1000:]
     assert proc.returncode == 0, out[-2500:] + _why(run_dir)
     assert "behavior_controller ends the launch" in out, out[-3000:]
     events = [json.loads(line) for line in (run_dir / "tour_events.jsonl").read_text().splitlines()]
@@ -84,6 +111,21 @@ def test_first_tour_runs_to_the_end(tmp_path):
     assert [e["message"] for e in events if e["event"] == "question_answered"], _why(run_dir)
     presented = [e["message"] for e in events if e["event"] == "exhibit_presented"]
     assert presented == ["Smart farming kiosk", "Drone delivery model"]
+    # driven to each exhibit's pose and back to the start (theta: the knowledge base's degrees in radians)
+    goals = [(float(e["goal_x"]), float(e["goal_y"]), float(e["goal_theta"]))
+             for e in events if e["event"] == "navigation_goal"]
+    assert goals == [(3.0, 7.6, pytest.approx(math.pi / 2, abs=1e-3)), (4.6, 5.0, pytest.approx(math.pi / 2, abs=1e-3)),
+                     (1.5, 4.5, 0.0)], goals
+    assert [e["message"] for e in events if e["event"] == "exhibit_reached"] == presented
+    assert "returned_to_start" in names and "exhibit_skipped" not in names, _why(run_dir)
+    succeeded = [e for e in events if e["event"] == "navigation_succeeded"]
+    assert len(succeeded) == 3, _why(run_dir)
+    for event, (x, y, _) in zip(succeeded, goals):    # where the navigator (from localization) said it was
+        assert math.hypot(float(event["x"]) - x, float(event["y"]) - y) <= TOLERANCE, (event, x, y)
+    assert len(reached) == 3, reached                        # and where the simulated robot really was
+    for (_, (tx, ty, tth)), (x, y, theta) in zip(reached, goals):
+        assert math.hypot(tx - x, ty - y) <= TOLERANCE, (tx, ty, x, y)
+        assert abs(math.remainder(tth - theta, 2 * math.pi)) <= 0.15 + 0.10, (tth, theta)
     finished = [e for e in events if e["event"] == "mission_finished"][-1]
     assert finished["status"] == "SUCCESS"
     assert not [e for e in events if e["level"] == "error"], [e for e in events if e["level"] == "error"]

@@ -9,7 +9,7 @@ from typing import Any, Optional
 
 from py_trees.common import Status
 
-from dec_common.geometry import yaw_quaternion
+from dec_common.geometry import yaw_of, yaw_quaternion
 
 from .bt_node import BtNode, StatefulAction, in_port, out_port
 
@@ -216,6 +216,8 @@ class SpeechWithFeedback(ActionLeaf):
 
 
 class Navigate(ActionLeaf):
+    """Drives to (goal_x, goal_y, goal_theta in radians) in ``frame_id``; reports the goal
+    (``navigation_goal``) and, on success, the pose the navigator last reported (``navigation_succeeded``)."""
     ROLE = "navigate"
     PORTS = {"goal_x": in_port(float, None), "goal_y": in_port(float, None), "goal_theta": in_port(float, "0"),
              "frame_id": in_port(str, "map"), "distance_remaining": out_port(float), "recoveries": out_port(int)}
@@ -224,16 +226,24 @@ class Navigate(ActionLeaf):
         goal = self.context.host.navigate_goal()
         pose = goal.pose
         pose.header.frame_id = self.get_input("frame_id")
-        pose.pose.position.x, pose.pose.position.y = self.get_input("goal_x"), self.get_input("goal_y")
-        theta = self.get_input("goal_theta")
+        x, y, theta = self.get_input("goal_x"), self.get_input("goal_y"), self.get_input("goal_theta")
+        pose.pose.position.x, pose.pose.position.y = x, y
         o = pose.pose.orientation
         o.x, o.y, o.z, o.w = yaw_quaternion(theta)
+        self._last_pose = None
+        self._recoveries = 0
+        self.context.host.event("info", self.path, "navigation_goal", f"to ({x:.2f}, {y:.2f}, {theta:.3f} rad)",
+                                goal_x=f"{x:.3f}", goal_y=f"{y:.3f}", goal_theta=f"{theta:.4f}")
         return goal
 
     def on_feedback(self, feedback):
         if feedback is not None and hasattr(feedback, "distance_remaining"):
             self.set_output("distance_remaining", float(feedback.distance_remaining))
-            self.set_output("recoveries", int(getattr(feedback, "number_of_recoveries", 0)))
+            self._recoveries = int(getattr(feedback, "number_of_recoveries", 0))
+            self.set_output("recoveries", self._recoveries)
+            current = getattr(feedback, "current_pose", None)
+            if current is not None:
+                self._last_pose = current.pose
 
     def on_result(self, result):
         code = getattr(result, "error_code", 0)
@@ -241,6 +251,17 @@ class Navigate(ActionLeaf):
             self.context.host.event("warn", self.path, "navigation_failed",
                                     getattr(result, "error_msg", "") or f"error code {code}")
             return F
+        call = getattr(self, "call", None)
+        if call is not None:
+            self.on_feedback(call.feedback)          # the newest feedback, which may have come with the result
+        pose = getattr(self, "_last_pose", None)
+        values = {"recoveries": str(getattr(self, "_recoveries", 0))}
+        if pose is not None:
+            values.update(x=f"{pose.position.x:.3f}", y=f"{pose.position.y:.3f}",
+                          theta=f"{yaw_of(pose.orientation):.4f}")
+        self.context.host.event("info", self.path, "navigation_succeeded",
+                                f"at ({values['x']}, {values['y']})" if pose is not None else "goal reached",
+                                **values)
         return S
 
 

@@ -105,6 +105,26 @@ def test_action_leaves_build_goals_from_ports_and_poll(tmp_path):
     assert ("info", "robot_speech", "Hello") in host.events
 
 
+def test_navigate_reports_its_goal_and_the_pose_reached(tmp_path):
+    m, host = build(tmp_path, '<Navigate goal_x="3" goal_y="7.6" goal_theta="1.5708"/>')
+    result = NavigateToPose.Result(error_code=0)
+    host.script["navigate"] = (["pending", "succeeded"], result, "")
+    feedback = NavigateToPose.Feedback(distance_remaining=0.05, number_of_recoveries=1)
+    feedback.current_pose.pose.position.x, feedback.current_pose.pose.position.y = 2.96, 7.58
+    feedback.current_pose.pose.orientation.z = math.sin(1.55 / 2)
+    feedback.current_pose.pose.orientation.w = math.cos(1.55 / 2)
+    m.root.tick_once()
+    host.calls[0][1].feedback = feedback          # the last feedback came with the result
+    assert run(m) == S
+    assert ("info", "navigation_goal", "to (3.00, 7.60, 1.571 rad)") in host.events
+    assert ("info", "navigation_succeeded", "at (2.960, 7.580)") in host.events
+    m, host = build(tmp_path, '<Navigate goal_x="3" goal_y="7.6"/>')
+    host.script["navigate"] = (["pending", "failed"], NavigateToPose.Result(error_code=9003, error_msg="timed out"),
+                               "")
+    assert run(m) == F and ("warn", "navigation_failed", "timed out") in host.events
+    assert not [e for e in host.events if e[1] == "navigation_succeeded"]
+
+
 def test_failure_missing_server_and_cancel_on_halt(tmp_path):
     m, host = build(tmp_path, '<TTS text="Hi"/>')
     host.script["tts"] = (["pending", "failed"], SimpleNamespace(success=False, message="engine broke"), "")
@@ -119,6 +139,73 @@ def test_failure_missing_server_and_cancel_on_halt(tmp_path):
     assert run(m, 3) == R
     m.root.halt()
     assert host.calls[0][1].cancelled and m.root.status == Status.INVALID
+
+
+def _first_tour(main_tree, host):
+    k = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
+    mission = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=k, clock=Clock())).load(
+        TOUR / "first_tour.xml", main_tree=main_tree)
+    mission.blackboard.set("tour_intent", "AFFIRMATIVE")
+    for key, value in k.blackboard_entries().items():
+        mission.blackboard.set(key, value)
+    return mission, k
+
+
+def _requests(host):
+    """What the mission asked, in order: (role, the request's telling field)."""
+    out = []
+    for role, call in host.calls:
+        r = call.request
+        if role == "navigate":
+            p = r.pose.pose
+            out.append((role, (p.position.x, p.position.y, round(2 * math.atan2(p.orientation.z, p.orientation.w), 4))))
+        elif role == "attention_enabled":
+            out.append((role, r.data))
+        elif role == "attention_mode":
+            out.append((role, r.mode))
+    return out
+
+
+def test_first_tour_drives_to_each_exhibit_with_attention_off(tmp_path):
+    host = FakeHost()
+    mission, k = _first_tour("PresentExhibits", host)
+    assert run(mission, 400) == S
+    asked = _requests(host)
+    goals = [value for role, value in asked if role == "navigate"]
+    # each exhibit's pose, theta from the knowledge base's degrees in radians
+    assert goals == [(loc.x, loc.y, round(loc.theta, 4)) for loc in k.exhibits()]
+    assert goals[0] == (3.0, 7.6, round(math.pi / 2, 4)) and goals[-1] == (9.9, 3.9, round(3 * math.pi / 2, 4))
+    for i, (role, _) in enumerate(asked):    # attention off before every drive, back on after it
+        if role == "navigate":
+            assert asked[i - 1] == ("attention_enabled", False) and asked[i + 1] == ("attention_mode", "social")
+            assert asked[i + 2] == ("attention_mode", "location")
+    reached = [m for _, e, m in host.events if e == "exhibit_reached"]
+    assert reached == [loc.description for loc in k.exhibits()]
+    assert [m for _, e, m in host.events if e == "exhibit_presented"] == reached
+
+
+def test_first_tour_skips_an_exhibit_it_cannot_reach_and_returns_to_the_start(tmp_path):
+    host = FakeHost()
+    failed = (["pending", "failed"], NavigateToPose.Result(error_code=9000, error_msg="no path"), "")
+    host.script["navigate"] = failed
+    mission, k = _first_tour("PresentExhibits", host)
+    assert run(mission, 400) == S
+    goals = [value for role, value in _requests(host) if role == "navigate"]
+    assert len(goals) == 2 * len(k.exhibits())                     # two tries each
+    assert [m for _, e, m in host.events if e == "exhibit_skipped"] == \
+        [loc.description for loc in k.exhibits()]
+    assert not [e for e in host.events if e[1] == "exhibit_presented"]
+    assert _requests(host)[-1] == ("attention_mode", "social")     # attention back after the last try
+    host = FakeHost()
+    mission, k = _first_tour("EndTour", host)
+    host.script["speech_recognition"] = (["pending", "succeeded"], SimpleNamespace(transcription="No thanks"), "")
+    host.script["conversation"] = (["pending", "succeeded"], SimpleNamespace(response="Goodbye", intent="NEGATIVE"),
+                                   "")
+    assert run(mission, 200) == S
+    goals = [value for role, value in _requests(host) if role == "navigate"]
+    start = k.start()
+    assert goals == [(start.x, start.y, round(start.theta, 4))]
+    assert ("info", "returned_to_start", "back at the start") in host.events
 
 
 def test_services_and_conditions(tmp_path):

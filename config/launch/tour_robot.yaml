@@ -3,11 +3,9 @@ description: >
   included) with the NAOqi bridge's naoqi backend.
   Set the robot's address: dec launch tour_robot --set naoqi_bridge.robot_ip=192.168.1.20
   (NAOqi 2.9: --set naoqi_bridge.transport=tcps --set naoqi_bridge.port=9503 plus user and password).
-  There is no simulator ground truth on a robot: people and faces come from person_detection and
-  face_detection (as in tour_sim) and the pose from localization, which joins this profile when that module
-  lands (until then pointing gestures fail for want of a pose while the mission goes on).
+  As in tour_sim, nothing reads a simulator topic: people and faces come from person_detection and
+  face_detection, the pose from localization (Pepper's laser against the map of map_server; set the map
+  with --set map_server.yaml_filename=... and the start pose with localization.initial_pose_x/_y/_theta).
 include: [tour_sim]
 overrides:
   naoqi_bridge.backend: naoqi
-  overt_attention.interface_overrides: []
-  gesture_execution.interface_overrides: []

@@ -1,8 +1,9 @@
 description: >
-  The museum tour on the simulated Pepper (make tour). Modules join this profile as they land:
-  naoqi_bridge (sim backend), person_detection, face_detection, animate_behavior, gesture_execution,
-  overt_attention, speech_event, text_to_speech, conversation_manager and behavior_controller now; then
-  navigation.
+  The museum tour on the simulated Pepper (make tour): naoqi_bridge (sim backend), the navigation stack
+  (map_server, localization, navigator), person_detection, face_detection, animate_behavior,
+  gesture_execution, overt_attention, speech_event, text_to_speech, conversation_manager and
+  behavior_controller. Every module works from the robot's own sensors: the pose from localization (laser
+  against the map), people from person_detection; no module reads the simulator's ground truth (sim/).
 nodes:
   - name: naoqi_bridge
     package: naoqi_bridge
@@ -12,6 +13,23 @@ nodes:
     parameters: {backend: sim, scenario: tour_default, publish_compressed: false}
     respawn: true
     max_respawns: 3
+  # the navigation stack: the map, the pose from the laser against it, and navigate_to_pose
+  - name: map_server
+    package: pepper_navmap
+    executable: map_server
+    params_files: [pepper_navmap_configuration.yaml]
+    respawn: true
+  - name: localization
+    package: pepper_navmap
+    executable: localization
+    params_files: [pepper_navmap_configuration.yaml]
+    respawn: true
+  - name: navigator
+    package: pepper_navmap
+    executable: navigator
+    params_files: [pepper_navmap_configuration.yaml]
+    # people in the local costmap from person_detection (its registry name): the robot's own camera
+    respawn: true
   - name: person_detection
     package: person_detection
     executable: person_detection
@@ -28,8 +46,6 @@ nodes:
     package: gesture_execution
     executable: gesture_execution
     params_files: [gesture_execution_configuration.yaml]
-    # until the localization module lands, the simulator's ground truth is the pose
-    parameters: {interface_overrides: [localization=sim/robot_pose]}
     respawn: true
   - name: saliency_node
     package: overt_attention
@@ -42,8 +58,7 @@ nodes:
     package: overt_attention
     executable: overt_attention
     params_files: [overt_attention_configuration.yaml]
-    # faces from face_detection; until localization lands the simulator's pose stands in
-    parameters: {interface_overrides: [localization=sim/robot_pose]}
+    # faces from face_detection, the pose from localization
     respawn: true
   - name: face_detection
     package: face_detection

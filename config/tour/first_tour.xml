@@ -1,11 +1,13 @@
 <?xml version="1.0"?>
-<!-- The first simulated tour (make tour): what the modules that exist can do. Wait for a visitor while
-     animating, greet with the welcome gesture and speech, ask whether they want a tour and route on the
-     intent of the answer (speech_event hears it, conversation_manager classifies it), present each exhibit
-     from the start pose by pointing at it while describing it, take one question and answer it from the
-     knowledge base, say goodbye. Navigation joins this mission (see dec_tour.xml) when it lands. Phrases
-     come from the culture knowledge base ({phrase_greeting}, {utility_phrase_1}, ...), exhibits from the
-     environment knowledge base. -->
+<!-- The simulated tour (make tour). Wait for a visitor while animating, greet with the welcome gesture and
+     speech, ask whether they want a tour and route on the intent of the answer (speech_event hears it,
+     conversation_manager classifies it), then walk the visitor to each exhibit of the environment knowledge
+     base (navigate_to_pose; overt attention off while driving, as in DEC's mission), point at it while
+     describing it, go back to the start, take one question and answer it from the knowledge base, say
+     goodbye. An exhibit the robot cannot reach is skipped with a warning. dec_tour.xml is DEC's own shape of
+     the same tour. Phrases come from the culture knowledge base ({phrase_greeting}, {utility_phrase_1},
+     ...), exhibits and the start pose from the environment knowledge base (theta converted to radians
+     when it is loaded). -->
 <root BTCPP_format="4" main_tree_to_execute="FirstTour">
   <BehaviorTree ID="FirstTour">
     <Sequence name="Tour">
@@ -64,33 +66,73 @@
       <RetrieveListOfExhibits exhibit_list="{exhibit_queue}"/>
       <ForceSuccess>
         <KeepRunningUntilFailure>
-          <Sequence name="PresentOne">
+          <Sequence name="VisitOne">
             <IsListWithExhibit exhibit_list="{exhibit_queue}"/>
             <SelectExhibit exhibit_list="{exhibit_queue}" language="{language}"/>
-            <SetOvertAttentionMode mode="location" location_x="{exhibit_location_x}"
-                                   location_y="{exhibit_location_y}" location_z="{exhibit_location_z}"/>
-            <!-- a description that fails (a speech error is reported as a TourEvent) does not end the tour -->
-            <ForceSuccess>
-              <Parallel name="PointAndDescribe" success_count="-1" failure_count="1">
+            <TTS text="{utility_phrase_1}"/>
+            <IfThenElse>
+              <SubTree ID="DriveTo" goal_x="{exhibit_goal_x}" goal_y="{exhibit_goal_y}"
+                       goal_theta="{exhibit_goal_theta}"/>
+              <Sequence name="PresentOne">
+                <LogEvent event="exhibit_reached" message="{exhibit_name}"/>
+                <SetOvertAttentionMode mode="location" location_x="{exhibit_location_x}"
+                                       location_y="{exhibit_location_y}" location_z="{exhibit_location_z}"/>
+                <!-- a description that fails (a speech error is reported as a TourEvent) does not end the tour -->
                 <ForceSuccess>
-                  <Gesture gesture_type="point" gesture_duration="4000" location_x="{exhibit_location_x}"
-                           location_y="{exhibit_location_y}" location_z="{exhibit_location_z}"/>
+                  <Parallel name="PointAndDescribe" success_count="-1" failure_count="1">
+                    <ForceSuccess>
+                      <Gesture gesture_type="point" gesture_duration="4000" location_x="{exhibit_location_x}"
+                               location_y="{exhibit_location_y}" location_z="{exhibit_location_z}"/>
+                    </ForceSuccess>
+                    <TTS text="{exhibit_speech}"/>
+                  </Parallel>
                 </ForceSuccess>
-                <TTS text="{exhibit_speech}"/>
-              </Parallel>
-            </ForceSuccess>
-            <SetOvertAttentionMode mode="social"/>
+                <SetOvertAttentionMode mode="social"/>
+                <LogEvent event="exhibit_presented" message="{exhibit_name}"/>
+              </Sequence>
+              <LogEvent level="warn" event="exhibit_skipped" message="{exhibit_name}"/>
+            </IfThenElse>
             <PopExhibitFromList exhibit_list="{exhibit_queue}" remaining_count="{remaining}"/>
-            <LogEvent event="exhibit_presented" message="{exhibit_name}"/>
           </Sequence>
         </KeepRunningUntilFailure>
       </ForceSuccess>
     </Sequence>
   </BehaviorTree>
 
+  <!-- drive to a pose with overt attention off (the head looks ahead), two tries; attention comes back in
+       social mode whether the pose was reached or not -->
+  <BehaviorTree ID="DriveTo">
+    <Sequence>
+      <SetOvertAttention enabled="false"/>
+      <IfThenElse>
+        <RetryUntilSuccessful num_attempts="2">
+          <Navigate goal_x="{goal_x}" goal_y="{goal_y}" goal_theta="{goal_theta}"/>
+        </RetryUntilSuccessful>
+        <SetOvertAttentionMode mode="social"/>
+        <Sequence>
+          <SetOvertAttentionMode mode="social"/>
+          <AlwaysFailure/>
+        </Sequence>
+      </IfThenElse>
+    </Sequence>
+  </BehaviorTree>
+
   <BehaviorTree ID="EndTour">
     <Sequence>
-      <TTS text="{utility_phrase_4}"/>
+      <!-- after the tour, back to where it began (the visitor follows) -->
+      <IfThenElse>
+        <ScriptCondition code="tour_intent != 'NEGATIVE'"/>
+        <Sequence name="ReturnToStart">
+          <TTS text="{utility_phrase_4}"/>
+          <TTS text="{utility_phrase_1}"/>
+          <IfThenElse>
+            <SubTree ID="DriveTo" goal_x="{start_x}" goal_y="{start_y}" goal_theta="{start_theta}"/>
+            <LogEvent event="returned_to_start" message="back at the start"/>
+            <LogEvent level="warn" event="start_not_reached" message="the start pose was not reached"/>
+          </IfThenElse>
+        </Sequence>
+        <AlwaysSuccess/>
+      </IfThenElse>
       <!-- one question from the visitor, answered from the knowledge base -->
       <ForceSuccess>
         <Sequence name="TakeAQuestion">

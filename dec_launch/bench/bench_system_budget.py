@@ -1,6 +1,7 @@
-"""Benchmark: the system budget. Runs the simulated tour (tour_sim, three exhibits) and reports, per node
-and in total, CPU (user + system, children included, as cores averaged over the tour) and peak resident
-memory. Every node the profile starts appears, so modules added later join the table by themselves.
+"""Benchmark: the system budget. Runs the simulated tour (tour_sim: two exhibits, walked to and back to the
+start) and reports, per node and in total, CPU (user + system, children included, as cores averaged over
+the tour) and peak resident memory. Every node the profile starts appears, so modules added later join the
+table by themselves.
 
 Beside each node runs its floor: an empty rclpy lifecycle node with the same subscriptions (topics, types
 and QoS read from the live graph) and callbacks that do nothing, spun the same way (dec_common's
@@ -38,7 +39,9 @@ from dec_common.paths import config_dir
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 PAGE = os.sysconf("SC_PAGE_SIZE")
 TARGETS_CORES = {"gesture_execution": 0.03, "text_to_speech": 0.03, "animate_behavior": 0.03,
-                 "overt_attention": 0.08, "naoqi_bridge": 0.30}
+                 "overt_attention": 0.08, "naoqi_bridge": 0.30,
+                 # navigation: under 15 % of a core each while driving, so less over a tour that also stands
+                 "localization": 0.15, "navigator": 0.15, "map_server": 0.02}
 #: the actuator system (the modules of tour_sim before perception, speech and conversation joined it)
 ACTUATOR_NODES = ("naoqi_bridge", "animate_behavior", "gesture_execution", "saliency_node", "overt_attention",
                   "text_to_speech", "behavior_controller")
@@ -328,7 +331,7 @@ def table(budget: dict) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--profile", default="tour_sim")
-    parser.add_argument("--duration", type=float, default=240.0, help="longest tour (s)")
+    parser.add_argument("--duration", type=float, default=420.0, help="longest tour (s)")
     parser.add_argument("--json-out", default="", help="also write the per-node figures here")
     args = parser.parse_args()
     budget = run_tour(args.profile, args.duration)

@@ -16,6 +16,7 @@ naoqi_bridge:
     camera_type: "pepper"           # pepper | realsense (camera topic names from config/interfaces.yaml)
     joint_states_rate: 50.0
     odom_rate: 15.0
+    tf_rate: 10.0
     laser_rate: 10.0
     imu_rate: 20.0
     camera_fps: 15.0

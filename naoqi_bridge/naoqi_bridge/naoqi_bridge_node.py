@@ -41,6 +41,11 @@ from .guarded import GuardedCalls
 from .parameters import PARAMETERS as BRIDGE_PARAMETERS
 from .streams import SensorStreams
 
+try:
+    from tf2_msgs.msg import TFMessage
+except ImportError:   # the workspace's tf2_msgs package not built: no tf, the topics still work
+    TFMessage = None
+
 #: publisher key: (type, registry name, compressed stream); conversions build messages under the same keys
 PUBLISHERS = {
     "joint_states": (JointState, "joint_states", False), "odom": (Odometry, "odom", False),
@@ -54,6 +59,8 @@ PUBLISHERS = {
     "sonar_front": (Range, "sonar_front", False), "sonar_back": (Range, "sonar_back", False),
     "contacts": (KeyValue, "contacts", False),
 }
+if TFMessage is not None:
+    PUBLISHERS.update({"tf": (TFMessage, "tf", False), "tf_static": (TFMessage, "tf_static", False)})
 GROUND_TRUTH = ("sim_pose", "sim_visitors", "sim_leds", "sim_faces")
 
 
@@ -121,7 +128,11 @@ class NaoqiBridgeNode(DecLifecycleNode):
                        in ((p["joint_states_rate"], self._streams.joint_states, "joint_states"),
                            (p["odom_rate"], self._streams.odometry, "odometry"))]
         truth_rate = 10.0 if self.backend.has_ground_truth else 0.0
+        tf_rate = p["tf_rate"] if "tf" in self._pubs else 0.0
+        if "tf_static" in self._pubs:
+            self._streams.static_frames()
         timers = ((p["laser_rate"], self._streams.laser), (p["camera_fps"], self._streams.camera),
+                  (tf_rate, self._streams.joint_frames),
                   (p["imu_rate"], self._streams.robot_sensors),
                   (10.0, self._watchdog), (truth_rate, self._streams.ground_truth))
         self._bridge_timers = [self.create_timer(1.0 / rate, gate(callback),

@@ -28,6 +28,9 @@ PARAMETERS = (
               choices=("pepper", "realsense")),
     ParamSpec("joint_states_rate", 50.0, "Rate of /joint_states (Hz).", minimum=1.0, maximum=200.0),
     ParamSpec("odom_rate", 15.0, "Rate of the odometry (Hz).", minimum=1.0, maximum=100.0),
+    ParamSpec("tf_rate", 10.0, "Rate of the joint-driven frames on tf (base_link, Head and the cameras "
+              "below it; Hz); 0 = none. odom -> base_footprint comes with each odometry message.",
+              minimum=0.0, maximum=100.0),
     ParamSpec("laser_rate", 10.0, "Rate of the laser scan (Hz).", minimum=0.0, maximum=40.0),
     ParamSpec("imu_rate", 20.0, "Rate of the IMUs, sonars and contact sensors (Hz); 0 = none.", minimum=0.0,
               maximum=100.0),

@@ -11,6 +11,7 @@ from diagnostic_msgs.msg import KeyValue
 from dec_common.robot_backend import RobotBackend
 
 from . import conversions as convert
+from . import frames
 
 CAMERA_KEYS = ("color", "color_info", "compressed", "depth", "depth_info", "sim_faces")
 OPTICAL_FRAMES = {"pepper": "CameraTop_optical_frame", "realsense": "camera_color_optical_frame"}
@@ -48,9 +49,30 @@ class SensorStreams:
         return self._last_efforts
 
     def odometry(self) -> None:
+        """The odometry message and odom -> base_footprint on tf, with the same stamp."""
         odom = self._poll(self.backend.odometry, "odometry")
-        if odom is not None:
-            self._publish({"odom": convert.odometry(odom)})
+        if odom is None:
+            return
+        msg = convert.odometry(odom)
+        out: dict = {"odom": msg}
+        if self._wanted("tf"):
+            tf = frames.tf_message([frames.odom_frame(odom.x, odom.y, odom.theta)], 0.0)
+            tf.transforms[0].header.stamp = msg.header.stamp
+            out["tf"] = tf
+        self._publish(out)
+
+    def joint_frames(self) -> None:
+        """The frames that move with the joints (base_link, Head) on tf."""
+        if not self._wanted("tf"):
+            return
+        state = self._poll(self.backend.joint_states, "joint_states")
+        if state is not None:
+            names, positions, _ = state
+            self._publish({"tf": frames.tf_message(frames.joint_frames(dict(zip(names, positions))), time.time())})
+
+    def static_frames(self) -> None:
+        """The fixed mounts, once on tf_static (latched)."""
+        self._publish({"tf_static": frames.tf_message(frames.mount_frames(), time.time())})
 
     def laser(self) -> None:
         ranges = self._poll(self.backend.laser, "laser")
