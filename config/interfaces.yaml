@@ -156,7 +156,7 @@ interfaces:
     providers: [naoqi_bridge, localization]
     users: [navigator]
     optional: true
-    description: Moving frames (odom -> base_footprint from the bridge, map -> odom from localization)
+    description: Moving frames (odom -> base_footprint, base_link and Head from the bridge, map -> odom from localization)
   tf_static:
     kind: topic
     name: tf_static
@@ -165,7 +165,7 @@ interfaces:
     providers: [naoqi_bridge]
     users: [localization, navigator]
     optional: true
-    description: Fixed robot frames (sensor mounts)
+    description: Fixed robot frames (the camera mounts on Head and their optical frames)
 
   # ------------------------------------------------------------------ cameras (by camera_type)
   color_image:

@@ -126,6 +126,7 @@ class NavigatorNode(DecLifecycleNode):
         self._people: list[Person] = []
         self._people_time = 0.0
         self.tick_seconds: list[float] = []
+        self._warm: Optional[threading.Thread] = None
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
@@ -156,7 +157,10 @@ class NavigatorNode(DecLifecycleNode):
                                             goal_tolerance=p["planner_tolerance"], allow_unknown=p["allow_unknown"])
         self.cmd_pub = self.create_lifecycle_publisher(Twist, self.interface("cmd_vel"), self.interface_qos("cmd_vel"))
         self.plan_pub = self.create_lifecycle_publisher(Path, self.interface("plan"), self.interface_qos("plan"))
-        warm_up()
+        # numba compiles the planning kernels on a fresh checkout (tens of seconds on a loaded machine):
+        # in the background, so configure answers at once; the first goal waits for it
+        self._warm = threading.Thread(target=warm_up, name="planner_warm_up", daemon=True)
+        self._warm.start()
         self.server = DecActionServer(self, NavigateToPose, self.interface("navigate_action"), self._execute,
                                       validate=self._validate, preempt=True,
                                       feedback_period=1.0 / p["feedback_rate"], callback_group=ReentrantCallbackGroup(),
@@ -336,6 +340,8 @@ class NavigatorNode(DecLifecycleNode):
         problem = self._wait_inputs(ctx)
         if problem:
             return False, problem, failure
+        if self._warm is not None:
+            self._warm.join()
         nav = self._navigation()
         goal = self._goal_pose(ctx.goal)
         started = time.monotonic()
