@@ -236,8 +236,19 @@ def stamp_seconds(stamp) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
-def add_tf_message(buffer: TransformBuffer, transforms: Iterable, static: bool = False) -> None:
-    """Store every geometry_msgs/TransformStamped of a tf2_msgs/TFMessage's ``transforms``."""
+def add_tf_message(buffer: TransformBuffer, transforms: Iterable, static: bool = False) -> int:
+    """Store every geometry_msgs/TransformStamped of a tf2_msgs/TFMessage's ``transforms``; one without
+    both frame names, from a frame to itself, or with a non-finite value or a zero quaternion is skipped.
+    Returns how many were skipped."""
+    skipped = 0
     for ts in transforms:
-        buffer.set_transform(ts.header.frame_id, ts.child_frame_id, transform_from_msg(ts.transform),
-                             stamp_seconds(ts.header.stamp), static=static)
+        t, q = ts.transform.translation, ts.transform.rotation
+        values = (t.x, t.y, t.z, q.x, q.y, q.z, q.w)
+        parent, child = ts.header.frame_id.strip().lstrip("/"), ts.child_frame_id.strip().lstrip("/")
+        norm = math.sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w) if all(map(math.isfinite, values)) else 0.0
+        if not parent or not child or parent == child or norm < 1e-9:
+            skipped += 1
+            continue
+        value = Transform((t.x, t.y, t.z), (q.x / norm, q.y / norm, q.z / norm, q.w / norm))
+        buffer.set_transform(parent, child, value, stamp_seconds(ts.header.stamp), static=static)
+    return skipped

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from dec_common.transforms import Transform, TransformBuffer, TransformError
+from dec_common.transforms import Transform, TransformBuffer, TransformError, add_tf_message
 
 
 def test_compose_inverse_and_apply():
@@ -54,3 +54,16 @@ def test_unknown_frames_are_named():
         buf.lookup("map", "base")
     with pytest.raises(TransformError):
         buf.set_transform("a", "a", Transform(), 0.0)
+
+
+def test_tf_messages_with_bad_transforms_are_skipped():
+    from types import SimpleNamespace as NS
+
+    def ts(parent, child, x=1.0, q=(0.0, 0.0, 0.0, 2.0)):
+        return NS(header=NS(frame_id=parent, stamp=NS(sec=5, nanosec=0)), child_frame_id=child,
+                  transform=NS(translation=NS(x=x, y=0.0, z=0.0), rotation=NS(x=q[0], y=q[1], z=q[2], w=q[3])))
+    buffer = TransformBuffer()
+    bad = [ts("", "a"), ts("a", "/a"), ts("a", "b", x=float("nan")), ts("a", "b", q=(0.0, 0.0, 0.0, 0.0))]
+    assert add_tf_message(buffer, [ts("odom", "base"), *bad]) == 4
+    assert buffer.frames() == ["base", "odom"]
+    assert buffer.lookup("odom", "base").rotation == (0.0, 0.0, 0.0, 1.0)     # the quaternion normalised
