@@ -157,7 +157,7 @@ interfaces:
     providers: [naoqi_bridge, localization]
     users: [navigator]
     optional: true
-    description: Moving frames (odom -> base_footprint from the bridge, map -> odom from localization)
+    description: Moving frames (odom -> base_footprint, base_link and Head from the bridge, map -> odom from localization)
   tf_static:
     kind: topic
     name: tf_static
@@ -166,7 +166,7 @@ interfaces:
     providers: [naoqi_bridge]
     users: [localization, navigator]
     optional: true
-    description: Fixed robot frames (sensor mounts)
+    description: Fixed robot frames (the camera mounts on Head and their optical frames)
 
   # ------------------------------------------------------------------ cameras (by camera_type)
   color_image:
@@ -282,7 +282,7 @@ interfaces:
     type: nav_msgs/msg/Odometry
     qos: reliable_sensor
     providers: [naoqi_bridge]
-    users: [gesture_execution, overt_attention]   # until localization runs in tour_sim
+    users: [gesture_execution, overt_attention]   # in the test profiles without localization only
     optional: true
     description: The simulated robot's true pose in the map frame (tests, benchmarks, report)
   sim_visitors:
