@@ -12,6 +12,7 @@
   <exec_depend>dec_interfaces</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
+  <test_depend>pepper_sim</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -9,7 +9,8 @@ face_detection:
     headpose_angle: 10.0
     gaze_mode: "pose_and_iris"
     iris_tolerance: 0.1
-    tile_every: 3
+    tile_every: 6
+    detect_every: 3
     pitch_bias: 9.5
     crop_scale: 1.5
     require_person_detection: true

@@ -63,10 +63,12 @@ class FaceDetectionNode(DecLifecycleNode):
                   "pose only.", choices=GAZE_MODES),
         ParamSpec("iris_tolerance", 0.1, "Largest distance of the mean iris position from the eye centre "
                   "(fraction of the eye width).", minimum=0.01, maximum=0.5),
-        ParamSpec("tile_every", 3, "Search two overlapping upper tiles of the image every this many frames "
-                  "(smaller, more distant faces; between, faces found only there are searched again near their last "
-                  "box; 0: never).",
+        ParamSpec("tile_every", 6, "Search two overlapping upper tiles of the image every this many frames "
+                  "(smaller, more distant faces; between, faces found only there are followed; 0: never).",
                   minimum=0, maximum=30),
+        ParamSpec("detect_every", 3, "Run the face detector on the whole image every this many frames; between, "
+                  "each face is followed by its FaceMesh landmarks (mediapipe; 1: detect every frame).",
+                  minimum=1, maximum=30),
         ParamSpec("pitch_bias", PITCH_BIAS_DEG, "Constant raw pitch of a frontal face, subtracted (degrees; "
                   "FaceMesh 9.5, SixDRepNet 0).", minimum=-30.0, maximum=30.0),
         ParamSpec("crop_scale", 1.5, "FaceMesh's face rectangle side over the detector box's larger side.",
@@ -107,6 +109,7 @@ class FaceDetectionNode(DecLifecycleNode):
         settings = PipelineSettings(
             algorithm=p["algorithm"], min_confidence=p["min_confidence"], headpose_angle=p["headpose_angle"],
             gaze_mode=p["gaze_mode"], iris_tolerance=p["iris_tolerance"], tile_every=p["tile_every"],
+            detect_every=p["detect_every"],
             pitch_bias_deg=p["pitch_bias"], crop_scale=p["crop_scale"],
             require_person_detection=p["require_person_detection"],
             prioritize_face_depth=p["prioritize_face_depth"], depth_min_m=p["depth_min_m"],

@@ -62,6 +62,12 @@ class FaceBox:
         return float(self.box[0] + self.box[2]) / 2, float(self.box[1] + self.box[3]) / 2
 
 
+#: FaceMesh's landmark model input side; a face crop larger than it is scaled down to it first
+LANDMARK_SIZE = 192
+#: the landmark crop's side over the (turned) face rectangle's
+CROP_MARGIN = 1.1
+
+
 def square_crop(rgb: np.ndarray, box: np.ndarray, scale: float, size: int) -> tuple[np.ndarray, float, float, float]:
     """A ``size`` x ``size`` crop of the square ``scale`` times the box's larger side around its centre
     (outside the image padded black): (crop, x0, y0, pixels of the image per crop pixel)."""
@@ -147,15 +153,51 @@ class MediaPipeFaces:
 
     def landmarks(self, rgb: np.ndarray, face: FaceBox) -> Optional[np.ndarray]:
         """478 FaceMesh landmarks (x, y, z in image pixels; z in the x scale) of a detected face, or None
-        when the landmark model does not see a face there."""
+        when the landmark model does not see a face there. The graph gets a square crop around the face's
+        rectangle (scaled down to the model's input when larger), not the whole frame."""
         h, w = rgb.shape[:2]
-        roi = self._rect(**face_rect(face.box, face.keypoints, w, h, self.crop_scale))
-        result = self._mesh.process(input_data={"image": np.ascontiguousarray(rgb), "roi": roi})
+        rect = face_rect(face.box, face.keypoints, w, h, self.crop_scale)
+        side = rect["width"] * w
+        turn = abs(math.sin(rect["rotation"])) + abs(math.cos(rect["rotation"]))
+        crop_side = side * turn * CROP_MARGIN        # holds the turned rectangle
+        k = min(1.0, LANDMARK_SIZE * turn * CROP_MARGIN / crop_side)
+        n = max(8, int(math.ceil(crop_side * k)))
+        x0, y0 = rect["x_center"] * w - n / k / 2, rect["y_center"] * h - n / k / 2
+        m = np.array([[k, 0.0, -x0 * k], [0.0, k, -y0 * k]])
+        crop = cv2.warpAffine(rgb, m, (n, n), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
+        roi = self._rect(x_center=0.5, y_center=0.5, width=side * k / n, height=side * k / n,
+                         rotation=rect["rotation"])
+        result = self._mesh.process(input_data={"image": crop, "roi": roi})
         found = result.face_landmarks
         if found is None or not found.landmark:
             return None
-        pts = np.array([(p.x, p.y, p.z) for p in found.landmark], dtype=np.float64)
-        return pts * np.array([w, h, w])
+        pts = np.array([(p.x, p.y, p.z) for p in found.landmark], dtype=np.float64) * (n / k)
+        pts[:, 0] += x0
+        pts[:, 1] += y0
+        return pts
+
+    def follow(self, rgb: np.ndarray, face: FaceBox) -> Optional[FaceBox]:
+        """The face of the previous frame ``face`` found again in ``rgb`` by its landmarks alone (no
+        detector run): the box moves and scales with the landmarks (by the previous frame's landmarks when
+        it has them), the eye keypoints come from the landmarks; None when FaceMesh loses the face."""
+        pts = self.landmarks(rgb, face)
+        if pts is None:
+            return None
+        centre, spread = pts[:, :2].mean(axis=0), pts[:, :2].std(axis=0).mean()
+        box = face.box.astype(np.float64)
+        if face.points is not None:
+            old_centre, old_spread = face.points[:, :2].mean(axis=0), face.points[:, :2].std(axis=0).mean()
+            scale = spread / max(old_spread, 1e-6)
+            mid = (box[:2] + box[2:]) / 2
+            half = (box[2:] - box[:2]) / 2 * scale
+            mid = mid + centre - old_centre
+            box = np.concatenate([mid - half, mid + half])
+        h, w = rgb.shape[:2]
+        box = np.clip(box, 0, [w, h, w, h])
+        if box[2] - box[0] < 2 or box[3] - box[1] < 2:
+            return None
+        eyes = np.array([pts[[33, 133], :2].mean(axis=0), pts[[362, 263], :2].mean(axis=0)])
+        return FaceBox(box, face.score, eyes, points=pts, tile_only=face.tile_only)
 
     def close(self) -> None:
         for graph in (self._detector, self._mesh):

@@ -27,7 +27,8 @@ class PipelineSettings:
     headpose_angle: float = 10.0
     gaze_mode: str = "pose_and_iris"
     iris_tolerance: float = 0.1
-    tile_every: int = 3
+    tile_every: int = 6
+    detect_every: int = 3
     pitch_bias_deg: float = PITCH_BIAS_DEG
     crop_scale: float = 1.5
     require_person_detection: bool = True
@@ -130,7 +131,7 @@ class FacePipeline:
         self.s = settings
         self.tracker = FaceTracker(settings.tracker)
         self._frame = 0
-        self._tile_faces: list = []      # faces only the tiles found, searched again between tile passes
+        self._previous: list = []        # the previous frame's faces (followed between detector passes)
         self._mp = self._detector = self._sixdrep = None
         if settings.algorithm == "mediapipe":
             from .mediapipe_backend import MediaPipeFaces
@@ -181,27 +182,39 @@ class FacePipeline:
         return out
 
     def find_faces(self, rgb: np.ndarray) -> list:
-        """The frame's faces: the whole image every frame, the two upper tiles every ``tile_every`` frames;
-        between tile passes, a face only the tiles found is searched again in a crop around its last box
-        (one detector run on a small image instead of two tiles), and dropped when it is not there."""
-        every = self.s.tile_every
-        tile_pass = every > 0 and self._frame % every == 0
+        """The frame's faces. The detector runs on the whole image every ``detect_every`` frames, on the
+        two upper tiles too every ``tile_every`` frames; in between (mediapipe) each face of the previous
+        frame is followed by its FaceMesh landmarks, which its head pose needs anyway, and dropped when
+        FaceMesh loses it. On a detector pass without tiles a face only the tiles found is followed the same
+        way (sixdrep: searched again by the detector in a crop around its last box)."""
+        tile_every, detect_every = self.s.tile_every, max(1, self.s.detect_every)
+        frame = self._frame
         self._frame += 1
-        if tile_pass or every == 0:
+        tile_pass = tile_every > 0 and frame % tile_every == 0
+        if self._mp is not None and not tile_pass and frame % detect_every and self._previous:
+            faces = self._dedupe([f for f in (self._mp.follow(rgb, p) for p in self._previous) if f is not None])
+        elif tile_pass or tile_every == 0:
             faces = detect_tiled(self._detector, rgb, tile_pass)
-            self._tile_faces = [f for f in faces if f.tile_only]
-            return faces
-        faces = list(self._detector.detect(rgb))
-        whole = np.array([f.box for f in faces]).reshape(-1, 4)
-        followed = []
-        for f in self._tile_faces:
-            if len(whole) and iou_matrix(f.box[None], whole).max() > MERGE_IOU:
-                continue                   # the whole image finds it now
-            again = self._detect_near(rgb, f.box)
-            if again is not None:
-                followed.append(again)
-        self._tile_faces = followed
-        return faces + followed
+        else:
+            faces = list(self._detector.detect(rgb))
+            whole = np.array([f.box for f in faces]).reshape(-1, 4)
+            for f in self._previous:
+                if not f.tile_only or (len(whole) and iou_matrix(f.box[None], whole).max() > MERGE_IOU):
+                    continue                   # the whole image finds it now
+                again = self._mp.follow(rgb, f) if self._mp is not None else self._detect_near(rgb, f.box)
+                if again is not None:
+                    faces.append(again)
+        self._previous = faces
+        return faces
+
+    @staticmethod
+    def _dedupe(faces: list) -> list:
+        """Followed faces that converged on one face: the highest score is kept."""
+        kept: list = []
+        for f in sorted(faces, key=lambda f: -f.score):
+            if not kept or iou_matrix(f.box[None], np.array([k.box for k in kept])).max() <= MERGE_IOU:
+                kept.append(f)
+        return kept
 
     def _detect_near(self, rgb: np.ndarray, box: np.ndarray):
         """The face overlapping ``box`` found in a square crop of FOLLOW_CROP times its size, or None."""
@@ -236,7 +249,7 @@ class FacePipeline:
     def reset(self) -> None:
         """Forget the face tracks (ids keep counting)."""
         self.tracker.reset()
-        self._tile_faces = []
+        self._previous = []
         self._frame = 0
 
     def close(self) -> None:

@@ -1,11 +1,9 @@
 """face_detection on the committed simulator bag (tools/record_face_bag.py): recall of the visible faces,
 mutual gaze against the simulator's ground truth, one stable id per visitor.
 
-The bag: JPEG colour and compressedDepth of three visitors: amina faces the robot and looks at it, grace
-has her face turned ("side"), the third looks at the robot and then turns and walks away. The simulator
-draws a turned face as the frontal photo squeezed sideways (no turn of the face itself), which a head-pose
-model reads as frontal: grace's mutual gaze is reported separately and is not held to the ground truth
-(the simulator has to render a real turn first).
+The bag: JPEG colour and compressedDepth of three visitors: amina faces the robot and looks at it, then
+turns her head away; grace has her head turned away ("side": the simulator draws the photo on a head
+turned by 45 degrees) throughout; the third looks at the robot and then turns and walks away.
 """
 from collections import defaultdict
 from pathlib import Path
@@ -21,8 +19,6 @@ pytestmark = pytest.mark.process
 BAG = Path(__file__).parent / "data" / "sim_faces_bag"
 TRUTH = "/sim/face_detection/data"
 FACES = "/face_detection/data"
-#: the simulator renders this visitor's turned face as a squeezed frontal photo (see the module docstring)
-SQUEEZED_TURNED = {"grace"}
 
 
 def stamp(msg) -> float:
@@ -51,29 +47,32 @@ def test_recall_gaze_and_ids_on_the_simulator_bag():
     assert len(truth) >= 60, f"{len(truth)} ground-truth frames replayed ({stats})"
     assert len(answered) >= 0.8 * len(truth), f"faces for {len(answered)} of {len(truth)} frames\n{proc.output()}"
 
-    visible = hits = gaze_checked = gaze_right = 0
+    visible = hits = gaze_right = 0
     ids = defaultdict(set)
-    squeezed_gaze = []
+    per_visitor = defaultdict(lambda: [0, 0, 0])          # visible, found, gaze right
+    truth_states = set()
     for s in answered:
         for t in truth[s].faces:
             visible += 1
+            per_visitor[t.label_id][0] += 1
             match = [f for f in found[s].faces if inside(f, t)]
             if not match:
                 continue
             hits += 1
+            per_visitor[t.label_id][1] += 1
             ids[t.label_id].add(match[0].label_id)
-            if t.label_id in SQUEEZED_TURNED:
-                squeezed_gaze.append(match[0].mutual_gaze == t.mutual_gaze)
-                continue
-            gaze_checked += 1
-            gaze_right += match[0].mutual_gaze == t.mutual_gaze
+            truth_states.add(t.mutual_gaze)
+            right = match[0].mutual_gaze == t.mutual_gaze
+            gaze_right += right
+            per_visitor[t.label_id][2] += right
         for f in found[s].faces:   # no face where the simulator shows none
             assert any(inside(f, t) for t in truth[s].faces), f"{s}: {f.label_id} at {f.centroid} is no visitor"
     recall = hits / visible
-    print(f"recall {recall:.3f} ({hits}/{visible}); gaze {gaze_right}/{gaze_checked}; squeezed-turned "
-          f"visitor's gaze matches the ground truth on {sum(squeezed_gaze)}/{len(squeezed_gaze)}; ids {dict(ids)}")
+    print(f"recall {recall:.3f} ({hits}/{visible}); gaze right on {gaze_right}/{hits} face-frames; per visitor "
+          f"(visible, found, gaze right) {dict(per_visitor)}; ids {dict(ids)}")
     assert recall >= 0.95
-    assert gaze_right >= 0.9 * gaze_checked and gaze_checked >= 0.5 * visible
+    assert gaze_right >= 0.9 * hits
+    assert truth_states == {True, False}                                # both kinds of frame were checked
     assert set(ids) == {"amina", "grace", "leaver"}
     assert all(len(v) == 1 for v in ids.values()), dict(ids)            # one id per visitor
     assert len(set().union(*ids.values())) == len(ids)                  # and no id shared

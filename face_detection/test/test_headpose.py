@@ -148,3 +148,20 @@ def test_rotated_photo_gives_its_roll(faces):
     m = cv2.getRotationMatrix2D((w / 2, h / 2), 20.0, 1.0)   # counter-clockwise on screen
     rotated = pose_of(faces, cv2.warpAffine(rgb, m, (w, h), borderMode=cv2.BORDER_REPLICATE))
     assert math.degrees(rotated.roll - upright.roll) == pytest.approx(-20.0, abs=4.0)
+
+
+@pytest.mark.parametrize("name", ["astronaut", "grace_hopper"])
+def test_turned_photo_reads_its_turn_and_mirror_is_symmetric(faces, name):
+    """The simulator's turned visitor (pepper_sim: the photo textured onto an ellipsoid turned by 45 degrees
+    towards the image's left): a clear positive yaw, no mutual gaze; the mirror image reads the same yaw
+    with the opposite sign, and a smaller turn a smaller yaw."""
+    from pepper_sim.scene import HAIR, HEADS, SIDE_HEAD_YAW_DEG, turned_head
+    rgb = photos()[name]
+    turned = turned_head(rgb, *HEADS[name], SIDE_HEAD_YAW_DEG, 0.0, HAIR[name])
+    pose = pose_of(faces, turned)
+    mirrored = pose_of(faces, np.ascontiguousarray(turned[:, ::-1]))
+    slight = pose_of(faces, turned_head(rgb, *HEADS[name], 15.0, 0.0, HAIR[name]))
+    assert math.degrees(pose.yaw) > 18.0
+    assert not mutual_gaze(pose, 10.0)
+    assert abs(math.degrees(pose.yaw + mirrored.yaw)) < 6.0
+    assert 0.0 < slight.yaw < pose.yaw

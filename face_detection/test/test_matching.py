@@ -134,7 +134,7 @@ def bag_frames(count):
 def test_a_face_only_the_tiles_find_is_followed_between_tile_passes():
     from face_detection.pipeline import FacePipeline, PipelineSettings
     frames = bag_frames(7)     # the visitor on the left (face about 55 px, near x = 81) looks at the robot
-    for every, least, most in ((3, 6, 7), (0, 0, 0)):
+    for every, least, most in ((6, 6, 7), (0, 0, 0)):
         pipe = FacePipeline(PipelineSettings(require_person_detection=False, tile_every=every))
         seen = 0
         for rgb in frames:

@@ -32,7 +32,7 @@ from .camera import Billboard, FaceTruth, Renderer, camera_pose, laser_scan, pro
 from .joints import JointSim
 from .leds import LedState
 from .scenario import Scenario, ScenarioRunner, load_scenario
-from .scene import Scene, face_in_texture, load_scene, visitor_texture
+from .scene import Scene, face_in_texture, load_scene, view_head_angles, visitor_texture
 
 WHEEL_RADIUS = 0.07
 #: seconds to wait for the robot's audio to start before a visitor takes an utterance as said
@@ -298,8 +298,8 @@ class SimBackend(RobotBackend):
             yaw = math.atan2(position[1] - v.y, position[0] - v.x)    # the billboard faces the camera
             along = np.array([-math.sin(yaw), math.cos(yaw), 0.0])    # texture u grows along this
             centre = np.array([v.x, v.y, v.height * (1.0 - cv)]) + along * (cu - 0.5) * width
-            out.append(FaceTruth(v.id, centre, fw * width, fh * v.height, v.looks_at_robot,
-                                 0.0 if v.view == "front" else 0.8))
+            head_yaw = math.radians(view_head_angles(v.view)[0])        # as the texture draws the head
+            out.append(FaceTruth(v.id, centre, fw * width, fh * v.height, v.looks_at_robot, head_yaw))
         return out
 
     def camera(self, which: str = "front") -> Optional[CameraFrame]:

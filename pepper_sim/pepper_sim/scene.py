@@ -5,6 +5,7 @@ Visitors are drawn as upright cut-outs made from real photographs that ship in P
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -124,17 +125,86 @@ def _cutout_mask(photo: str) -> np.ndarray:
     return mask
 
 
+#: each photo's head (hair to chin) as an ellipsoid: centre (x, y) and semi-axes (x, y) in photo pixels; its
+#: depth semi-axis equals the x one, so a turn about the vertical keeps the head's outline
+HEADS = {"astronaut": ((228, 95), (74, 88)), "grace_hopper": ((262, 185), (102, 150))}
+#: where each photo shows the hair (or hat) that the back of its turned head takes (x0, y0, x1, y1)
+HAIR = {"astronaut": (200, 20, 260, 45), "grace_hopper": (160, 100, 220, 125)}
+#: the head yaw of a "side" visitor (degrees; positive: the face turns towards the viewer's left)
+SIDE_HEAD_YAW_DEG = 45.0
+
+
+def turned_head(img: np.ndarray, centre: tuple[float, float], axes: tuple[float, float], yaw_deg: float,
+                pitch_deg: float = 0.0, hair: tuple[int, int, int, int] = (0, 0, 1, 1)) -> np.ndarray:
+    """The photo with its head turned by ``yaw_deg`` (positive: the face turns towards the image's left, the
+    person's right) and ``pitch_deg`` (positive: looking down).
+
+    The frontal photo is taken as the orthographic view of an ellipsoid (``centre``, semi-axes ``axes`` and
+    a depth semi-axis equal to the horizontal one): each pixel's ray is intersected with the rotated
+    ellipsoid and the photo is sampled where the hit point lies when unrotated. The back of the head takes
+    the median colour of the photo's ``hair`` box (x0, y0, x1, y1); a Lambert factor (light from the
+    viewer, relative to the photo's own) darkens the side turned away. A head at 0, 0 is the photo itself.
+    """
+    import cv2
+    if abs(yaw_deg) < 1e-6 and abs(pitch_deg) < 1e-6:
+        return img.copy()
+    (hx, hy), (a, b) = centre, axes
+    c = float(a)
+    h_img, w_img = img.shape[:2]
+    x0, x1 = max(0, int(hx - a) - 1), min(w_img, int(hx + a) + 2)
+    y0, y1 = max(0, int(hy - b) - 1), min(h_img, int(hy + b) + 2)
+    xs, ys = np.meshgrid(np.arange(x0, x1, dtype=np.float64) - hx, np.arange(y0, y1, dtype=np.float64) - hy)
+    cy, sy = math.cos(math.radians(yaw_deg)), math.sin(math.radians(yaw_deg))
+    cp, sp = math.cos(math.radians(pitch_deg)), math.sin(math.radians(pitch_deg))
+    # view-from-head rotation (x right, y down, z towards the viewer): yaw about y, then pitch about x
+    r_yaw = np.array([[cy, 0.0, -sy], [0.0, 1.0, 0.0], [sy, 0.0, cy]])
+    r_pitch = np.array([[1.0, 0.0, 0.0], [0.0, cp, sp], [0.0, -sp, cp]])
+    inv = (r_pitch @ r_yaw).T                      # head-from-view
+    scale = np.array([1 / a, 1 / b, 1 / c])
+    # the ray (x, y, t) in head coordinates, scaled to the unit sphere: p0 + t d
+    p0 = (inv[:, 0][:, None, None] * xs + inv[:, 1][:, None, None] * ys) * scale[:, None, None]
+    d = inv[:, 2] * scale
+    qa = float(d @ d)
+    qb = 2 * np.tensordot(d, p0, axes=1)
+    qc = (p0 * p0).sum(axis=0) - 1.0
+    disc = qb * qb - 4 * qa * qc
+    hit = disc >= 0
+    t = (-qb + np.sqrt(np.where(hit, disc, 0.0))) / (2 * qa)      # the root nearest the viewer
+    unit = p0 + t * d[:, None, None]                                # hit point on the unit sphere
+    px, py, pz = unit[0] * a, unit[1] * b, unit[2] * c
+    map_x = (px + hx).astype(np.float32)
+    map_y = (py + hy).astype(np.float32)
+    region = cv2.remap(img, map_x, map_y, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE).astype(np.float32)
+    hx0, hy0, hx1, hy1 = hair
+    region[pz < 0] = np.median(img[hy0:hy1, hx0:hx1].reshape(-1, img.shape[2]), axis=0)
+    # Lambert shading relative to the photo's: the normal of the unit sphere point, in head and view frames
+    normal = unit / np.linalg.norm(unit, axis=0, keepdims=True).clip(1e-9)
+    n_view_z = np.tensordot((r_pitch @ r_yaw)[2], normal, axes=1)
+    n_photo_z = np.clip(normal[2], 0.0, 1.0)
+    shade = (0.55 + 0.45 * np.clip(n_view_z, 0.0, 1.0)) / (0.55 + 0.45 * n_photo_z)
+    region *= np.clip(shade, 0.5, 1.0)[..., None]
+    out = img.copy()
+    patch = out[y0:y1, x0:x1]
+    patch[hit] = np.clip(region[hit], 0, 255).astype(img.dtype)
+    return out
+
+
+def view_head_angles(view: str) -> tuple[float, float]:
+    """(yaw, pitch) in degrees of a visitor's head relative to the line to the viewer for a view."""
+    return (SIDE_HEAD_YAW_DEG, 0.0) if view == "side" else (0.0, 0.0)
+
+
 @lru_cache(maxsize=None)
 def visitor_texture(photo: str, view: str = "front", shirt: tuple = (60, 70, 120),
                     trousers: tuple = (40, 40, 50)) -> np.ndarray:
     """RGBA cut-out of a whole standing visitor, 2.5 px per cm (about 180 x 430 px for 1.7 m).
 
-    view: "front" (faces the viewer, looks at them), "side" (face turned about 45 degrees away),
-    "back" (seen from behind: no face).
+    view: "front" (faces the viewer, looks at them), "side" (head turned SIDE_HEAD_YAW_DEG away, rendered
+    by ``turned_head``), "back" (seen from behind: no face). The visitor's billboard always faces the
+    camera, so the head's turn relative to the camera is the view's and one texture per view serves.
     """
     import cv2
     img, (hx, hy), (ax, ay), _ = _photo(photo)
-    h_img, w_img = img.shape[:2]
     mask = _cutout_mask(photo).copy()
     upper = img.copy()
     if view == "back":
@@ -143,18 +213,8 @@ def visitor_texture(photo: str, view: str = "front", shirt: tuple = (60, 70, 120
         head = np.zeros_like(mask)
         cv2.ellipse(head, (hx, hy), (ax, ay), 0, 0, 360, 255, -1)
         upper[head > 0] = hair
-    elif view == "side":
-        # turn the head: squeeze the face horizontally towards one side (a yaw of roughly 45 degrees)
-        x0, x1 = max(0, hx - ax), min(w_img, hx + ax)
-        y0, y1 = max(0, hy - ay), min(h_img, hy + ay)
-        face = upper[y0:y1, x0:x1]
-        fw = x1 - x0
-        src = np.float32([[0, 0], [fw, 0], [fw, y1 - y0], [0, y1 - y0]])
-        dst = np.float32([[fw * 0.25, (y1 - y0) * 0.05], [fw * 0.95, 0], [fw * 0.95, y1 - y0],
-                          [fw * 0.25, (y1 - y0) * 0.95]])
-        warped = cv2.warpPerspective(face, cv2.getPerspectiveTransform(src, dst), (fw, y1 - y0),
-                                     borderMode=cv2.BORDER_REPLICATE)
-        upper[y0:y1, x0:x1] = warped
+    elif view != "front":
+        upper = turned_head(img, *HEADS[photo], *view_head_angles(view), hair=HAIR[photo])
     # crop to the mask's bounding box and scale to 2.5 px/cm: the photo covers the top 0.75 m of the person
     ys, xs = np.nonzero(mask)
     rows, cols = slice(ys.min(), ys.max() + 1), slice(xs.min(), xs.max() + 1)

@@ -1,5 +1,6 @@
-# The simulator scenario of the committed face bag (tools/record_face_bag.py): a visitor facing the robot and
-# looking at it, one with her face turned away, and one who looks at the robot, then turns and walks away.
+# The simulator scenario of the committed face bag (tools/record_face_bag.py, scenario time 2-8 s): a visitor
+# facing the robot and looking at it, one with her head turned away, and one who looks at the robot, then
+# turns and walks away.
 scene: dec_exhibition_scene.yaml
 robot_start: {x: 1.5, y: 4.5, theta: 0.0}
 seed: 11
@@ -25,6 +26,6 @@ visitors:
     arrive_at: 0.0
     position: {x: 3.4, y: 5.3}
     view: front
-    leave_at: 3.0
+    leave_at: 4.5
     walk_speed: 0.8
     exit: {x: 7.5, y: 6.5}
