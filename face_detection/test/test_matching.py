@@ -132,13 +132,23 @@ def bag_frames(count):
 
 
 def test_a_face_only_the_tiles_find_is_followed_between_tile_passes():
+    import cv2
+
     from face_detection.pipeline import FacePipeline, PipelineSettings
-    frames = bag_frames(7)     # the visitor on the left (face about 55 px, near x = 81) looks at the robot
+    frames = []
+    for rgb in bag_frames(7):
+        # the bag's frames shrunk to 0.8 on a grey image: the left visitor's face (about 38 px, near x = 68)
+        # is too small for the whole image; the tiles find it
+        small = cv2.resize(rgb, None, fx=0.8, fy=0.8, interpolation=cv2.INTER_AREA)
+        frame = np.full_like(rgb, 128)
+        frame[:small.shape[0], :small.shape[1]] = small
+        frames.append(frame)
     for every, least, most in ((6, 6, 7), (0, 0, 0)):
-        pipe = FacePipeline(PipelineSettings(require_person_detection=False, tile_every=every))
+        pipe = FacePipeline(PipelineSettings(require_person_detection=False, tile_every=every, detect_every=3))
         seen = 0
         for rgb in frames:
-            seen += any(40 < f.centre[0] < 120 for f in pipe.process(rgb))
+            seen += any(40 < f.centre[0] < 100 for f in pipe.process(rgb))
         pipe.close()
-        # with tiles: every frame but the first (a new track is reported from its second frame on)
+        # with tiles: every frame but the first (a new track is reported from its second frame on), followed
+        # by its landmarks between the detector passes
         assert least <= seen <= most, (every, seen)
