@@ -33,21 +33,24 @@ def scene(n_faces: int) -> np.ndarray:
     return img
 
 
-def per_frame_times(n_faces: int) -> tuple[float, float, int]:
-    """(median ms, p95 ms, faces found) of FacePipeline.process over FRAMES frames (the median: other
-    programs on a shared machine stretch single frames)."""
+def per_frame_times(n_faces: int) -> tuple[float, float, int, float]:
+    """(median ms, p95 ms, faces found, mean CPU ms) of FacePipeline.process over FRAMES frames (the median:
+    other programs on a shared machine stretch single frames; the CPU time per frame is what a loaded
+    machine changes least)."""
     from face_detection.pipeline import FacePipeline, PipelineSettings
     pipe = FacePipeline(PipelineSettings(require_person_detection=False))
     img = scene(n_faces)
     for _ in range(5):
         found = pipe.process(img)
     times = []
+    cpu0 = time.process_time()
     for _ in range(FRAMES):
         t0 = time.perf_counter()
         found = pipe.process(img)
         times.append((time.perf_counter() - t0) * 1000.0)
+    cpu = (time.process_time() - cpu0) / FRAMES * 1000.0
     pipe.close()
-    return float(np.median(times)), float(np.percentile(times, 95)), len(found)
+    return float(np.median(times)), float(np.percentile(times, 95)), len(found), cpu
 
 
 def cpu_seconds(pid: int) -> float:
@@ -114,11 +117,14 @@ def node_latency_and_cpu() -> tuple[float, float, float, int]:
 def main() -> None:
     results = []
     for n in (0, 1, 3):
-        median, p95, found = per_frame_times(n)
-        print(f"{n} faces: {median:.1f} ms median, {p95:.1f} ms p95, {found} found", file=sys.stderr)
+        median, p95, found, cpu = per_frame_times(n)
+        print(f"{n} faces: {median:.1f} ms median, {p95:.1f} ms p95, {found} found, {cpu:.1f} ms CPU",
+              file=sys.stderr)
         entry = {"name": f"face_detection median time per 640x480 frame, {n} face(s) ({found} found)",
                  "value": median,
                  "unit": "ms", "target": "-", "ok": True}
+        results.append({"name": f"face_detection CPU time per 640x480 frame, {n} face(s)", "value": cpu,
+                        "unit": "ms", "target": "-", "ok": True})
         if n == 3:
             entry.update(target="<= 40 (25 fps)", ok=bool(median <= 40.0 and found == 3))
             results.append(entry)
