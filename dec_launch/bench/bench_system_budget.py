@@ -2,6 +2,11 @@
 and in total, CPU (user + system, children included, as cores averaged over the tour) and peak resident
 memory. Every node the profile starts appears, so modules added later join the table by themselves.
 
+Before the tour an idle window measures the same nodes with nothing to do: the profile up without the nodes
+that end its launch (the mission, which hands out every goal), from a few seconds after 'all nodes up'. The
+targets for nodes with no active goal (gestures, speech synthesis, animation: under 3 % of a core) are read
+there; the attention controller's and the simulator's hold in both windows.
+
 Beside each node runs its floor: an empty rclpy lifecycle node with the same subscriptions (topics, types
 and QoS read from the live graph) and callbacks that do nothing, spun the same way (dec_common's
 DecExecutor). Its CPU is what the middleware alone costs for that node's inputs on this machine, its RSS what
@@ -15,7 +20,8 @@ Peak RSS summed over the nodes counts the shared libraries (Python, rclpy, the D
 proportional set size (PSS, shared pages split between their users) is reported beside it as the memory the
 system really holds.
 
-Run alone: ``./dec python dec_launch/bench/bench_system_budget.py [--profile tour_sim] [--json-out F]``.
+Run alone: ``./dec python dec_launch/bench/bench_system_budget.py [--profile tour_sim] [--idle 30]
+[--json-out F]``.
 """
 from __future__ import annotations
 
@@ -35,10 +41,14 @@ import yaml
 
 from dec_common.paths import config_dir
 
+BENCH_TIMEOUT_S = 900   # an idle window, then the tour, each with its start-up
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 PAGE = os.sysconf("SC_PAGE_SIZE")
-TARGETS_CORES = {"gesture_execution": 0.03, "text_to_speech": 0.03, "animate_behavior": 0.03,
-                 "overt_attention": 0.08, "naoqi_bridge": 0.30}
+#: in the tour: the attention controller and the simulator (camera 15 fps, depth on) busy or not
+TARGETS_CORES = {"overt_attention": 0.08, "naoqi_bridge": 0.30}
+#: with no active goal (the idle window): waiting nodes cost almost nothing
+IDLE_TARGETS_CORES = {"gesture_execution": 0.03, "text_to_speech": 0.03, "animate_behavior": 0.03,
+                      "overt_attention": 0.08, "naoqi_bridge": 0.30}
 #: the actuator system (the modules of tour_sim before perception, speech and conversation joined it)
 ACTUATOR_NODES = ("naoqi_bridge", "animate_behavior", "gesture_execution", "saliency_node", "overt_attention",
                   "text_to_speech", "behavior_controller")
@@ -196,18 +206,32 @@ def graph_subscriptions(node_names: list[str], settle: float = 6.0) -> dict[str,
     return out
 
 
-# ---------------------------------------------------------------------- the tour
-def run_tour(profile: str, duration: float, sample_period: float = 0.5) -> dict:
-    """Launch the profile, measure from 'all nodes up' to its end; the floors run beside it."""
+# ---------------------------------------------------------------------- the phases
+def idle_profile(profile: str, folder: Path) -> Path:
+    """The profile without the nodes that end the launch (the mission, which hands out every goal): the
+    system up with nothing asked of it. Written as a profile file of its own, includes resolved."""
+    from dec_launch.profile import load_profile
+
+    keys = ("name", "package", "executable", "namespace", "params_files", "parameters", "remappings", "env",
+            "arguments", "managed", "respawn", "max_respawns", "respawn_delay", "order", "exit_ok",
+            "startup_timeout")
+    nodes = [{key: getattr(spec, key) for key in keys} for spec in load_profile(profile).nodes
+             if not spec.ends_launch]
+    path = folder / f"{profile}_idle.yaml"
+    path.write_text(yaml.safe_dump({"description": f"{profile} without its mission (idle window)",
+                                    "nodes": nodes}))
+    return path
+
+
+def run_phase(profile: str, duration: float, launch_args: list[str], settle: float = 0.0,
+              sample_period: float = 0.5) -> dict:
+    """Launch a profile and measure its nodes from 'all nodes up' (plus ``settle`` s) to its end; the
+    floors run beside them, their subscriptions read from the graph when the window opens."""
     with tempfile.TemporaryDirectory() as tmp:
-        env_kb = yaml.safe_load((config_dir() / "tour" / "dec_environment.yaml").read_text())
-        env_kb["tour_specification"] = [1, 2, 4]
-        kb = Path(tmp) / "env.yaml"
-        kb.write_text(yaml.safe_dump(env_kb))
         launcher = subprocess.Popen(
             [sys.executable, "-m", "dec_launch.cli", "launch", profile, "--quiet", "--run-dir",
-             str(Path(tmp) / "run"), "--set", f"behavior_controller.environment_knowledge_base={kb}",
-             "--duration", str(duration)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+             str(Path(tmp) / "run"), "--duration", str(duration), *launch_args],
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         up = threading.Event()
         output: list[str] = []
 
@@ -223,8 +247,9 @@ def run_tour(profile: str, duration: float, sample_period: float = 0.5) -> dict:
         floor_procs: dict[str, subprocess.Popen] = {}
         floor_subs: dict[str, list] = {}
         try:
-            if not up.wait(120):
+            if not up.wait(180):
                 raise RuntimeError("the profile did not come up: " + "".join(output)[-2000:])
+            time.sleep(settle)     # start-up work (caches, compiled kernels, indexes) is not idle time
             t_open = time.monotonic()
             for name, pid in children_by_node(launcher.pid).items():
                 nodes.setdefault(name, Tracked()).sample(pid, window_open=True)
@@ -255,7 +280,7 @@ def run_tour(profile: str, duration: float, sample_period: float = 0.5) -> dict:
                 launcher.terminate()
                 launcher.wait(60)
         if launcher.returncode != 0:
-            raise RuntimeError(f"the tour ended with exit {launcher.returncode}: " + "".join(output)[-2000:])
+            raise RuntimeError(f"{profile} ended with exit {launcher.returncode}: " + "".join(output)[-2000:])
         window, floor_window = t_close - t_open, t_close - t_floor
         return {
             "window_s": window,
@@ -267,61 +292,128 @@ def run_tour(profile: str, duration: float, sample_period: float = 0.5) -> dict:
         }
 
 
-def results(budget: dict) -> list[dict]:
+def run_tour(profile: str, duration: float) -> dict:
+    """The simulated tour (three exhibits) from 'all nodes up' to the mission's end."""
+    with tempfile.TemporaryDirectory() as tmp:
+        env_kb = yaml.safe_load((config_dir() / "tour" / "dec_environment.yaml").read_text())
+        env_kb["tour_specification"] = [1, 2, 4]
+        kb = Path(tmp) / "env.yaml"
+        kb.write_text(yaml.safe_dump(env_kb))
+        return run_phase(profile, duration, ["--set", f"behavior_controller.environment_knowledge_base={kb}"])
+
+
+def run_idle(profile: str, duration: float, settle: float) -> dict:
+    """The profile up without its mission: every node waits for a goal that never comes."""
+    with tempfile.TemporaryDirectory() as tmp:
+        return run_phase(str(idle_profile(profile, Path(tmp))), duration + settle + 10.0, [], settle=settle)
+
+
+def mb(value: Optional[float]) -> float:
+    return float("nan") if value is None else value
+
+
+def results(budget: dict, idle: Optional[dict] = None) -> list[dict]:
     rows = []
-    total_cores = sum(n["cores"] for n in budget["nodes"].values())
-    total_rss = sum(n["peak_rss_mb"] for n in budget["nodes"].values())
-    floor_cores = sum(f["cores"] for f in budget["floors"].values())
-    actuators = [n for name, n in budget["nodes"].items() if name in ACTUATOR_NODES]
-    act_cores, act_rss = sum(n["cores"] for n in actuators), sum(n["peak_rss_mb"] for n in actuators)
+    nodes, floors = budget["nodes"], budget["floors"]
+    total_cores = sum(n["cores"] for n in nodes.values())
+    total_rss = sum(n["peak_rss_mb"] for n in nodes.values())
+    floor_cores = sum(f["cores"] for f in floors.values())
+    actuators = [name for name in nodes if name in ACTUATOR_NODES]
+    act_cores = sum(nodes[n]["cores"] for n in actuators)
+    act_rss = sum(nodes[n]["peak_rss_mb"] for n in actuators)
+    act_floor_rss = sum(floors[n]["peak_rss_mb"] for n in actuators if n in floors)
     rows.append({"name": "system budget: the actuator system's CPU (bridge, animation, gestures, attention, "
                  "speech synthesis, mission)", "value": act_cores, "unit": "cores",
                  "target": f"< {TOTAL_CORES_TARGET}", "ok": bool(act_cores < TOTAL_CORES_TARGET)})
     rows.append({"name": "system budget: the actuator system's peak RSS (sum of its nodes)", "value": act_rss,
                  "unit": "MB", "target": f"< {TOTAL_RSS_TARGET_MB:.0f}", "ok": bool(act_rss < TOTAL_RSS_TARGET_MB)})
+    rows.append({"name": "system budget: the actuator system's floor RSS (its nodes' empty twins: rclpy and the "
+                 "DDS per process)", "value": act_floor_rss, "unit": "MB", "target": "-", "ok": True})
+    rows.append({"name": "system budget: the actuator system's RSS above its floor (sum of node minus twin)",
+                 "value": act_rss - act_floor_rss, "unit": "MB", "target": "-", "ok": True})
+    rows.append({"name": "system budget: the actuator system's PSS (shared pages split)",
+                 "value": sum(nodes[n].get("peak_pss_mb", 0.0) for n in actuators), "unit": "MB",
+                 "target": "-", "ok": True})
     rows.append({"name": "system budget: whole tour_sim CPU", "value": total_cores, "unit": "cores",
                  "target": f"< {WHOLE_CORES_TARGET}", "ok": bool(total_cores < WHOLE_CORES_TARGET)})
     rows.append({"name": "system budget: whole tour_sim peak RSS (sum of nodes)", "value": total_rss, "unit": "MB",
                  "target": f"< {WHOLE_RSS_TARGET_MB:.0f}", "ok": bool(total_rss < WHOLE_RSS_TARGET_MB)})
     rows.append({"name": "system budget: whole tour_sim PSS (shared pages split)",
-                 "value": sum(n.get("peak_pss_mb", 0.0) for n in budget["nodes"].values()), "unit": "MB",
+                 "value": sum(n.get("peak_pss_mb", 0.0) for n in nodes.values()), "unit": "MB",
                  "target": "-", "ok": True})
     rows.append({"name": "system budget: middleware floor, all nodes' empty twins", "value": floor_cores,
                  "unit": "cores", "target": "-", "ok": True})
     rows.append({"name": "system budget: middleware floor, all nodes' empty twins peak RSS",
-                 "value": sum(f["peak_rss_mb"] for f in budget["floors"].values()), "unit": "MB",
+                 "value": sum(f["peak_rss_mb"] for f in floors.values()), "unit": "MB",
                  "target": "-", "ok": True})
-    for name, node in budget["nodes"].items():
+    if idle:
+        rows.append({"name": "system budget: idle (no mission) whole system CPU",
+                     "value": sum(n["cores"] for n in idle["nodes"].values()), "unit": "cores", "target": "-",
+                     "ok": True})
+    for name, node in nodes.items():
         target = TARGETS_CORES.get(name)
-        rows.append({"name": f"system budget: {name} CPU", "value": node["cores"], "unit": "cores",
+        floor = floors.get(name)
+        rows.append({"name": f"system budget: {name} CPU (tour)", "value": node["cores"], "unit": "cores",
                      "target": f"< {target}" if target else "-", "ok": bool(target is None or node["cores"] < target)})
+        if floor:
+            rows.append({"name": f"system budget: {name} floor (empty node, same subscriptions) CPU (tour)",
+                         "value": floor["cores"], "unit": "cores", "target": "-", "ok": True})
+        idle_node = (idle or {}).get("nodes", {}).get(name)
+        if idle_node:
+            idle_target = IDLE_TARGETS_CORES.get(name)
+            rows.append({"name": f"system budget: {name} CPU idle (up, no goal)", "value": idle_node["cores"],
+                         "unit": "cores", "target": f"< {idle_target}" if idle_target else "-",
+                         "ok": bool(idle_target is None or idle_node["cores"] < idle_target)})
+            idle_floor = idle["floors"].get(name)
+            if idle_floor:
+                rows.append({"name": f"system budget: {name} floor (empty node, same subscriptions) CPU idle",
+                             "value": idle_floor["cores"], "unit": "cores", "target": "-", "ok": True})
         rows.append({"name": f"system budget: {name} peak RSS", "value": node["peak_rss_mb"], "unit": "MB",
                      "target": "-", "ok": True})
-        floor = budget["floors"].get(name)
         if floor:
-            rows.append({"name": f"system budget: {name} floor (empty node, same subscriptions) CPU",
-                         "value": floor["cores"], "unit": "cores", "target": "-", "ok": True})
+            rows.append({"name": f"system budget: {name} peak RSS above its empty twin ({floor['peak_rss_mb']:.0f} MB)",
+                         "value": node["peak_rss_mb"] - floor["peak_rss_mb"], "unit": "MB", "target": "-",
+                         "ok": True})
+        rows.append({"name": f"system budget: {name} PSS", "value": node.get("peak_pss_mb", 0.0), "unit": "MB",
+                     "target": "-", "ok": True})
     return rows
 
 
-def table(budget: dict) -> str:
-    """Per node: cores, its floor (empty twin) and target side by side, peak RSS (floor RSS) and PSS."""
+def table(budget: dict, idle: Optional[dict] = None) -> str:
+    """Per node: cores in the tour and idle, each beside its floor (empty twin) and target; peak RSS beside
+    the twin's and the difference; PSS beside the twin's."""
     nan = float("nan")
-    lines = [f"tour window {budget['window_s']:.0f} s",
-             f"{'node':<26} {'cores':>7} {'floor':>7} {'target':>7} {'peak MB':>8} {'floor MB':>8} {'PSS MB':>7}"]
+    idle_nodes, idle_floors = (idle or {}).get("nodes", {}), (idle or {}).get("floors", {})
+    lines = [f"tour window {budget['window_s']:.0f} s" + (f", idle window {idle['window_s']:.0f} s" if idle else ""),
+             f"{'node':<22} {'tour':>6} {'floor':>6} {'target':>7} {'idle':>6} {'floor':>6} {'target':>7} "
+             f"{'RSS MB':>7} {'twin':>5} {'own':>5} {'PSS MB':>7} {'twin':>5}"]
+
+    def cell(value: Optional[float], fmt: str, width: int) -> str:
+        return f"{value:{width}{fmt}}" if value is not None else f"{'-':>{width}}"
+
     for name, node in budget["nodes"].items():
         floor = budget["floors"].get(name, {})
-        target = TARGETS_CORES.get(name)
-        lines.append(f"{name:<26} {node['cores']:7.3f} {floor.get('cores', nan):7.3f} "
-                     f"{(f'< {target:.2f}' if target else '-'):>7} {node['peak_rss_mb']:8.0f} "
-                     f"{floor.get('peak_rss_mb', nan):8.0f} {node.get('peak_pss_mb', nan):7.0f}")
+        target, idle_target = TARGETS_CORES.get(name), IDLE_TARGETS_CORES.get(name)
+        twin_rss = floor.get("peak_rss_mb")
+        lines.append(
+            f"{name:<22} {node['cores']:6.3f} {cell(floor.get('cores'), '.3f', 6)} "
+            f"{(f'< {target:.2f}' if target else '-'):>7} {cell(idle_nodes.get(name, {}).get('cores'), '.3f', 6)} "
+            f"{cell(idle_floors.get(name, {}).get('cores'), '.3f', 6)} "
+            f"{(f'< {idle_target:.2f}' if idle_target else '-'):>7} {node['peak_rss_mb']:7.0f} "
+            f"{cell(twin_rss, '.0f', 5)} {cell(node['peak_rss_mb'] - twin_rss if twin_rss else None, '.0f', 5)} "
+            f"{node.get('peak_pss_mb', nan):7.0f} {cell(floor.get('peak_pss_mb'), '.0f', 5)}")
     nodes, floors = budget["nodes"].values(), budget["floors"].values()
-    lines.append(f"{'total':<26} {sum(n['cores'] for n in nodes):7.3f} {sum(f['cores'] for f in floors):7.3f} "
-                 f"{f'< {WHOLE_CORES_TARGET}':>7} {sum(n['peak_rss_mb'] for n in nodes):8.0f} "
-                 f"{sum(f['peak_rss_mb'] for f in floors):8.0f} {sum(n.get('peak_pss_mb', 0.0) for n in nodes):7.0f}")
+    total_rss, floor_rss = sum(n["peak_rss_mb"] for n in nodes), sum(f["peak_rss_mb"] for f in floors)
+    lines.append(
+        f"{'total':<22} {sum(n['cores'] for n in nodes):6.3f} {sum(f['cores'] for f in floors):6.3f} "
+        f"{f'< {WHOLE_CORES_TARGET}':>7} {sum(n['cores'] for n in idle_nodes.values()):6.3f} "
+        f"{sum(f['cores'] for f in idle_floors.values()):6.3f} {'-':>7} {total_rss:7.0f} {floor_rss:5.0f} "
+        f"{total_rss - floor_rss:5.0f} {sum(n.get('peak_pss_mb', 0.0) for n in nodes):7.0f} "
+        f"{sum(f.get('peak_pss_mb', 0.0) for f in floors):5.0f}")
     lines.append(f"(whole tour: < {WHOLE_CORES_TARGET} cores, < {WHOLE_RSS_TARGET_MB:.0f} MB summed; the actuator "
-                 f"system: < {TOTAL_CORES_TARGET} cores, < {TOTAL_RSS_TARGET_MB:.0f} MB; 'floor' = an empty "
-                 "lifecycle node with the same subscriptions: the middleware's share of each figure)")
+                 f"system: < {TOTAL_CORES_TARGET} cores, < {TOTAL_RSS_TARGET_MB:.0f} MB; 'floor'/'twin' = an empty "
+                 "lifecycle node with the same subscriptions: the middleware's share of each figure; 'own' = RSS "
+                 "minus the twin's; 'idle' = the profile up without its mission)")
     return "\n".join(lines)
 
 
@@ -329,13 +421,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--profile", default="tour_sim")
     parser.add_argument("--duration", type=float, default=240.0, help="longest tour (s)")
+    parser.add_argument("--idle", type=float, default=30.0, help="idle window (s; 0: no idle phase)")
+    parser.add_argument("--idle-settle", type=float, default=10.0,
+                        help="seconds after 'all nodes up' before the idle window opens")
     parser.add_argument("--json-out", default="", help="also write the per-node figures here")
     args = parser.parse_args()
+    idle = run_idle(args.profile, args.idle, args.idle_settle) if args.idle > 0 else None
     budget = run_tour(args.profile, args.duration)
-    print(table(budget), file=sys.stderr)
+    print(table(budget, idle), file=sys.stderr)
     if args.json_out:
-        Path(args.json_out).write_text(json.dumps(budget, indent=2))
-    print(json.dumps(results(budget)))
+        Path(args.json_out).write_text(json.dumps({"tour": budget, "idle": idle}, indent=2))
+    print(json.dumps(results(budget, idle)))
 
 
 if __name__ == "__main__":

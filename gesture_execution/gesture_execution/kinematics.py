@@ -1,5 +1,5 @@
-"""Pepper's arms as a pinocchio model built from a kinematic URDF written from the published figures
-(docs/pepper_robot.md), forward kinematics and pointing inverse kinematics (no rclpy)."""
+"""Pepper's arms as a kinematic chain written from the published figures (docs/pepper_robot.md, also as a
+URDF: ``pepper_arms_urdf``), forward kinematics and pointing inverse kinematics (numpy, no rclpy)."""
 from __future__ import annotations
 
 import math
@@ -66,30 +66,56 @@ class PointingSolution:
     reachable: bool
 
 
+def _rot(axis: str, angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    if axis == "x":
+        return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    if axis == "y":
+        return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+_TILT = _rot("y", ELBOW_TILT)
+
+
 class PepperArms:
-    """Forward kinematics and pointing IK of both arms (torso frame: x forward, y left, z up)."""
+    """Forward kinematics and pointing IK of both arms (torso frame: x forward, y left, z up): the chain of
+    ``pepper_arms_urdf`` composed in numpy (a few 3x3 products per call; a rigid-body library would cost
+    the node some 40 MB of resident memory for the same five joints per arm)."""
 
     def __init__(self):
-        import pinocchio as pin
-        self.pin = pin
-        self.model = pin.buildModelFromXML(pepper_arms_urdf())
-        self.data = self.model.createData()
-        self._q = pin.neutral(self.model)
-        self._idx = {self.model.names[i]: self.model.joints[i].idx_q for i in range(1, self.model.njoints)}
-        self._frames = {name: self.model.getFrameId(name) for name in
-                        ("LShoulder", "RShoulder", "LElbow", "RElbow", "LWrist", "RWrist", "LHand", "RHand",
-                         "LPointer", "RPointer")}
+        self._q = {f"{side}{joint}": 0.0 for side in "LR" for joint in ARM_JOINTS}
+        self._positions: dict[str, np.ndarray] = {}
+        self._update()
+
+    def _update(self) -> None:
+        for side, sign in (("L", 1.0), ("R", -1.0)):
+            q = {joint: self._q[side + joint] for joint in ARM_JOINTS}
+            p = np.array([SHOULDER[0], sign * SHOULDER[1], SHOULDER[2]])
+            self._positions[side + "Shoulder"] = p
+            rot = _rot("y", q["ShoulderPitch"]) @ _rot("z", q["ShoulderRoll"])
+            p = p + rot @ np.array([ELBOW_OFFSET[0], sign * ELBOW_OFFSET[1], ELBOW_OFFSET[2]])
+            self._positions[side + "Elbow"] = p
+            rot = rot @ _TILT @ _rot("x", q["ElbowYaw"]) @ _rot("z", q["ElbowRoll"])
+            p = p + rot[:, 0] * FOREARM
+            self._positions[side + "Wrist"] = p
+            rot = rot @ _rot("x", q["WristYaw"])
+            self._positions[side + "Hand"] = p + rot[:, 0] * HAND
+            self._positions[side + "Pointer"] = p + rot[:, 0] * POINTER
 
     def _set(self, angles: dict[str, float]) -> None:
+        changed = False
         for name, value in angles.items():
-            if name in self._idx:
-                self._q[self._idx[name]] = value
-        self.pin.framesForwardKinematics(self.model, self.data, self._q)
+            if name in self._q and self._q[name] != value:
+                self._q[name] = float(value)
+                changed = True
+        if changed:
+            self._update()
 
     def position(self, frame: str, angles: Optional[dict[str, float]] = None) -> np.ndarray:
         """Position of a frame (e.g. 'RElbow', 'LPointer') in the torso frame."""
         self._set(angles or {})
-        return np.array(self.data.oMf[self._frames[frame]].translation)
+        return self._positions[frame].copy()
 
     def shoulder(self, side: str) -> np.ndarray:
         return self.position(f"{side}Shoulder")
@@ -97,9 +123,7 @@ class PepperArms:
     def ray(self, side: str, angles: dict[str, float]) -> np.ndarray:
         """Unit vector from the shoulder to the pointer tip."""
         self._set(angles)
-        tip = np.array(self.data.oMf[self._frames[f"{side}Pointer"]].translation)
-        base = np.array(self.data.oMf[self._frames[f"{side}Shoulder"]].translation)
-        v = tip - base
+        v = self._positions[f"{side}Pointer"] - self._positions[f"{side}Shoulder"]
         return v / np.linalg.norm(v)
 
     @staticmethod

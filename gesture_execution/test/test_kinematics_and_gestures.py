@@ -137,3 +137,23 @@ gestures:
 def test_sampling_catches_a_curve_that_leaves_the_limits():
     with pytest.raises(TrajectoryError, match="HipPitch would reach"):
         validate({"__time__": np.array([0.0, 1.0]), "HipPitch": np.array([0.0, 1.2])})
+
+
+def test_the_numpy_chain_matches_a_rigid_body_library_on_the_urdf(model):
+    """The arm chain composed in numpy against pinocchio's model of the same URDF, at random poses."""
+    pin = pytest.importorskip("pinocchio")
+    reference = pin.buildModelFromXML(pepper_arms_urdf())
+    data = reference.createData()
+    rng = np.random.default_rng(3)
+    frames = [f"{side}{link}" for side in "LR" for link in ("Shoulder", "Elbow", "Wrist", "Hand", "Pointer")]
+    for _ in range(50):
+        angles = {reference.names[i]: float(rng.uniform(JOINTS[reference.names[i]].lower,
+                                                         JOINTS[reference.names[i]].upper))
+                  for i in range(1, reference.njoints)}
+        q = pin.neutral(reference)
+        for i in range(1, reference.njoints):
+            q[reference.joints[i].idx_q] = angles[reference.names[i]]
+        pin.framesForwardKinematics(reference, data, q)
+        for frame in frames:
+            expected = np.array(data.oMf[reference.getFrameId(frame)].translation)
+            assert np.allclose(model.position(frame, angles), expected, atol=1e-9), frame

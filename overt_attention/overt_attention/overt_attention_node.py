@@ -35,7 +35,7 @@ from .location import LocationTurn, location_angles, location_error
 from .seeking import Seeking
 
 MODES = ("social", "scanning", "seeking", "location", "disabled")
-INFO_REFRESH = 5.0   # s between camera_info refreshes
+INFO_REFRESH = 30.0   # s between camera_info refreshes (each one a new subscription, discovered by every process)
 
 
 class OvertAttentionNode(DecLifecycleNode):
@@ -107,6 +107,7 @@ class OvertAttentionNode(DecLifecycleNode):
         self.pose: Optional[Odometry] = None
         self.info_sub: Optional[OnDemandSubscription] = None
         self.info_t = -math.inf
+        self.pose_sub: Optional[OnDemandSubscription] = None
 
     # ------------------------------------------------------------------ lifecycle
     def acquire(self, params: dict[str, Any]) -> None:
@@ -135,9 +136,12 @@ class OvertAttentionNode(DecLifecycleNode):
             self._subscribe(FaceDetection, "faces", self._on_faces),
             self._subscribe(SaliencyPeaks, "saliency_peaks", lambda m: setattr(self, "peaks", m)),
             self._subscribe(JointState, "joint_states", self._on_joints),
-            self._subscribe(Odometry, "localization", lambda m: setattr(self, "pose", m)),
             self._subscribe(Vector3Stamped, "speech_direction", self._on_sound),
         ]
+        # only location mode needs the robot's pose: the subscription is held while that mode is on
+        self.pose = None
+        self.pose_sub = OnDemandSubscription(self, Odometry, self.interface("localization"),
+                                             lambda m: setattr(self, "pose", m), self.interface_qos("localization"))
         # the intrinsics do not change from frame to frame: camera_info (15 Hz) is taken once, then
         # refreshed every INFO_REFRESH s, instead of costing a subscription all the time
         self.info_sub = OnDemandSubscription(self, CameraInfo, self.interface("color_info"), self._on_info,
@@ -159,9 +163,10 @@ class OvertAttentionNode(DecLifecycleNode):
         for sub in self.subs:
             self.destroy_subscription(sub)
         self.subs = []
-        if self.info_sub is not None:
-            self.info_sub.close()
-            self.info_sub = None
+        for on_demand in (self.info_sub, self.pose_sub):
+            if on_demand is not None:
+                on_demand.close()
+        self.info_sub = self.pose_sub = None
 
     def release(self) -> None:
         for srv in self.srvs:
@@ -185,6 +190,17 @@ class OvertAttentionNode(DecLifecycleNode):
             sub.release()
         elif not fresh and not sub.subscribed:
             sub.acquire()
+
+    def _hold_pose(self, needed: bool) -> None:
+        """Subscribe to the pose while location mode runs; let it go (and forget the pose) otherwise."""
+        sub = self.pose_sub
+        if sub is None or needed == sub.subscribed:
+            return
+        if needed:
+            sub.acquire()
+        else:
+            sub.release()
+            self.pose = None
 
     def _on_faces(self, msg: FaceDetection) -> None:
         self.faces, self.faces_t = msg, time.monotonic()
@@ -235,6 +251,7 @@ class OvertAttentionNode(DecLifecycleNode):
         self._refresh_info(now)
         with self._lock:
             mode = self.mode
+        self._hold_pose(mode == "location")
         state = AttentionState(mode=mode, target_kind="none")
         state.header.stamp = self.get_clock().now().to_msg()
         if mode != "location":
