@@ -4,7 +4,8 @@ Each benchmark script prints one JSON list of results on its last stdout line:
   [{"name": ..., "value": float, "unit": "ms", "target": "< 20", "ok": bool}, ...]
 They run one at a time in their own process (and ROS domain), so they do not disturb each other.
 Results go to bench/results.json and a readable table to bench/results.md and stdout; the "History" section
-of bench/results.md (measurement notes, committed) is kept below the new table.
+of bench/results.md (measurement notes, committed) is kept below the new table. A filtered run (-k) keeps
+the previous bench/results.json rows of the scripts it did not run, so it updates only its own rows.
 """
 from __future__ import annotations
 
@@ -67,6 +68,15 @@ def kept_history(results_md: Path) -> str:
     return "" if at < 0 else "\n" + text[at:]
 
 
+def kept_rows(results_json: Path, run: set[str]) -> list[dict]:
+    """The previous results of the scripts not run this time (a filtered run updates only its own rows)."""
+    try:
+        previous = json.loads(results_json.read_text()).get("results", [])
+    except (OSError, ValueError, AttributeError):
+        return []
+    return [r for r in previous if isinstance(r, dict) and r.get("script") not in run]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-k", "--filter", default="",
@@ -94,6 +104,8 @@ def main() -> int:
         print(f"[bench]   ({time.monotonic() - t0:.1f} s)", flush=True)
     out_dir = ROOT / "bench"
     out_dir.mkdir(exist_ok=True)
+    kept = kept_rows(out_dir / "results.json", {str(p.relative_to(ROOT)) for p in benches}) if args.filter else []
+    rows = kept + rows
     meta = {"date": time.strftime("%Y-%m-%d %H:%M:%S"), "host": platform.node(), "cpus": os.cpu_count(),
             "python": platform.python_version()}
     (out_dir / "results.json").write_text(json.dumps({"meta": meta, "results": rows,

@@ -35,13 +35,13 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Optional
+from typing import Callable, Optional
 
 import yaml
 
 from dec_common.paths import config_dir
 
-BENCH_TIMEOUT_S = 900   # an idle window, then the tour, each with its start-up
+BENCH_TIMEOUT_S = 1200   # an idle window, then the tour, each with its start-up (and one retry)
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 PAGE = os.sysconf("SC_PAGE_SIZE")
 #: in the tour: the attention controller and the simulator (camera 15 fps, depth on) busy or not
@@ -207,6 +207,19 @@ def graph_subscriptions(node_names: list[str], settle: float = 6.0) -> dict[str,
 
 
 # ---------------------------------------------------------------------- the phases
+class NotUp(RuntimeError):
+    """The profile's launch failed before all its nodes were up (on a loaded machine: a slow configure)."""
+
+
+def retried(phase: Callable[[], dict]) -> dict:
+    """Run a phase, once more if its launch did not come up (the figures are of one complete run)."""
+    try:
+        return phase()
+    except NotUp as exc:
+        print(f"retrying once: {str(exc)[:300]}", file=sys.stderr)
+        return phase()
+
+
 def idle_profile(profile: str, folder: Path) -> Path:
     """The profile without the nodes that end the launch (the mission, which hands out every goal): the
     system up with nothing asked of it. Written as a profile file of its own, includes resolved."""
@@ -247,8 +260,10 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
         floor_procs: dict[str, subprocess.Popen] = {}
         floor_subs: dict[str, list] = {}
         try:
-            if not up.wait(180):
-                raise RuntimeError("the profile did not come up: " + "".join(output)[-2000:])
+            deadline = time.monotonic() + 180.0
+            while not up.wait(1.0):
+                if launcher.poll() is not None or time.monotonic() > deadline:
+                    raise NotUp(f"{profile} did not come up: " + "".join(output)[-2000:])
             time.sleep(settle)     # start-up work (caches, compiled kernels, indexes) is not idle time
             t_open = time.monotonic()
             for name, pid in children_by_node(launcher.pid).items():
@@ -426,8 +441,8 @@ def main() -> None:
                         help="seconds after 'all nodes up' before the idle window opens")
     parser.add_argument("--json-out", default="", help="also write the per-node figures here")
     args = parser.parse_args()
-    idle = run_idle(args.profile, args.idle, args.idle_settle) if args.idle > 0 else None
-    budget = run_tour(args.profile, args.duration)
+    idle = retried(lambda: run_idle(args.profile, args.idle, args.idle_settle)) if args.idle > 0 else None
+    budget = retried(lambda: run_tour(args.profile, args.duration))
     print(table(budget, idle), file=sys.stderr)
     if args.json_out:
         Path(args.json_out).write_text(json.dumps({"tour": budget, "idle": idle}, indent=2))
