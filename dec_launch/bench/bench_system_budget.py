@@ -263,7 +263,8 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
             deadline = time.monotonic() + 180.0
             while not up.wait(1.0):
                 if launcher.poll() is not None or time.monotonic() > deadline:
-                    raise NotUp(f"{profile} did not come up: " + "".join(output)[-2000:])
+                    failed = [line for line in output if "FAILED" in line or "died" in line]
+                    raise NotUp(f"{profile} did not come up: " + "".join(failed or output[-20:])[-2000:])
             time.sleep(settle)     # start-up work (caches, compiled kernels, indexes) is not idle time
             t_open = time.monotonic()
             for name, pid in children_by_node(launcher.pid).items():
