@@ -5,6 +5,7 @@ Visitors are drawn as upright cut-outs made from real photographs that ship in P
 """
 from __future__ import annotations
 
+import importlib.util
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -96,18 +97,34 @@ def load_scene(path: str | Path) -> Scene:
 PHOTOS = ("astronaut", "grace_hopper")
 
 
+def _package_file(package: str, relative: str) -> Path:
+    """A data file shipped inside an installed package, found without importing the package (importing
+    scikit-image and matplotlib for two pictures would cost the simulator some 50 MB of memory)."""
+    spec = importlib.util.find_spec(package)
+    if spec is None or not spec.submodule_search_locations:
+        raise SceneError(f"visitor photos need the package '{package}' installed")
+    path = Path(list(spec.submodule_search_locations)[0]) / relative
+    if not path.is_file():
+        raise SceneError(f"visitor photo {path} is missing from the installed '{package}'")
+    return path
+
+
+def _read_rgb(path: Path) -> np.ndarray:
+    import cv2
+    img = cv2.imread(str(path), cv2.IMREAD_COLOR)
+    if img is None:
+        raise SceneError(f"visitor photo {path} could not be read")
+    return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
+
+
 @lru_cache(maxsize=None)
 def _photo(name: str) -> tuple[np.ndarray, tuple, tuple, tuple]:
     """(RGB image, head ellipse centre, head ellipse axes, torso box x0, y0, x1) of a shipped photo."""
-    if name == "astronaut":
-        from skimage import data
-        return data.astronaut(), (225, 108), (80, 102), (25, 205, 365)
-    if name == "grace_hopper":
-        import cv2
-        import matplotlib
-        path = Path(matplotlib.get_data_path()) / "sample_data" / "grace_hopper.jpg"
-        img = cv2.cvtColor(cv2.imread(str(path)), cv2.COLOR_BGR2RGB)
-        return img, (262, 200), (118, 178), (15, 330, 512)
+    if name == "astronaut":     # scikit-image's data.astronaut()
+        return _read_rgb(_package_file("skimage", "data/astronaut.png")), (225, 108), (80, 102), (25, 205, 365)
+    if name == "grace_hopper":  # matplotlib's sample data
+        path = _package_file("matplotlib", "mpl-data/sample_data/grace_hopper.jpg")
+        return _read_rgb(path), (262, 200), (118, 178), (15, 330, 512)
     raise SceneError(f"unknown visitor photo '{name}' (available: {', '.join(PHOTOS)})")
 
 

@@ -184,3 +184,19 @@ def test_wav_round_trip_and_espeak():
     assert rate == 8000 and samples.shape == (8000, 1) and np.allclose(samples[:, 0], tone, atol=1e-3)
     speech, rate = espeak("Welcome to the museum")
     assert len(speech) / rate > 0.8 and rms(speech) > 0.02
+
+
+def test_visitor_photos_are_the_packages_own_pictures_read_without_importing_them():
+    """The simulator reads the two shipped photos from their files: the same pixels as scikit-image's
+    data.astronaut() and matplotlib's sample Grace Hopper."""
+    from pathlib import Path
+
+    import cv2
+    import matplotlib
+    from skimage import data
+
+    from pepper_sim.scene import _photo
+
+    assert np.array_equal(_photo("astronaut")[0], data.astronaut())
+    hopper = cv2.imread(str(Path(matplotlib.get_data_path()) / "sample_data" / "grace_hopper.jpg"))
+    assert np.array_equal(_photo("grace_hopper")[0], cv2.cvtColor(hopper, cv2.COLOR_BGR2RGB))
