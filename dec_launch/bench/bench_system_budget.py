@@ -243,7 +243,7 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
     with tempfile.TemporaryDirectory() as tmp:
         launcher = subprocess.Popen(
             [sys.executable, "-m", "dec_launch.cli", "launch", profile, "--quiet", "--run-dir",
-             str(Path(tmp) / "run"), "--duration", str(duration), *launch_args],
+             str(Path(tmp) / "run"), "--duration", str(duration), "--transition-timeout", "60", *launch_args],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         up = threading.Event()
         output: list[str] = []
