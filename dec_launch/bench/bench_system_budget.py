@@ -238,14 +238,15 @@ def idle_profile(profile: str, folder: Path) -> Path:
 
 def run_phase(profile: str, duration: float, launch_args: list[str], settle: float = 0.0,
               sample_period: float = 0.5) -> dict:
-    """Launch a profile and measure its nodes from 'all nodes up' (plus ``settle`` s) to its end; the
+    """Launch a profile and measure its nodes from 'all nodes up' (plus ``settle`` s) to its end (the
+    duration reached or the node that ends the launch done: the shutdown after it is left out); the
     floors run beside them, their subscriptions read from the graph when the window opens."""
     with tempfile.TemporaryDirectory() as tmp:
         launcher = subprocess.Popen(
             [sys.executable, "-m", "dec_launch.cli", "launch", profile, "--quiet", "--run-dir",
              str(Path(tmp) / "run"), "--duration", str(duration), "--transition-timeout", "60", *launch_args],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        up = threading.Event()
+        up, ending = threading.Event(), threading.Event()
         output: list[str] = []
 
         def read() -> None:
@@ -253,6 +254,8 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
                 output.append(line)
                 if "nodes up" in line:
                     up.set()
+                if ("duration of" in line and "reached" in line) or "ends the launch" in line:
+                    ending.set()   # the nodes' shutdown that follows is not part of the window
 
         threading.Thread(target=read, daemon=True).start()
         nodes: dict[str, Tracked] = {}
@@ -277,13 +280,17 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
             for name, proc in floor_procs.items():
                 floors.setdefault(name, Tracked()).sample(proc.pid, window_open=True)
             t_floor = time.monotonic()
-            while launcher.poll() is None:
+            while True:
+                closing = launcher.poll() is not None or ending.is_set()
                 for name, pid in children_by_node(launcher.pid).items():
                     nodes.setdefault(name, Tracked()).sample(pid, window_open=True)
                 for name, proc in floor_procs.items():
                     floors[name].sample(proc.pid, window_open=True)
+                if closing:
+                    break
                 time.sleep(sample_period)
             t_close = time.monotonic()
+            launcher.wait(180)
         finally:
             for proc in floor_procs.values():
                 proc.terminate()
