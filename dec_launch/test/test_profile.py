@@ -76,3 +76,9 @@ def test_command_line_and_lookup(tmp_path):
         find_executable("no_pkg", "x")
     with pytest.raises(NotFoundError, match="params file 'missing.yaml' not found"):
         resolve_params_file("missing.yaml", "dec_common")
+
+
+def test_launch_refuses_a_transition_timeout_that_is_not_positive(capsys):
+    from dec_launch import cli
+    assert cli.main(["launch", "heartbeat_trio", "--transition-timeout", "0"]) != 0
+    assert "--transition-timeout must be positive (got 0.0)" in capsys.readouterr().err
