@@ -5,8 +5,8 @@ Visitors are drawn as upright cut-outs made from real photographs that ship in P
 """
 from __future__ import annotations
 
-import math
 import importlib.util
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
