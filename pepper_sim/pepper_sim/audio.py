@@ -2,19 +2,20 @@
 
 Microphones: 4 channels at 48 kHz, room noise plus the visitors' scripted speech (espeak-ng), louder the
 closer the visitor. Speakers: what the robot plays is timed as it would sound and written to WAV files in
-the run folder (one file per utterance or streamed burst, plus the whole session on one track).
+the run folder (one file per utterance or streamed burst, plus the whole session on one track). The files are
+written as the sound plays, so a long session keeps none of its audio in memory.
 """
 from __future__ import annotations
 
-import math
+import struct
 import threading
 import time
 from pathlib import Path
-from typing import Callable, Optional
+from typing import BinaryIO, Callable, Optional
 
 import numpy as np
 
-from dec_common.audio import espeak, resample, write_wav
+from dec_common.audio import espeak, resample, to_int16, write_wav
 
 MIC_RATE = 48000
 MIC_CHANNELS = 4
@@ -70,8 +71,71 @@ class MicrophoneSim:
         return (np.clip(block, -1, 1) * 32767).astype(np.int16).reshape(-1)
 
 
+class WavWriter:
+    """A 16-bit PCM WAV file written piece by piece: ``mix`` adds samples at any frame (a gap stays silent,
+    an overlap is summed with what is there), so only the piece being added is in memory."""
+
+    HEADER = 44
+
+    def __init__(self, path: Path, rate: int, channels: int = 1):
+        self.path, self.rate, self.channels = Path(path), int(rate), int(channels)
+        self.frames = 0
+        self._file: Optional[BinaryIO] = None
+
+    def _open(self) -> BinaryIO:
+        if self._file is None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._file = open(self.path, "r+b" if self.frames else "w+b")   # reopened after close: kept
+            self._header()
+        return self._file
+
+    def _header(self) -> None:
+        data = self.frames * self.channels * 2
+        f = self._file
+        f.seek(0)
+        f.write(b"RIFF" + struct.pack("<I", 36 + data) + b"WAVEfmt " +
+                struct.pack("<IHHIIHH", 16, 1, self.channels, self.rate, self.rate * self.channels * 2,
+                            self.channels * 2, 16) + b"data" + struct.pack("<I", data))
+
+    def mix(self, frame: int, samples: np.ndarray) -> None:
+        """Add float (-1..1) or int16 samples, (frames,) or (frames, channels), starting at ``frame``."""
+        pcm = to_int16(samples).reshape(len(samples), self.channels)
+        if not len(pcm):
+            return
+        f = self._open()
+        frame = max(0, int(frame))
+        end = frame + len(pcm)
+        width = self.channels * 2
+        overlap = max(0, min(end, self.frames) - frame)
+        if end > self.frames:
+            f.truncate(self.HEADER + end * width)     # the new tail reads as silence
+            self.frames = end
+            self._header()
+        if overlap:
+            f.seek(self.HEADER + frame * width)
+            there = np.frombuffer(f.read(overlap * width), dtype="<i2").reshape(overlap, self.channels)
+            pcm = pcm.astype(np.int32)
+            pcm[:overlap] += there
+            pcm = np.clip(pcm, -32768, 32767)
+        f.seek(self.HEADER + frame * width)
+        f.write(pcm.astype("<i2").tobytes())
+
+    def append(self, samples: np.ndarray) -> None:
+        self.mix(self.frames, samples)
+
+    def close(self) -> Optional[Path]:
+        """Close the file; its path, or None when nothing was written."""
+        if self._file is None:
+            return None
+        self._file.close()
+        self._file = None
+        return self.path
+
+
 class SpeakerSim:
-    """Plays robot audio in simulated time and writes it to the run folder."""
+    """Plays robot audio in simulated time and writes it to the run folder (nothing kept in memory)."""
+
+    TRACK_NAME = "robot_speakers_session.wav"
 
     def __init__(self, out_dir: Optional[Path], on_sound: Optional[Callable[[np.ndarray], None]] = None):
         self.out_dir = Path(out_dir) if out_dir else None
@@ -79,11 +143,11 @@ class SpeakerSim:
         self._lock = threading.Lock()
         self._count = 0
         self._t0 = time.monotonic()
-        self._track: list[tuple[float, np.ndarray]] = []
-        self._stream: list[np.ndarray] = []
+        self._track = WavWriter(self.out_dir / self.TRACK_NAME, TRACK_RATE) if self.out_dir else None
+        self._stream: Optional[WavWriter] = None
         self._stream_end = 0.0
         self.busy_until = 0.0
-        self.files: list[Path] = []
+        self.files_written = 0
 
     @property
     def playing(self) -> bool:
@@ -97,8 +161,10 @@ class SpeakerSim:
         return self.out_dir / f"{self._count:04d}_{safe}.wav"
 
     def _to_track(self, samples: np.ndarray, rate: int, start: float) -> None:
+        if self._track is None:
+            return
         mono = samples.mean(axis=1) if samples.ndim == 2 else samples
-        self._track.append((start - self._t0, resample(mono.astype(np.float32), rate, TRACK_RATE)))
+        self._track.mix(round((start - self._t0) * TRACK_RATE), resample(mono.astype(np.float32), rate, TRACK_RATE))
 
     def play(self, samples: np.ndarray, rate: int, label: str, should_stop: Callable[[], bool] = lambda: False,
              on_progress: Optional[Callable[[float], None]] = None) -> tuple[str, float]:
@@ -126,7 +192,7 @@ class SpeakerSim:
                 self.busy_until = time.monotonic()
             if path is not None and len(kept):
                 write_wav(path, kept, rate)
-                self.files.append(path)
+                self.files_written += 1
             if len(kept):
                 self._to_track(kept, rate, start)
         if self.on_sound is not None and len(kept):
@@ -134,39 +200,34 @@ class SpeakerSim:
         return status, played
 
     def stream(self, pcm_stereo: np.ndarray, rate: int = SPEAKER_RATE, max_queue: float = 0.25) -> None:
-        """Queue a streamed buffer (int16 frames x 2); blocks while more than max_queue s is queued."""
+        """Queue a streamed buffer (int16 frames x 2); blocks while more than max_queue s is queued. A burst
+        (buffers with no gap over 0.5 s) goes to one file, written as it arrives."""
         duration = len(pcm_stereo) / float(rate)
         now = time.monotonic()
         with self._lock:
-            if now > self._stream_end + 0.5 and self._stream:
-                self._flush_stream()
+            if now > self._stream_end + 0.5:
+                self._end_stream()
             begin = max(now, self._stream_end)
             self._stream_end = begin + duration
             self.busy_until = max(self.busy_until, self._stream_end)
-            self._stream.append(pcm_stereo.copy())
+            if self._stream is None and self.out_dir is not None:
+                self._stream = WavWriter(self._file("stream"), rate, channels=2)
+                self.files_written += 1
+            if self._stream is not None:
+                self._stream.append(pcm_stereo)
             self._to_track(pcm_stereo.astype(np.float32) / 32768.0, rate, begin)
         wait = self._stream_end - time.monotonic() - max_queue
         if wait > 0:
             time.sleep(wait)
 
-    def _flush_stream(self) -> None:
-        path = self._file("stream")
-        if path is not None and self._stream:
-            write_wav(path, np.concatenate(self._stream), SPEAKER_RATE)
-            self.files.append(path)
-        self._stream = []
+    def _end_stream(self) -> None:
+        if self._stream is not None:
+            self._stream.close()
+            self._stream = None
 
     def close(self) -> Optional[Path]:
-        """Write pending streamed audio and the session track; returns the track's path."""
+        """Finish the streamed burst's file and the session track; returns the track's path (None when the
+        robot played nothing). Later sounds go on the same track."""
         with self._lock:
-            self._flush_stream()
-            if self.out_dir is None or not self._track:
-                return None
-            end = max(start + len(s) / TRACK_RATE for start, s in self._track)
-            track = np.zeros(int(math.ceil(end * TRACK_RATE)) + 1, dtype=np.float32)
-            for start, s in self._track:
-                i = max(0, int(start * TRACK_RATE))
-                track[i:i + len(s)] += s[: len(track) - i]
-            path = write_wav(self.out_dir / "robot_speakers_session.wav", track, TRACK_RATE)
-            self._track = []
-            return path
+            self._end_stream()
+            return self._track.close() if self._track is not None else None
