@@ -45,7 +45,7 @@ def cast_rays(room: OccupancyMap, x: float, y: float, angles: np.ndarray, max_ra
     """Distance from (x, y) along each angle to the first non-free cell (max_range if none)."""
     step = step or room.resolution * 0.75
     grid_blocked = blocked if blocked is not None else room.grid != FREE
-    padded = _padded(grid_blocked)
+    padded = _padded(grid_blocked) if blocked is not None else _pad(grid_blocked)
     h, w = grid_blocked.shape
     ts = np.arange(step, max_range + step, step, dtype=np.float32) / np.float32(room.resolution)
     angles = np.asarray(angles, dtype=np.float32)
@@ -63,15 +63,24 @@ def cast_rays(room: OccupancyMap, x: float, y: float, angles: np.ndarray, max_ra
 
 
 _PADDED: dict = {}
+_PADDED_MAX = 4     # the renderers' own blocked grids: a handful per process
+
+
+def _pad(blocked: np.ndarray) -> np.ndarray:
+    padded = np.ones((blocked.shape[0] + 2, blocked.shape[1] + 2), dtype=bool)
+    padded[1:-1, 1:-1] = blocked
+    return padded
 
 
 def _padded(blocked: np.ndarray) -> np.ndarray:
+    """The padded grid of a caller's long-lived blocked array, cached (a few arrays at most: the cache keeps
+    each array alive, so a new array per call would grow it without bound)."""
     key = id(blocked)
     cached = _PADDED.get(key)
     if cached is None or cached[0] is not blocked:
-        padded = np.ones((blocked.shape[0] + 2, blocked.shape[1] + 2), dtype=bool)
-        padded[1:-1, 1:-1] = blocked
-        _PADDED[key] = cached = (blocked, padded)
+        while len(_PADDED) >= _PADDED_MAX:
+            _PADDED.pop(next(iter(_PADDED)))
+        _PADDED[key] = cached = (blocked, _pad(blocked))
     return cached[1]
 
 

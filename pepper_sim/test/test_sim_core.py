@@ -1,5 +1,6 @@
 """The simulator's core without ROS: joints, base, map, renderer, scenario, LEDs, audio."""
 import math
+import tracemalloc
 
 import numpy as np
 import pytest
@@ -132,6 +133,23 @@ def test_depth_and_laser_see_the_walls(renderer):
     room = renderer.scene.room
     ranges = laser_scan(room, 1.5, 4.5, math.pi, np.array([0.0]), [(1.0, 4.5, 0.2)])
     assert ranges[0] == pytest.approx(0.3, abs=0.02)     # the visitor in front of the wall
+
+
+def test_laser_scans_keep_no_memory(renderer):
+    """Scan after scan (10 a second in the bridge) the simulator holds no more memory: the padded map is not
+    cached per scan."""
+    room = renderer.scene.room
+    angles = np.linspace(-2.0, 2.0, 61)
+    laser_scan(room, 1.5, 4.5, 0.0, angles)
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        for i in range(200):
+            laser_scan(room, 1.5 + 0.001 * i, 4.5, 0.0, angles)
+        growth = tracemalloc.get_traced_memory()[0] - before
+    finally:
+        tracemalloc.stop()
+    assert growth < 100_000, f"{growth / 1e6:.1f} MB more after 200 scans"
 
 
 # ---------------------------------------------------------------------- scenario, LEDs, audio
