@@ -8,7 +8,8 @@ A subclass lists its parameters once in ``PARAMETERS`` and implements four hooks
 * ``release()``        - on_cleanup and on_shutdown: destroy what ``acquire`` created
 
 In verbose mode every subscription and lifecycle publisher also logs what it receives and publishes, one line
-per topic every 2 s (``dec_common.verbose``).
+per topic every 2 s (``dec_common.verbose``). Plain (non-lifecycle) nodes derive from ``DecNode``: the same
+parameter table and traffic log, the parameters read once at start-up.
 
 Cross-node names come from the interface registry (config/interfaces.yaml): ``self.interface("tts_action")``
 gives the ROS name for this node (camera topics by its ``camera_type`` parameter, per-node
@@ -26,6 +27,7 @@ from typing import Any, Callable, Optional, Sequence
 from lifecycle_msgs.msg import Transition
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from .interfaces import InterfaceError, InterfaceRegistry
@@ -76,7 +78,25 @@ _RCLPY_ENTITY_LISTS = frozenset({"_publishers", "_subscriptions", "_clients", "_
                                  "_guards", "_waitables"})
 
 
-class DecLifecycleNode(LifecycleNode):
+class _VerboseSubscriptions:
+    """Verbose mode's traffic log for subscriptions: what arrives is logged, throttled per topic, when
+    ``self.verbose`` is set before the subscription is made."""
+
+    verbose = False
+
+    def create_subscription(self, msg_type, topic, callback, qos_profile, **kwargs):
+        """rclpy's, with what arrives logged (throttled per topic) in verbose mode."""
+        if self.verbose:
+            callback = self._traffic().wrap_callback(self.resolve_topic_name(topic), callback)
+        return super().create_subscription(msg_type, topic, callback, qos_profile, **kwargs)
+
+    def _traffic(self) -> TrafficLog:
+        if getattr(self, "_traffic_log", None) is None:
+            self._traffic_log = TrafficLog(lambda text: self.get_logger().info(text))
+        return self._traffic_log
+
+
+class DecLifecycleNode(_VerboseSubscriptions, LifecycleNode):
     """Lifecycle node with a typed parameter table, verbose mode and guarded transitions."""
 
     #: the node's parameters; ``verbose_mode`` is added automatically
@@ -128,21 +148,10 @@ class DecLifecycleNode(LifecycleNode):
         return self.interfaces.name(logical, compressed)
 
     # ------------------------------------------------------------------ verbose mode's traffic log
-    def create_subscription(self, msg_type, topic, callback, qos_profile, **kwargs):
-        """rclpy's, with what arrives logged (throttled per topic) in verbose mode."""
-        if self.verbose:
-            callback = self._traffic().wrap_callback(self.resolve_topic_name(topic), callback)
-        return super().create_subscription(msg_type, topic, callback, qos_profile, **kwargs)
-
     def create_lifecycle_publisher(self, *args, **kwargs):
         """rclpy's, with what is published logged (throttled per topic) in verbose mode."""
         publisher = super().create_lifecycle_publisher(*args, **kwargs)
         return self._traffic().wrap_publisher(publisher) if self.verbose else publisher
-
-    def _traffic(self) -> TrafficLog:
-        if getattr(self, "_traffic_log", None) is None:
-            self._traffic_log = TrafficLog(self.get_logger().info)
-        return self._traffic_log
 
     def interface_qos(self, logical: str):
         """The QoS profile the registry gives a topic."""
@@ -300,6 +309,29 @@ def declare_parameter_table(node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     for spec in table:
         declare_typed(node, spec)
     return validate_all(table, {spec.name: node.get_parameter(spec.name).value for spec in table})
+
+
+class DecNode(_VerboseSubscriptions, Node):
+    """A plain (non-lifecycle) node: ``PARAMETERS`` (plus the common keys) declared and validated into
+    ``self.params`` at start-up (a bad value stops the node with a fatal line naming the key), and in
+    verbose mode what its subscriptions receive and its publishers send logged, throttled per topic."""
+
+    PARAMETERS: Sequence[ParamSpec] = ()
+
+    def __init__(self, node_name: str, **kwargs: Any):
+        super().__init__(node_name, **kwargs)
+        try:
+            self.params = declare_parameter_table(self, self.PARAMETERS)
+        except ParameterError as exc:
+            self.get_logger().fatal(str(exc))
+            raise
+        self.verbose = bool(self.params["verbose_mode"])
+        self.interfaces = NodeInterfaces.from_params(self.params)
+
+    def create_publisher(self, *args, **kwargs):
+        """rclpy's, with what is published logged (throttled per topic) in verbose mode."""
+        publisher = super().create_publisher(*args, **kwargs)
+        return self._traffic().wrap_publisher(publisher) if self.verbose else publisher
 
 
 def spin_node(node_factory: Callable[[], LifecycleNode], args: Optional[list[str]] = None,

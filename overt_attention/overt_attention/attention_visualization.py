@@ -1,5 +1,6 @@
 """attention_visualization (a plain node): the camera image with the saliency map blended in and faces,
-saliency peaks, inhibited places and the current target drawn, on /overt_attention/visualization."""
+saliency peaks, inhibited places and the current target drawn, on /overt_attention/visualization (a debug
+image: drawn only for a subscriber or in verbose mode, which also logs the traffic)."""
 from __future__ import annotations
 
 import math
@@ -7,10 +8,9 @@ from typing import Any, Optional
 
 import cv2
 import numpy as np
-from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
-from dec_common.lifecycle_node import NodeInterfaces, declare_parameter_table, spin_node
+from dec_common.lifecycle_node import DecNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_interfaces.msg import AttentionState, FaceDetection, SaliencyPeaks
 
@@ -63,7 +63,7 @@ def draw_overlay(rgb: np.ndarray, faces: Optional[FaceDetection], peaks: Optiona
     return img
 
 
-class AttentionVisualization(Node):
+class AttentionVisualization(DecNode):
     PARAMETERS = (
         ParamSpec("use_compressed", False, "Shared key (the overlay uses the raw image)."),
         ParamSpec("camera_type", "pepper", "Camera topics of the topic map.", choices=("pepper", "realsense")),
@@ -75,8 +75,7 @@ class AttentionVisualization(Node):
 
     def __init__(self, **kwargs: Any):
         super().__init__("attention_visualization", **kwargs)
-        self.params = declare_parameter_table(self, self.PARAMETERS)
-        names = NodeInterfaces.from_params(self.params)
+        names = self.interfaces
         self.faces = self.peaks = self.state = self.info = None
         self.saliency: Optional[np.ndarray] = None
         self.head = (0.0, -0.2)
@@ -102,7 +101,7 @@ class AttentionVisualization(Node):
 
     def _on_image(self, msg: Image) -> None:
         # the overlay is a debug image: drawn only for a subscriber or in verbose mode
-        if not self.params["verbose_mode"] and self.pub.get_subscription_count() == 0:
+        if not self.verbose and self.pub.get_subscription_count() == 0:
             return
         try:
             rgb = image_msg_to_rgb(msg)

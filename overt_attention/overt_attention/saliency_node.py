@@ -1,4 +1,5 @@
-"""saliency_node (a plain node): Boolean Map Saliency of the camera stream, top-N peaks at process_hz."""
+"""saliency_node (a plain node): Boolean Map Saliency of the camera stream, top-N peaks at process_hz; the
+annotated map (a debug image) only for a subscriber or in verbose mode, which also logs the traffic."""
 from __future__ import annotations
 
 import math
@@ -7,12 +8,11 @@ from typing import Any, Optional
 
 import cv2
 import numpy as np
-from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, Image
 
 from dec_common import images
-from dec_common.lifecycle_node import NodeInterfaces, declare_parameter_table, spin_node
-from dec_common.parameters import ParameterError, ParamSpec
+from dec_common.lifecycle_node import DecNode, spin_node
+from dec_common.parameters import ParamSpec
 from dec_interfaces.msg import SaliencyPeaks, SalientPoint
 
 from .bms import depth_weights, find_peaks, saliency_map
@@ -38,7 +38,7 @@ def depth_msg_to_m(msg: Image | CompressedImage) -> np.ndarray:
     return np.nan_to_num(depth, nan=0.0)
 
 
-class SaliencyNode(Node):
+class SaliencyNode(DecNode):
     PARAMETERS = (
         ParamSpec("use_compressed", False, "Subscribe to the compressed colour stream."),
         ParamSpec("camera_type", "pepper", "Camera topics of the topic map.", choices=("pepper", "realsense")),
@@ -54,15 +54,10 @@ class SaliencyNode(Node):
 
     def __init__(self, **kwargs: Any):
         super().__init__("saliency_node", **kwargs)
-        try:
-            self.params = declare_parameter_table(self, self.PARAMETERS)
-        except ParameterError as exc:
-            self.get_logger().fatal(str(exc))
-            raise
         p = self.params
         # compile (or load from cache) the numba kernels before the first frame
         saliency_map(np.random.default_rng(0).integers(0, 255, (12, 16, 3), dtype=np.uint8))
-        names = NodeInterfaces.from_params(p)
+        names = self.interfaces
         color = names.name("color_image", compressed=p["use_compressed"])
         self._latest: dict[str, Any] = {}
         self._lock = threading.Lock()
@@ -100,7 +95,7 @@ class SaliencyNode(Node):
         msg.peaks = [SalientPoint(x=float(x), y=float(y), score=float(s), depth=float(d)) for x, y, s, d in peaks]
         self.peaks_pub.publish(msg)
         # the annotated map is a debug image: drawn only for a subscriber or in verbose mode
-        if self.map_pub is not None and (self.params["verbose_mode"] or self.map_pub.get_subscription_count() > 0):
+        if self.map_pub is not None and (self.verbose or self.map_pub.get_subscription_count() > 0):
             self.map_pub.publish(self._overlay(rgb, sal, peaks, color.header))
 
     def compute(self, rgb: np.ndarray, depth_msg: Optional[Image | CompressedImage]) -> tuple[list, np.ndarray]:
