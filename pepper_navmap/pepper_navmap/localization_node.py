@@ -24,7 +24,7 @@ from dec_common.transforms import Transform, TransformBuffer, TransformError, ad
 from dec_interfaces.srv import SetPose
 
 from .particle_filter import FilterParams, ParticleFilter
-from .ros_convert import fill_pose, grid_from_msg, pose_xy_yaw, transform_to_msg
+from .ros_convert import fill_pose, grid_or_none, pose_xy_yaw, transform_to_msg
 
 try:
     from tf2_msgs.msg import TFMessage
@@ -190,10 +190,8 @@ class LocalizationNode(DecLifecycleNode):
 
     # ------------------------------------------------------------------ inputs
     def _on_map(self, msg: OccupancyGrid) -> None:
-        try:
-            occupancy = grid_from_msg(msg)
-        except ValueError as exc:
-            self.get_logger().error(f"map ignored: {exc}")
+        occupancy = grid_or_none(msg, self.get_logger())
+        if occupancy is None:
             return
         with self._lock:
             self._occupancy = occupancy

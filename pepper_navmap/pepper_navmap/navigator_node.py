@@ -30,7 +30,7 @@ from dec_interfaces.msg import PersonDetection
 from .controller import ControllerParams
 from .navigation import FAILED_STATUS, SUCCEEDED_STATUS, Navigation, NavigatorParams, Person, scan_points
 from .planner import PlannerParams, PlanningError, warm_up
-from .ros_convert import fill_pose, grid_from_msg, path_to_msg, pose_xy_yaw, quaternion_problem
+from .ros_convert import fill_pose, grid_or_none, path_to_msg, pose_xy_yaw, quaternion_problem
 
 try:
     from tf2_msgs.msg import TFMessage
@@ -200,23 +200,17 @@ class NavigatorNode(DecLifecycleNode):
 
     # ------------------------------------------------------------------ inputs
     def _on_map(self, msg: OccupancyGrid) -> None:
-        try:
-            occupancy = grid_from_msg(msg)
-        except ValueError as exc:
-            self.get_logger().error(f"map ignored: {exc}")
-            return
-        with self._lock:
-            self._occupancy = occupancy
-            self._map_dirty = True
+        self._new_grid("_occupancy", grid_or_none(msg, self.get_logger()))
 
     def _on_keepout(self, msg: OccupancyGrid) -> None:
-        try:
-            mask = grid_from_msg(msg)
-        except ValueError as exc:
-            self.get_logger().error(f"keep-out mask ignored: {exc}")
+        self._new_grid("_keepout", grid_or_none(msg, self.get_logger(), "keep-out mask"))
+
+    def _new_grid(self, attribute: str, grid) -> None:
+        """A valid map or keep-out mask replaces the old one; the costmap is rebuilt on the next tick."""
+        if grid is None:
             return
         with self._lock:
-            self._keepout = mask
+            setattr(self, attribute, grid)
             self._map_dirty = True
 
     def _on_pose(self, msg: Odometry) -> None:

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import math
-from typing import Optional
+from typing import Any, Optional
 
 import numpy as np
 from geometry_msgs.msg import Pose, PoseStamped, TransformStamped
@@ -41,6 +41,15 @@ def grid_from_msg(msg: OccupancyGrid) -> OccupancyMap:
     return OccupancyMap(grid=data.reshape(h, w), resolution=float(msg.info.resolution),
                         origin=(float(origin.position.x), float(origin.position.y), yaw_of(origin.orientation)),
                         source=msg.header.frame_id)
+
+
+def grid_or_none(msg: OccupancyGrid, logger: Any, what: str = "map") -> Optional[OccupancyMap]:
+    """grid_from_msg, or None after an error line naming what was ignored (a bad grid never stops a node)."""
+    try:
+        return grid_from_msg(msg)
+    except ValueError as exc:
+        logger.error(f"{what} ignored: {exc}")
+        return None
 
 
 def pose_xy_yaw(pose: Pose) -> tuple[float, float, float]:

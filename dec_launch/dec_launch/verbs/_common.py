@@ -81,6 +81,27 @@ def add_subverbs(parser: argparse.ArgumentParser, names: Iterable[str]) -> dict[
     return {name: sub.add_parser(name) for name in names}
 
 
+def add_graph_verbs(verbs: dict[str, argparse.ArgumentParser], name: str, type_name: str, payload: str,
+                    info: str, send: str, hidden: str = "") -> tuple[argparse.ArgumentParser, argparse.ArgumentParser]:
+    """The arguments every graph family (topic, service, action) shares: ``list [-t]`` (with
+    ``--include-hidden-<hidden>`` when given) and ``<info> <name>``, both waiting for discovery, and
+    ``<send> <name> <type_name> [<payload>]`` (YAML, default ``{}``); the info and send parsers, for the
+    family's own options."""
+    p = verbs["list"]
+    p.add_argument("-t", "--show-types", action="store_true")
+    if hidden:
+        p.add_argument(f"--include-hidden-{hidden}", action="store_true")
+    add_spin_time(p)
+    info_parser = verbs[info]
+    info_parser.add_argument(name)
+    add_spin_time(info_parser)
+    p = verbs[send]
+    p.add_argument(name)
+    p.add_argument(type_name)
+    p.add_argument(payload, nargs="?", default="{}")
+    return info_parser, p
+
+
 def cli_node(name: str = "dec_cli", spin: bool = True):
     """The short-lived node a verb talks through (a context manager, see dec_launch.graph.CliNode)."""
     from ..graph import CliNode

@@ -8,7 +8,7 @@ from ._common import (
     EXIT_FAIL,
     EXIT_OK,
     CliError,
-    add_spin_time,
+    add_graph_verbs,
     add_subverbs,
     cli_node,
     fill,
@@ -24,16 +24,7 @@ USAGE = "dec action list|info|send_goal [--feedback]"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     verbs = add_subverbs(parser, ("list", "info", "send_goal"))
-    p = verbs["list"]
-    p.add_argument("-t", "--show-types", action="store_true")
-    add_spin_time(p)
-    p = verbs["info"]
-    p.add_argument("action_name")
-    add_spin_time(p)
-    p = verbs["send_goal"]
-    p.add_argument("action_name")
-    p.add_argument("action_type")
-    p.add_argument("goal", nargs="?", default="{}")
+    _, p = add_graph_verbs(verbs, "action_name", "action_type", "goal", info="info", send="send_goal")
     p.add_argument("-f", "--feedback", action="store_true")
     p.add_argument("--timeout", type=float, default=10.0, help="seconds to wait for the server")
 

@@ -7,7 +7,7 @@ import time
 from ._common import (
     EXIT_OK,
     CliError,
-    add_spin_time,
+    add_graph_verbs,
     add_subverbs,
     call_service,
     cli_node,
@@ -23,18 +23,9 @@ USAGE = "dec service list|type|call"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     verbs = add_subverbs(parser, ("list", "type", "call"))
-    p = verbs["list"]
-    p.add_argument("-t", "--show-types", action="store_true")
-    p.add_argument("--include-hidden-services", action="store_true")
-    add_spin_time(p)
-    p = verbs["type"]
-    p.add_argument("service")
-    add_spin_time(p)
-    p = verbs["call"]
-    p.add_argument("service")
-    p.add_argument("service_type")
-    p.add_argument("values", nargs="?", default="{}")
-    p.add_argument("--timeout", type=float, default=10.0)
+    _, call = add_graph_verbs(verbs, "service", "service_type", "values", info="type", send="call",
+                              hidden="services")
+    call.add_argument("--timeout", type=float, default=10.0)
 
 
 def main(args: argparse.Namespace) -> int:

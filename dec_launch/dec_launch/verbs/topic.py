@@ -13,7 +13,7 @@ from ._common import (
     EXIT_OK,
     EXIT_USAGE,
     CliError,
-    add_spin_time,
+    add_graph_verbs,
     add_subverbs,
     cli_node,
     dump,
@@ -30,14 +30,8 @@ USAGE = "dec topic list|echo|pub|hz|info"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     verbs = add_subverbs(parser, ("list", "info", "echo", "pub", "hz"))
-    p = verbs["list"]
-    p.add_argument("-t", "--show-types", action="store_true")
-    p.add_argument("--include-hidden-topics", action="store_true")
-    add_spin_time(p)
-    p = verbs["info"]
-    p.add_argument("topic")
-    p.add_argument("-v", "--verbose", action="store_true")
-    add_spin_time(p)
+    info, pub = add_graph_verbs(verbs, "topic", "message_type", "values", info="info", send="pub", hidden="topics")
+    info.add_argument("-v", "--verbose", action="store_true")
     p = verbs["echo"]
     p.add_argument("topic")
     p.add_argument("message_type", nargs="?")
@@ -49,10 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument("--truncate-length", type=int, default=128)
     p.add_argument("--full-length", action="store_true")
     _add_qos(p)
-    p = verbs["pub"]
-    p.add_argument("topic")
-    p.add_argument("message_type")
-    p.add_argument("values", nargs="?", default="{}")
+    p = pub
     p.add_argument("-1", "--once", action="store_true")
     p.add_argument("-t", "--times", type=int, default=None)
     p.add_argument("-r", "--rate", type=float, default=1.0)
