@@ -46,7 +46,10 @@ def shm_segments() -> int:
     return sum(1 for p in Path("/dev/shm").glob("fastrtps_*") if not p.name[len("fastrtps_"):].startswith("port"))
 
 
-def soak(tours: int, timeout_per_tour: float = 240.0) -> dict:
+def soak(tours: int, timeout_per_tour: float = 240.0, progress: Optional[Path] = None,
+         extra: tuple[str, ...] = ()) -> dict:
+    """``progress``: a JSON file rewritten after each tour with the snapshots so far (a long soak that is
+    stopped early still leaves its figures). ``extra``: more launch arguments (``--set`` ...)."""
     import subprocess
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "run"
@@ -55,7 +58,7 @@ def soak(tours: int, timeout_per_tour: float = 240.0) -> dict:
             [sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir", str(run_dir),
              "--set", f"behavior_controller.environment_knowledge_base={kb}",
              "--set", "behavior_controller.exit_when_done=false",
-             "--set", "behavior_controller.restart_when_done=true"],
+             "--set", "behavior_controller.restart_when_done=true", *extra],
             stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
         snapshots: list[dict] = []
         try:
@@ -67,7 +70,9 @@ def soak(tours: int, timeout_per_tour: float = 240.0) -> dict:
                     snapshots.append({"tour": done, "shm_segments": shm_segments(),
                                       "nodes": {n: sample(p) for n, p in pids.items()}, "pids": pids})
                     print(f"[soak] tour {done}: {sum(s['rss_mb'] for s in snapshots[-1]['nodes'].values() if s):.0f} "
-                          f"MB in all nodes", flush=True)
+                          f"MB in all nodes, {time.strftime('%H:%M:%S')}", flush=True)
+                    if progress is not None:
+                        progress.write_text(json.dumps({"snapshots": snapshots}, indent=2))
                 time.sleep(1.0)
         finally:
             proc.terminate()
@@ -106,9 +111,12 @@ def report(result: dict) -> tuple[str, bool]:
 def main(argv: Optional[list[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--tours", type=int, default=20)
-    parser.add_argument("--json-out", default="")
+    parser.add_argument("--json-out", default="", help="the snapshots as JSON (rewritten after each tour)")
+    parser.add_argument("--scenario", default="", help="the simulated visitors (config/sim/<name>.yaml; "
+                                                         "default: the profile's)")
     args = parser.parse_args(argv)
-    result = soak(args.tours)
+    extra = ("--set", f"naoqi_bridge.scenario={args.scenario}") if args.scenario else ()
+    result = soak(args.tours, progress=Path(args.json_out) if args.json_out else None, extra=extra)
     text, ok = report(result)
     print(text)
     if args.json_out:
