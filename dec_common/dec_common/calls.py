@@ -100,7 +100,13 @@ class DecActionClient(ActionClient):
     rclpy (Jazzy) sends a goal, cancel or result request and only then records its sequence number; with
     a multi-threaded executor the response can be handled in between, is dropped as "unexpected", and the
     caller's future never completes (a goal that hangs forever). Here sending-and-recording and handling a
-    response hold one lock, so a response always finds its request."""
+    response hold one lock, so a response always finds its request.
+
+    rclpy also keeps a goal's feedback callback until its result has been received: a goal sent and never
+    asked for its result again (an LED fade sent and forgotten) stayed in the client for good, with the call
+    that sent it. Here the callback goes when the server reports the goal ended."""
+
+    _ENDED = (GoalStatus.STATUS_SUCCEEDED, GoalStatus.STATUS_CANCELED, GoalStatus.STATUS_ABORTED)
 
     def __init__(self, node: Any, action_type: Any, action_name: str, **kwargs: Any):
         super().__init__(node, action_type, action_name, **kwargs)
@@ -125,7 +131,12 @@ class DecActionClient(ActionClient):
     async def execute(self, taken_data):
         # rclpy's execute has no suspension point: it runs to completion inside the lock
         with self._request_lock:
-            return await super().execute(taken_data)
+            done = await super().execute(taken_data)
+            if "status" in taken_data:
+                for status in taken_data["status"].status_list:
+                    if status.status in self._ENDED:
+                        self._feedback_callbacks.pop(bytes(status.goal_info.goal_id.uuid), None)
+            return done
 
 
 class ActionCall:

@@ -1,5 +1,7 @@
 """DecActionServer (validation with a message, pre-emption, cancel, feedback) and the polled calls."""
+import gc
 import time
+import weakref
 
 import pytest
 from std_srvs.srv import Trigger
@@ -48,6 +50,26 @@ def test_success_with_feedback(setup):
     assert call.result.success and call.result.message == "done"
     assert call.result.actual_duration_seconds >= 0.3
     assert len(feedback) >= 3
+
+
+def test_goals_sent_and_forgotten_are_freed_once_they_end(setup):
+    """A goal sent with one poll and never looked at again (as animate_behavior's LED fades) leaves nothing
+    behind in the client once the server has ended it."""
+    _, _, _, client = setup
+    assert wait_for(client.server_is_ready, 10.0)
+    refs = []
+    for _ in range(30):
+        call = ActionCall(client, goal(10), server_timeout=5.0)
+        assert call.poll() is CallState.PENDING
+        refs.append(weakref.ref(call))
+        del call
+        time.sleep(0.02)
+
+    def freed() -> bool:
+        gc.collect()
+        return not any(ref() is not None for ref in refs)
+
+    assert wait_for(freed, 20.0, period=0.2), f"{sum(ref() is not None for ref in refs)} of 30 calls still held"
 
 
 def test_invalid_goal_is_aborted_with_the_reason(setup):
