@@ -1,6 +1,7 @@
 """Action server helper: validate goals with a message, pre-empt, cancel, periodic feedback."""
 from __future__ import annotations
 
+import math
 import threading
 import time
 from typing import Any, Callable, Optional
@@ -71,6 +72,12 @@ def fill_result(action_type: Any, success: bool, message: str, **fields: Any) ->
     return result
 
 
+#: seconds a finished goal's result is kept for its client (rclpy's default is 900 s: a server taking ten goals
+#: a second, as the bridge's LEDs, held some 30 MB of finished goals); a client asks for the result when the
+#: goal is accepted, so it has it long before
+RESULT_KEEP_S = 60.0
+
+
 class DecActionServer:
     """An action server whose execute function returns ``(success, message, extra_result_fields)``.
 
@@ -83,12 +90,14 @@ class DecActionServer:
     * cancel is always accepted; execute sees it through ``ctx.stop_requested``.
     * ``failure_fields``: result fields set when a goal is refused (e.g. PlayAudio's status "failed"), for
       result types without a message field (the reason is logged either way).
+    * ``result_timeout``: seconds a finished goal's result stays available (RESULT_KEEP_S).
     """
 
     def __init__(self, node: Node, action_type: Any, name: str,
                  execute: Callable[[GoalContext], tuple], validate: Optional[Validator] = None,
                  preempt: bool = True, invalid_goals: str = "abort", feedback_period: float = 0.1,
-                 callback_group: Any = None, failure_fields: Optional[dict] = None, concurrent: bool = False):
+                 callback_group: Any = None, failure_fields: Optional[dict] = None, concurrent: bool = False,
+                 result_timeout: float = RESULT_KEEP_S):
         if invalid_goals not in ("abort", "reject"):
             raise ValueError("invalid_goals must be 'abort' or 'reject'")
         self.node = node
@@ -108,7 +117,7 @@ class DecActionServer:
         self.server = ActionServer(
             node, action_type, name, execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=lambda _h: CancelResponse.ACCEPT,
-            callback_group=callback_group or ReentrantCallbackGroup())
+            callback_group=callback_group or ReentrantCallbackGroup(), result_timeout=int(math.ceil(result_timeout)))
 
     def _on_goal(self, goal: Any) -> GoalResponse:
         reason = None

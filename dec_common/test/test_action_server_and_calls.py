@@ -4,6 +4,7 @@ import time
 import weakref
 
 import pytest
+from action_msgs.msg import GoalStatus
 from std_srvs.srv import Trigger
 
 from dec_common.action_server import DecActionServer
@@ -70,6 +71,25 @@ def test_goals_sent_and_forgotten_are_freed_once_they_end(setup):
         return not any(ref() is not None for ref in refs)
 
     assert wait_for(freed, 20.0, period=0.2), f"{sum(ref() is not None for ref in refs)} of 30 calls still held"
+
+
+def test_finished_goals_are_kept_only_for_the_result_timeout():
+    """A server holds a finished goal's result for result_timeout (its client has long had it), not rclpy's
+    15 minutes: a server taking many short goals does not hold them all."""
+    with RosHarness() as harness:
+        server_node = harness.make_node("server")
+        DecActionServer(server_node, Gesture, "/kept_gesture", execute, result_timeout=1.0)
+        client = DecActionClient(harness.make_node("client"), Gesture, "/kept_gesture")
+        call = ActionCall(client, goal(10), server_timeout=10.0)
+        assert call.wait() is CallState.SUCCEEDED
+        first = call._goal_handle.get_result_async()
+        assert wait_for(first.done, 5.0) and first.result().status == GoalStatus.STATUS_SUCCEEDED
+
+        def forgotten() -> bool:
+            again = call._goal_handle.get_result_async()
+            return wait_for(again.done, 2.0) and again.result().status == GoalStatus.STATUS_UNKNOWN
+
+        assert wait_for(forgotten, 10.0, period=0.5)
 
 
 def test_invalid_goal_is_aborted_with_the_reason(setup):
