@@ -9,12 +9,17 @@ exclusive callback group (the node's default group included) runs inline, as the
 would run it; such callbacks already exclude each other within their group, and by the house rules they
 only store or queue. Everything else (timers, services, action goals and their execute callbacks, and any
 subscription in a reentrant group) still goes to the pool, so blocking work keeps its own threads.
+
+An entity destroyed by another thread while the wait set is being built (an on-demand subscription released
+by a goal's thread) makes rclpy raise InvalidHandle out of spin, which ended the node; here that wait is
+simply built again without it.
 """
 from __future__ import annotations
 
 from typing import Any, Callable, Optional
 
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.exceptions import InvalidHandle
 from rclpy.executors import (
     ConditionReachedException,
     ExternalShutdownException,
@@ -37,12 +42,17 @@ class DecExecutor(MultiThreadedExecutor):
         super().__init__(num_threads=num_threads, **kwargs)
         self.inline_calls = 0
         self.pool_calls = 0
+        self.rebuilt_waits = 0     # waits built again because an entity was destroyed meanwhile
 
     def _spin_once_impl(self, timeout_sec: Any = None,
                         wait_condition: Callable[[], bool] = lambda: False) -> None:
         try:
             handler, entity, _node = self.wait_for_ready_callbacks(timeout_sec, None, wait_condition)
         except (ExternalShutdownException, ShutdownException, TimeoutException, ConditionReachedException):
+            return
+        except InvalidHandle:      # destroyed while the wait set was built: the next wait no longer has it
+            self.rebuilt_waits += 1
+            self._cb_iter = None
             return
         if runs_inline(entity):
             self.inline_calls += 1

@@ -3,6 +3,7 @@ import threading
 import time
 
 from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.exceptions import InvalidHandle
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -69,3 +70,29 @@ def test_on_demand_subscription_exists_only_while_held():
         finally:
             stop.set()
             feeder.join(2.0)
+
+
+
+def test_a_wait_spoilt_by_a_destroyed_entity_is_built_again():
+    """An entity destroyed by another thread while the wait set is built (an on-demand subscription released
+    by a goal's thread) makes rclpy raise InvalidHandle there; the executor waits again instead of ending
+    the node's spin."""
+    with RosHarness() as harness:
+        node = harness.make_node("spoilt_wait")
+        got = []
+        node.create_subscription(String, "/spoilt_wait/topic", got.append, 10)
+        pub = node.create_publisher(String, "/spoilt_wait/topic", 10)
+        executor = harness.executor
+        wait = executor.wait_for_ready_callbacks
+        spoilt = []
+
+        def spoil_once(*args, **kwargs):
+            if not spoilt:
+                spoilt.append(True)
+                raise InvalidHandle("cannot use Destroyable because destruction was requested")
+            return wait(*args, **kwargs)
+
+        executor.wait_for_ready_callbacks = spoil_once
+        assert wait_for(lambda: (pub.publish(String(data="x")), len(got) >= 3)[1], 15.0, period=0.05), \
+            "the executor stopped spinning after a wait raised InvalidHandle"
+        assert spoilt and executor.rebuilt_waits == 1
