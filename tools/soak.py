@@ -55,7 +55,9 @@ def soak(tours: int, timeout_per_tour: float = 240.0, progress: Optional[Path] =
         run_dir = Path(tmp) / "run"
         kb = short_environment(Path(tmp), exhibits=(1, 2))
         proc = subprocess.Popen(
+            # a node of a busy machine may take long to configure (speech_event loads its model)
             [sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir", str(run_dir),
+             "--transition-timeout", "90",
              "--set", f"behavior_controller.environment_knowledge_base={kb}",
              "--set", "behavior_controller.exit_when_done=false",
              "--set", "behavior_controller.restart_when_done=true", *extra],

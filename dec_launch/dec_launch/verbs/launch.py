@@ -18,6 +18,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="do not echo node output (it is still logged)")
     parser.add_argument("--allow-duplicates", action="store_true",
                         help="start even when nodes of the same names already run in this ROS domain")
+    parser.add_argument("--transition-timeout", type=float, default=15.0,
+                        help="seconds a node may take to answer a lifecycle transition (a loaded machine wants more)")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -27,5 +29,8 @@ def main(args: argparse.Namespace) -> int:
         profile = load_profile(args.profile, parse_set(args.set))
     except (ProfileError, FileNotFoundError) as exc:
         raise CliError(str(exc)) from None
-    launcher = Launcher(profile, run_dir=args.run_dir, echo=not args.quiet, allow_duplicates=args.allow_duplicates)
+    if not args.transition_timeout > 0:
+        raise CliError(f"--transition-timeout must be positive, got {args.transition_timeout}")
+    launcher = Launcher(profile, run_dir=args.run_dir, echo=not args.quiet, allow_duplicates=args.allow_duplicates,
+                        transition_timeout=args.transition_timeout)
     return launcher.run(duration=args.duration)
