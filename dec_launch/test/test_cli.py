@@ -182,3 +182,8 @@ def test_11_usage_errors_exit_2(capsys):
             cli.main(argv)
         assert exit_info.value.code == 2, argv
     assert "invalid choice: 'nosuchverb'" in capsys.readouterr().err
+
+
+def test_12_launch_refuses_a_transition_timeout_that_is_not_positive(capsys):
+    assert cli.main(["launch", "heartbeat_trio", "--transition-timeout", "0"]) == 1
+    assert "--transition-timeout must be positive, got 0.0" in capsys.readouterr().err
