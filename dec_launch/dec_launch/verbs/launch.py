@@ -33,7 +33,7 @@ def main(args: argparse.Namespace) -> int:
     except (ProfileError, FileNotFoundError) as exc:
         raise CliError(str(exc)) from None
     if args.transition_timeout <= 0:
-        raise CliError("--transition-timeout must be positive")
+        raise CliError(f"--transition-timeout must be positive, got {args.transition_timeout}")
     launcher = Launcher(profile, run_dir=args.run_dir, echo=not args.quiet, allow_duplicates=args.allow_duplicates,
                         transition_timeout=args.transition_timeout)
     code = launcher.run(duration=args.duration)
