@@ -133,7 +133,12 @@ class SetOvertAttentionMode(ServiceLeaf):
 
     def make_request(self):
         from dec_interfaces.srv import SetAttentionMode
-        return SetAttentionMode.Request(mode=self.get_input("mode"), location_x=self.get_input("location_x"),
+        mode = self.get_input("mode")
+        values = {}
+        if mode.strip().lower() == "location":
+            values = {axis: f"{self.get_input('location_' + axis):.3f}" for axis in "xyz"}
+        self.context.host.event("info", self.path, "attention_mode", mode, mode=mode, **values)
+        return SetAttentionMode.Request(mode=mode, location_x=self.get_input("location_x"),
                                         location_y=self.get_input("location_y"),
                                         location_z=self.get_input("location_z"))
 
@@ -387,6 +392,28 @@ class IsMutualGazeDiscovered(StatefulAction):
         return F if now - self.since > self.get_input("timeout") else R
 
 
+class IsVisitorPresent(StatefulAction):
+    """SUCCESS as soon as a face (with mutual gaze when ``require_gaze``) has been seen within the last
+    ``max_age`` s; FAILURE when none is seen within ``timeout`` s (the visitor has gone or looks away)."""
+    CATEGORY = "condition"
+    PORTS = {"timeout": in_port(float, "3.0", "seconds to wait for a face"),
+             "max_age": in_port(float, "1.0", "seconds a detection stays valid"),
+             "require_gaze": in_port(bool, "false", "only a face looking at the robot counts")}
+
+    def on_start(self):
+        self.since = self.context.clock()
+        return self.on_running()
+
+    def on_running(self):
+        now = self.context.clock()
+        msg, stamp = self.context.host.latest("faces")
+        if msg is not None and now - stamp <= self.get_input("max_age"):
+            gaze = self.get_input("require_gaze")
+            if any(f.mutual_gaze for f in msg.faces) if gaze else len(msg.faces) > 0:
+                return S
+        return F if now - self.since > self.get_input("timeout") else R
+
+
 # ---------------------------------------------------------------------- tour content
 class RetrieveListOfExhibits(BtNode):
     PORTS = {"exhibit_list": out_port(list)}
@@ -484,5 +511,6 @@ class CheckBlackboard(Condition):
 DEC_LIBRARY = {cls.__name__: cls for cls in (
     AnimateBehavior, StopAnimateBehavior, SetOvertAttention, SetOvertAttentionMode, SetSpeechListening, Gesture,
     TTS, SpeechWithFeedback, Navigate, SpeechRecognition, GetVisitorResponse, ListenForSpeech, ConversationManager,
-    IsVisitorResponseYes, CheckFaceDetected, IsVisitorDiscovered, IsMutualGazeDiscovered, SelectExhibit,
-    RetrieveListOfExhibits, PopExhibitFromList, IsListWithExhibit, LogEvent, SetBlackboardValue, CheckBlackboard)}
+    IsVisitorResponseYes, CheckFaceDetected, IsVisitorDiscovered, IsMutualGazeDiscovered, IsVisitorPresent,
+    SelectExhibit, RetrieveListOfExhibits, PopExhibitFromList, IsListWithExhibit, LogEvent, SetBlackboardValue,
+    CheckBlackboard)}

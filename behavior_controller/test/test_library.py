@@ -146,8 +146,12 @@ def _first_tour(main_tree, host):
     mission = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=k, clock=Clock())).load(
         TOUR / "first_tour.xml", main_tree=main_tree)
     mission.blackboard.set("tour_intent", "AFFIRMATIVE")
+    mission.blackboard.set("tour_outcome", "completed")
     for key, value in k.blackboard_entries().items():
         mission.blackboard.set(key, value)
+    # a visitor who stays in view and says nothing after the descriptions
+    host.topics.setdefault("faces", (SimpleNamespace(faces=[SimpleNamespace(mutual_gaze=True)]), Clock.t))
+    host.script.setdefault("speech_recognition", (["pending", "succeeded"], SimpleNamespace(transcription=""), ""))
     return mission, k
 
 
@@ -345,3 +349,141 @@ def test_the_dec_tour_mission_when_the_visitor_declines_or_an_exhibit_cannot_be_
     assert goals == [(exhibits[0].x, exhibits[0].y)] + [second] * 3 + [(k.start().x, k.start().y)]  # 3 tries, end
     assert sum(1 for level, event, _ in host.events if event == "navigation_failed") == 3
     assert k.phrase("goodbye") in host.said()
+
+
+class FirstTourHost(TourHost):
+    """TourHost for first_tour.xml: the conversation manager's intent follows the words (yes, no, stop), and
+    the visitor can vanish from view once an exhibit has been presented (``leaves``), coming back when asked
+    whether they are still there (``comes_back``)."""
+
+    def __init__(self, clock, answers, leaves=False, comes_back=False):
+        super().__init__(clock, answers)
+        self.leaves, self.comes_back, self.gone = leaves, comes_back, False
+
+    def send_goal(self, role, goal):
+        call = super().send_goal(role, goal)
+        if role == "conversation":
+            low = goal.prompt.lower()
+            intent = "STOP" if "stop" in low else "NEGATIVE" if low.startswith("no") else \
+                "AFFIRMATIVE" if "yes" in low else "ASK_EXHIBIT_QUESTION"
+            call.result = SimpleNamespace(success=True, response=f"You asked: {goal.prompt}", intent=intent)
+        elif role == "tts" and goal.text == "Are you still with me?" and self.comes_back:
+            self.gone = False
+        return call
+
+    def event(self, level, source, event, message, **values):
+        super().event(level, source, event, message, **values)
+        self.values = getattr(self, "values", []) + [(event, values)]
+        if event == "exhibit_presented" and self.leaves:
+            self.gone, self.leaves = True, False
+
+    def latest(self, role):
+        return (None, -1.0) if role == "faces" and self.gone else super().latest(role)
+
+    def names(self):
+        return [e for _, e, _ in self.events]
+
+
+def run_first_tour(host, clock, max_ticks=20000):
+    k = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
+    m = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=k, clock=clock)).load(
+        TOUR / "first_tour.xml")
+    for key, value in k.blackboard_entries("english").items():
+        m.blackboard.set(key, value)
+    for _ in range(max_ticks):
+        m.root.tick_once()
+        clock.t += 0.02
+        if m.root.status != R:
+            break
+    return m.root.status, k
+
+
+def _messages(host, event):
+    return [m for _, e, m in host.events if e == event]
+
+
+def test_first_tour_a_willing_visitor_gets_every_exhibit_a_question_and_the_goodbye():
+    clock = Clock()
+    count = len(KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml").exhibits())
+    host = FirstTourHost(clock, ["yes please"] + [""] * count + ["what powers this kiosk"])   # silent after each
+    status, k = run_first_tour(host, clock)
+    assert status == S
+    assert _messages(host, "exhibit_presented") == [e.description for e in k.exhibits()]
+    assert _messages(host, "visitor_intent") == ["AFFIRMATIVE"]
+    said = host.said()
+    assert k.phrase("goodbye") in said and "That was our last exhibit." in said
+    assert "You asked: what powers this kiosk" in said
+    assert "visitor_lost" not in host.names() and host.names()[-1] == "tour_finished"
+    modes = [values.get("mode") for event, values in host.values if event == "attention_mode"]
+    assert modes[:2] == ["scanning", "social"] and "location" in modes
+    located = [values for event, values in host.values if event == "attention_mode" and "x" in values]
+    assert located and all(v["mode"] == "location" for v in located)
+
+
+def test_first_tour_a_declining_visitor_gets_a_polite_goodbye_without_the_end_of_tour():
+    for answer in ("no thank you", "stop"):
+        clock = Clock()
+        host = FirstTourHost(clock, [answer])
+        status, k = run_first_tour(host, clock)
+        assert status == S, answer
+        said = host.said()
+        assert not [r for r, _ in host.calls if r == "navigate"], answer
+        assert any(t.startswith("No problem") and "Goodbye" in t for t in said), said
+        assert "That was our last exhibit." not in said and "Do you have a question for me?" not in said
+        assert k.phrase("goodbye") not in said and host.names()[-1] == "tour_finished"
+
+
+def test_first_tour_stop_after_an_exhibit_ends_the_tour_politely():
+    clock = Clock()
+    host = FirstTourHost(clock, ["yes please", "stop please, I have to go"])
+    status, k = run_first_tour(host, clock)
+    assert status == S
+    assert _messages(host, "exhibit_presented") == [k.exhibits()[0].description]
+    assert _messages(host, "visitor_intent") == ["AFFIRMATIVE", "STOP"]
+    said = host.said()
+    assert any("stop here" in t and "Goodbye" in t for t in said), said
+    assert "That was our last exhibit." not in said and "Do you have a question for me?" not in said
+    goals = [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in host.calls
+             if r == "navigate"]
+    assert goals[-1] == (k.start().x, k.start().y) and len(goals) == 2       # the exhibit, then home
+    assert host.names()[-1] == "tour_finished"
+
+
+def test_first_tour_a_visitor_who_leaves_is_sought_once_then_the_tour_ends():
+    clock = Clock()
+    host = FirstTourHost(clock, ["yes please"], leaves=True)
+    status, k = run_first_tour(host, clock)
+    assert status == S
+    assert _messages(host, "exhibit_presented") == [k.exhibits()[0].description]
+    names = host.names()
+    assert names.index("visitor_lost") < names.index("visitor_reengagement") < names.index("visitor_gone")
+    assert ("warn", "visitor_lost", "the visitor is no longer seen") in host.events
+    said = host.said()
+    assert said.count("Are you still with me?") == 1 and any("Goodbye" in t for t in said)
+    assert "That was our last exhibit." not in said and names[-1] == "tour_finished"
+    asked = [c.request.mode for r, c in host.calls if r == "attention_mode"]
+    assert "seeking" in asked
+
+
+def test_first_tour_a_visitor_won_back_continues_the_tour():
+    clock = Clock()
+    host = FirstTourHost(clock, ["yes please"], leaves=True, comes_back=True)
+    status, k = run_first_tour(host, clock)
+    assert status == S
+    assert _messages(host, "exhibit_presented") == [e.description for e in k.exhibits()]
+    names = host.names()
+    assert names.count("visitor_lost") == 1 and "visitor_reengaged" in names and "visitor_gone" not in names
+    assert k.phrase("goodbye") in host.said()
+
+
+def test_is_visitor_present_needs_a_fresh_face(tmp_path):
+    clock = Clock()
+    m, host = build(tmp_path, '<IsVisitorPresent timeout="2" max_age="1.0"/>', clock=clock)
+    host.topics["faces"] = (SimpleNamespace(faces=[SimpleNamespace(mutual_gaze=False)]), clock.t - 0.5)
+    assert run(m, 1) == S
+    m, host = build(tmp_path, '<IsVisitorPresent timeout="2" require_gaze="true"/>', clock=clock)
+    host.topics["faces"] = (SimpleNamespace(faces=[SimpleNamespace(mutual_gaze=False)]), clock.t)
+    assert run(m, 1) == R                        # seen, but not looking at the robot
+    host.topics["faces"] = (SimpleNamespace(faces=[]), clock.t)
+    clock.t += 2.5
+    assert run(m, 1) == F                        # nobody there any more

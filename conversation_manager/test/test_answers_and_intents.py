@@ -62,6 +62,11 @@ def test_yes_no_stop_and_small_talk(project_core):
                          ("not now", "NEGATIVE"), ("stop", "STOP"), ("Hello Pepper", "SOCIAL_SMALL_TALK")]:
         a = project_core.answer(text)
         assert a.intent == intent and a.response and 0.0 < a.confidence <= 1.0, (text, a)
+    # a visitor ending the tour between exhibits (as speech_event writes it), and a yes that is not a stop
+    for text, intent in [("Stop please, I have to go.", "STOP"), ("Stop, please. I have to go", "STOP"),
+                         ("Sorry, I have to leave now.", "STOP"), ("Can we stop here?", "STOP"),
+                         ("Oh, yes please.", "AFFIRMATIVE")]:
+        assert project_core.answer(text).intent == intent, text
 
 
 def test_intent_accuracy_on_the_labelled_phrase_set(project_core, data_dir):

@@ -103,6 +103,7 @@ def timeline(data: RunData) -> list[Entry]:
     running: dict[str, Entry] = {}
     modes = attention_modes(data.mission_path)
     counts: dict[str, int] = {}
+    asked: dict[str, str] = {}       # source -> the mode its attention_mode TourEvent named (preferred)
     clips = {round(c.t, 3): c for c in data.robot_clips}
     target = None
     for e in data.events:
@@ -111,6 +112,12 @@ def timeline(data: RunData) -> list[Entry]:
         node = src.rsplit("/", 1)[-1]
         if name == "exhibit_selected":
             target = (data.locations.get(str(e.get("location_id", ""))) or {}).get("gesture_target")
+        if name == "attention_mode":
+            mode = e.get("mode") or msg
+            if e.get("x") is not None and e.get("y") is not None:
+                mode += f" ({e['x']}, {e['y']})"
+            asked[src] = mode
+            continue
         if name == "status":
             new = e.get("new", "")
             kind = "attention" if node in ATTENTION_NODES else "navigation" if node == "Navigate" else None
@@ -118,7 +125,7 @@ def timeline(data: RunData) -> list[Entry]:
                 continue
             if new == "RUNNING":
                 label = "navigating" if kind == "navigation" else \
-                    ("mode " + (e.get("mode") or _mode_for(src, modes, counts) or "set"))
+                    ("mode " + (asked.pop(src, "") or e.get("mode") or _mode_for(src, modes, counts) or "set"))
                 if "{" in label and target and "x" in target and "y" in target:   # the exhibit pointed at
                     label = re.sub(r"\(.*\)", f"({target['x']}, {target['y']})", label)
                 running[src] = Entry(t, kind, label, end=t, source=src)

@@ -177,6 +177,21 @@ def test_timeline_names_what_each_module_did(run_dir):
     assert navigation_goals(data) == [{"t": 6.3, "x": 3.0, "y": 2.5, "label": "Tea garden model"}]
 
 
+def test_the_attention_mode_events_are_preferred_to_the_mission_file(run_dir):
+    asked = {0.5: ("seeking", {}), 6.1: ("location", {"x": "1.250", "y": "2.500", "z": "1.000"}),
+             9.6: ("social", {})}
+    with open(run_dir / "tour_events.jsonl", "w") as f:
+        for t, level, source, event, message, values in EVENTS:
+            if t in asked:
+                mode, where = asked[t]
+                f.write(json.dumps({"t": t, "level": "info", "source": source, "event": "attention_mode",
+                                    "message": mode, "mode": mode, **where}) + "\n")
+            f.write(json.dumps({"t": t, "level": level, "source": source, "event": event, "message": message,
+                                **values}) + "\n")
+    labels = [e.label for e in timeline(load_run(run_dir)) if e.lane == "attention"]
+    assert labels == ["mode seeking", "mode location (1.250, 2.500)", "mode social"]   # not the XML's scanning
+
+
 def test_report_html_and_png(run_dir):
     page, image = write_report(run_dir)
     text = page.read_text(encoding="utf-8")
