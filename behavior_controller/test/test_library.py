@@ -175,14 +175,18 @@ def test_first_tour_drives_to_each_exhibit_with_attention_off(tmp_path):
     mission, k = _first_tour("PresentExhibits", host)
     assert run(mission, 400) == S
     asked = _requests(host)
-    goals = [value for role, value in asked if role == "navigate"]
+    navigated = [(i, value) for i, (role, value) in enumerate(asked) if role == "navigate"]
+    # after each exhibit but the last the robot turns round on the spot (to see the visitor who followed)
+    turns = [(i, g) for n, (i, g) in enumerate(navigated) if n and g[:2] == navigated[n - 1][1][:2]]
+    goals = [g for i, g in navigated if (i, g) not in turns]
     # each exhibit's pose, theta from the knowledge base's degrees in radians
     assert goals == [(loc.x, loc.y, round(loc.theta, 4)) for loc in k.exhibits()]
     assert goals[0] == (3.0, 7.6, round(math.pi / 2, 4)) and goals[-1] == (9.9, 3.9, round(3 * math.pi / 2, 4))
-    for i, (role, _) in enumerate(asked):    # attention off before every drive, back on after it
-        if role == "navigate":
-            assert asked[i - 1] == ("attention_enabled", False) and asked[i + 1] == ("attention_mode", "social")
-            assert asked[i + 2] == ("attention_mode", "location")
+    assert [g for _, g in turns] == [(loc.x, loc.y, round(loc.theta + 3.14159, 4)) for loc in k.exhibits()[:-1]]
+    drives = {i for i, g in navigated if (i, g) not in turns}
+    for i in sorted(drives):                 # attention off before every drive, back on after it
+        assert asked[i - 1] == ("attention_enabled", False) and asked[i + 1] == ("attention_mode", "social")
+        assert asked[i + 2] == ("attention_mode", "location")
     reached = [m for _, e, m in host.events if e == "exhibit_reached"]
     assert reached == [loc.description for loc in k.exhibits()]
     assert [m for _, e, m in host.events if e == "exhibit_presented"] == reached

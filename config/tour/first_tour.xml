@@ -75,12 +75,14 @@
           <Sequence name="VisitOne">
             <IsListWithExhibit exhibit_list="{exhibit_queue}"/>
             <SelectExhibit exhibit_list="{exhibit_queue}" language="{language}"/>
+            <Script code="at_exhibit := 'no'"/>
             <TTS text="{utility_phrase_1}"/>
             <IfThenElse>
               <SubTree ID="DriveTo" goal_x="{exhibit_goal_x}" goal_y="{exhibit_goal_y}"
                        goal_theta="{exhibit_goal_theta}"/>
               <Sequence name="PresentOne">
                 <LogEvent event="exhibit_reached" message="{exhibit_name}"/>
+                <Script code="at_exhibit := 'yes'"/>
                 <SetOvertAttentionMode mode="location" location_x="{exhibit_location_x}"
                                        location_y="{exhibit_location_y}" location_z="{exhibit_location_z}"/>
                 <!-- a description that fails (a speech error is reported as a TourEvent) does not end the tour -->
@@ -135,32 +137,45 @@
     </Sequence>
   </BehaviorTree>
 
-  <!-- the engaged visitor must still be seen (a face within the last second, waiting up to 4 s); if not:
-       visitor_lost, one re-engagement try (seek, ask, wait for mutual gaze), and the subtree fails when the
-       visitor does not come back (tour_outcome visitor_gone) -->
+  <!-- the engaged visitor must still be seen. A visitor who follows stands behind the robot at an exhibit,
+       so it first turns round on the spot (attention stays social). Then a face within the last second,
+       waiting up to 4 s; if not: visitor_lost, one re-engagement try (seek, ask, wait for mutual gaze), and
+       the subtree fails when the visitor does not come back (tour_outcome visitor_gone) -->
   <BehaviorTree ID="KeepVisitor">
-    <Fallback>
-      <IsVisitorPresent timeout="4" max_age="1.0"/>
-      <Sequence name="Reengage">
-        <LogEvent level="warn" event="visitor_lost" message="the visitor is no longer seen"/>
-        <SetOvertAttentionMode mode="seeking"/>
-        <LogEvent event="visitor_reengagement" message="seeking the visitor"/>
-        <TTS text="Are you still with me?"/>
-        <IfThenElse>
-          <IsMutualGazeDiscovered timeout="8" min_duration="0.3"/>
-          <Sequence>
-            <SetOvertAttentionMode mode="social"/>
-            <LogEvent event="visitor_reengaged" message="the visitor looks at the robot again"/>
+    <Sequence>
+      <IfThenElse>
+        <ScriptCondition code="at_exhibit == 'yes'"/>
+        <ForceSuccess>
+          <Sequence name="TurnToVisitor">
+            <Script code="facing_back := exhibit_goal_theta + 3.14159"/>
+            <Navigate goal_x="{exhibit_goal_x}" goal_y="{exhibit_goal_y}" goal_theta="{facing_back}"/>
           </Sequence>
-          <Sequence>
-            <SetOvertAttentionMode mode="social"/>
-            <Script code="tour_outcome := 'visitor_gone'"/>
-            <LogEvent level="warn" event="visitor_gone" message="the visitor did not come back"/>
-            <AlwaysFailure/>
-          </Sequence>
-        </IfThenElse>
-      </Sequence>
-    </Fallback>
+        </ForceSuccess>
+        <AlwaysSuccess/>
+      </IfThenElse>
+      <Fallback>
+        <IsVisitorPresent timeout="4" max_age="1.0"/>
+        <Sequence name="Reengage">
+          <LogEvent level="warn" event="visitor_lost" message="the visitor is no longer seen"/>
+          <SetOvertAttentionMode mode="seeking"/>
+          <LogEvent event="visitor_reengagement" message="seeking the visitor"/>
+          <TTS text="Are you still with me?"/>
+          <IfThenElse>
+            <IsMutualGazeDiscovered timeout="8" min_duration="0.3"/>
+            <Sequence>
+              <SetOvertAttentionMode mode="social"/>
+              <LogEvent event="visitor_reengaged" message="the visitor looks at the robot again"/>
+            </Sequence>
+            <Sequence>
+              <SetOvertAttentionMode mode="social"/>
+              <Script code="tour_outcome := 'visitor_gone'"/>
+              <LogEvent level="warn" event="visitor_gone" message="the visitor did not come back"/>
+              <AlwaysFailure/>
+            </Sequence>
+          </IfThenElse>
+        </Sequence>
+      </Fallback>
+    </Sequence>
   </BehaviorTree>
 
   <!-- drive to a pose with overt attention off (the head looks ahead), two tries; attention comes back in
