@@ -155,8 +155,12 @@ def test_08_send_goal_ctrl_c_cancels(fixture_node):
 def test_09_run_verb(capsys):
     with NodeProcess([sys.executable, "-m", "dec_launch.cli", "run", "dec_common", "heartbeat", "--ros-args",
                       "-r", "__node:=runner"]) as proc:
-        code, out, _ = run(capsys, "lifecycle", "nodes")
-        assert "/runner" in out.split(), proc.output()
+        listed = {}
+
+        def runner_listed() -> bool:   # a loaded machine may take a while to start and announce the node
+            listed["out"] = run(capsys, "lifecycle", "nodes")[1]
+            return "/runner" in listed["out"].split()
+        assert wait_for(runner_listed, 60.0, period=1.0), (listed.get("out"), proc.output())
     code, _, err = run(capsys, "run", "dec_common", "nope")
     assert code == 1 and "has no executable 'nope'" in err
 

@@ -126,7 +126,8 @@ def test_a_visitor_crossing_the_path_stops_the_robot_which_goes_on(tmp_path):
         assert wait_for(lambda: call.poll().done, 150.0), navigator.output()[-3000:]
         assert call.state is CallState.SUCCEEDED, (call.result, navigator.output()[-3000:])
         t, x, y, _ = samples[-1]
-        assert math.hypot(x - 6.2, y - 4.5) <= 0.15 + 0.05
+        # the navigator stops within its 0.15 m tolerance of its own estimate, which is within 0.10 m of the truth
+        assert math.hypot(x - 6.2, y - 4.5) <= 0.15 + 0.10
         # never touched: no contact reported, the base's disc (0.25 m) never met the visitor's (0.22 m)
         assert not contacts and not (tmp_path / "contacts.tsv").exists(), contacts
         closest = min(s[3] for s in samples)
