@@ -61,23 +61,38 @@ def cast_rays(room: OccupancyMap, x: float, y: float, angles: np.ndarray, max_ra
         return np.zeros(len(angles), dtype=np.float32)   # in a wall or off the map
     dx, dy = np.cos(angles), np.sin(angles)
     first = np.full(len(angles), np.float32(limit), dtype=np.float32)
-    for along, across, p_along, p_across, start, n_cells in ((dx, dy, px, py, c0, w), (dy, dx, py, px, r0, h)):
-        # the lines along = start + 1, start + 2, ... (going up) or start, start - 1, ... (going down)
+    ray = np.arange(len(angles))
+    stride = w + 2
+    for along, across, p_along, p_across, start, n_cells, n_other in ((dx, dy, px, py, c0, w, h),
+                                                                      (dy, dx, py, px, r0, h, w)):
+        # the lines along = start + 1, start + 2, ... (going up) or start, start - 1, ... (going down); a beam
+        # leaves the map (the padding: a wall) by the line max(n_cells - start, start + 1) - 1 at the latest,
+        # so later crossings are never the first hit
         up = along >= 0
         inv = 1.0 / np.maximum(np.abs(along), 1e-9)
-        n = int(math.ceil(limit * float(np.abs(along).max()))) + 2
+        n = min(int(math.ceil(limit * float(np.abs(along).max()))) + 2, max(n_cells - start, start + 1))
         k = np.arange(n, dtype=np.float32)
         t0 = np.where(up, start + 1 - p_along, p_along - start) * inv       # distance to the first line
-        t = (t0.astype(np.float32)[:, None] + k[None, :] * inv.astype(np.float32)[:, None])
-        entered = np.where(up, start + 1, start - 1)[:, None] + np.where(up, 1, -1)[:, None] * k.astype(np.int64)
-        other = np.floor(np.float32(p_across) + t * across.astype(np.float32)[:, None])
-        np.clip(entered, -1, n_cells, out=entered)
-        other_n = h if n_cells == w else w
-        other = np.clip(other, -1, other_n).astype(np.int64)
-        rows, cols = (other, entered) if n_cells == w else (entered, other)
-        hit = flat[(rows + 1) * (w + 2) + (cols + 1)]
+        t = k[None, :] * inv.astype(np.float32)[:, None]
+        t += t0.astype(np.float32)[:, None]
+        other = t * across.astype(np.float32)[:, None]
+        other += np.float32(p_across)
+        np.floor(other, out=other)
+        np.clip(other, -1, n_other, out=other)
+        other_i = other.astype(np.int32)
+        other_i += 1                                                       # the padded grid's index
+        # the cell entered at each crossing, padded: start + 2 + k going up, start - k going down
+        entered = np.where(up, start + 2, start)[:, None].astype(np.int32) + \
+            np.where(up, 1, -1)[:, None].astype(np.int32) * np.arange(n, dtype=np.int32)[None, :]
+        np.clip(entered, 0, n_cells + 1, out=entered)
+        if n_cells == w:
+            other_i *= stride
+            other_i += entered
+        else:
+            entered *= stride
+            other_i += entered
+        hit = flat.take(other_i)
         idx = np.argmax(hit, axis=1)
-        ray = np.arange(len(angles))
         got = hit[ray, idx]
         first = np.where(got, np.minimum(first, t[ray, idx]), first)
     return np.minimum(first * np.float32(res), np.float32(max_range)).astype(np.float32)
@@ -134,6 +149,8 @@ class Renderer:
         self._dirs_t = np.ascontiguousarray(bg_dirs.reshape(-1, 3).T)
         self._palette = np.array([scene.wall_color, scene.wall_color * 0.8, scene.floor_colors[0],
                                   scene.floor_colors[1], scene.ceiling_color], dtype=np.float32)
+        self._background_key: Optional[tuple] = None   # the camera pose the room below was rendered from
+        self._background: tuple = ()
 
     def _body_dirs(self, width: int, height: int, scale: float) -> tuple[np.ndarray, np.ndarray]:
         """Unit body-frame ray directions (x forward, y left, z up) for an image of this size, and the
@@ -150,13 +167,46 @@ class Renderer:
             -> tuple[np.ndarray, np.ndarray]:
         """(RGB uint8 H x W x 3, depth float32 metres along the optical axis, 0 = no return).
 
-        Written for speed on one core: flat arrays, a palette lookup instead of masked writes."""
+        The static room (walls, floor, ceiling and exhibits) depends only on the camera pose: it is kept for
+        the last pose, so a frame where only visitors moved draws just their billboards over a copy of it."""
+        key = (position.tobytes(), rot.tobytes())
+        if self._background_key != key:
+            self._background = self._room(position, rot)
+            self._background_key = key
+        room_img, room_depth, no_return = self._background
+        billboards = list(billboards)
+        if not billboards:
+            return room_img.copy(), self._no_return_zeroed(room_depth.copy(), no_return)
+        img, depth = room_img.copy(), room_depth.copy()
+        for b in billboards:
+            yaw = math.atan2(position[1] - b.y, position[0] - b.x)
+            self._draw_quad(img, depth, position, rot, b.x, b.y, yaw, b.width, 0.0, b.height,
+                            b.texture, two_sided=True)
+        return img, self._no_return_zeroed(depth, no_return)
+
+    def _no_return_zeroed(self, depth: np.ndarray, no_return: Optional[np.ndarray]) -> np.ndarray:
+        """Pixels that saw nothing within range (and nothing drawn nearer over them) read 0."""
+        if no_return is not None:
+            flat = depth.reshape(-1)
+            far = no_return[flat[no_return] > np.float32(self.max_range * 0.999)]
+            flat[far] = 0.0
+        return depth
+
+    def _room(self, position: np.ndarray, rot: np.ndarray) \
+            -> tuple[np.ndarray, np.ndarray, Optional[np.ndarray]]:
+        """The static room from one camera pose: (RGB uint8, depth float32 before the no-return pixels are
+        zeroed, the flat indices of those pixels or None).
+
+        Written for speed on one core: flat arrays, a palette lookup instead of masked writes, in-place
+        arithmetic (the same float32 operations in the same order as a plain version)."""
         cam = self.camera
         scene = self.scene
         d = rot.astype(np.float32) @ self._dirs_t          # world directions, 3 x N (rows contiguous)
         dx, dy, dz = d[0], d[1], d[2]
-        horiz = np.sqrt(dx * dx + dy * dy)
-        horiz += 1e-9
+        horiz = dx * dx
+        horiz += dy * dy
+        np.sqrt(horiz, out=horiz)
+        horiz += np.float32(1e-9)
         azimuth = np.arctan2(dy, dx)
         a_min, a_max = float(azimuth.min()), float(azimuth.max())
         if a_max - a_min > math.pi:  # the view straddles +-pi
@@ -166,17 +216,21 @@ class Renderer:
         wall_dist = cast_rays(scene.room, float(position[0]), float(position[1]), angles, self.max_range,
                               blocked=self._blocked)
         scale = np.float32((self.bins - 1) / max(a_max - a_min, 1e-9))
-        idx = ((azimuth - np.float32(a_min)) * scale + np.float32(0.5)).astype(np.int32)
+        azimuth -= np.float32(a_min)
+        azimuth *= scale
+        azimuth += np.float32(0.5)
+        idx = azimuth.astype(np.int32)
         np.clip(idx, 0, self.bins - 1, out=idx)
-        rng_wall = wall_dist[idx] / horiz
+        rng_wall = wall_dist.take(idx)
+        rng_wall /= horiz
         cz = np.float32(position[2])
         down = dz < 0
         numer = np.where(down, -cz, np.float32(scene.wall_height) - cz)
         with np.errstate(divide="ignore"):
-            rng_plane = numer / dz
+            rng_plane = np.divide(numer, dz, out=numer)
         rng_plane[~np.isfinite(rng_plane)] = np.float32(1e6)
         is_wall = rng_wall <= rng_plane
-        rng = np.minimum(rng_wall, rng_plane)
+        rng = np.minimum(rng_wall, rng_plane, out=rng_wall)
         hx = dx * rng
         hx += np.float32(position[0])
         hy = dy * rng
@@ -184,14 +238,26 @@ class Renderer:
         # labels: 0 wall, 1 wall panel joint, 2/3 floor tiles, 4 ceiling
         f = hx + hy
         f -= np.floor(f)
-        hz = dz * rng
+        hz = np.multiply(dz, rng, out=horiz)
         hz += cz - np.float32(1.0)
-        joint = (f < 0.03) | (f > 0.97) | (np.abs(hz) < 0.02)
-        checker = (np.floor(hx * 2) + np.floor(hy * 2)).astype(np.int32) & 1
-        label = np.where(is_wall, joint.astype(np.uint8),
-                         np.where(down, (2 + checker).astype(np.uint8), np.uint8(4)))
-        color = self._palette[label]
-        shade = np.float32(1.15) - np.float32(0.05) * rng
+        joint = f < 0.03
+        joint |= f > 0.97
+        np.abs(hz, out=hz)
+        joint |= hz < 0.02
+        hx *= 2
+        np.floor(hx, out=hx)
+        hy *= 2
+        np.floor(hy, out=hy)
+        hx += hy
+        checker = hx.astype(np.int32)
+        checker &= 1
+        label = checker.astype(np.uint8)
+        label += np.uint8(2)
+        label[~down] = 4
+        np.copyto(label, joint, where=is_wall)
+        color = self._palette.take(label, axis=0)
+        shade = rng * np.float32(0.05)
+        np.subtract(np.float32(1.15), shade, out=shade)
         np.clip(shade, 0.55, 1.0, out=shade)
         color *= shade[:, None]
         import cv2
@@ -199,39 +265,39 @@ class Renderer:
         full = (cam.width, cam.height)
         img = cv2.resize(color.reshape(bh, bw, 3), full, interpolation=cv2.INTER_LINEAR)
         rng_img = cv2.resize(rng.reshape(bh, bw), full, interpolation=cv2.INTER_NEAREST)
-        no_return = rng_img > self.max_range
-        depth = rng_img * self._full_inv_norm
+        # nearest-neighbour upscaling only repeats samples: no sample beyond range, no pixel beyond range
+        no_return = np.flatnonzero(rng_img > self.max_range) if bool((rng > self.max_range).any()) else None
+        depth = np.multiply(rng_img, self._full_inv_norm, out=rng_img)
         for quad in scene.quads:
             self._draw_quad(img, depth, position, rot, quad.x, quad.y, quad.yaw, quad.width,
                             quad.z_min, quad.z_max, quad.texture, two_sided=False)
-        for b in billboards:
-            yaw = math.atan2(position[1] - b.y, position[0] - b.x)
-            self._draw_quad(img, depth, position, rot, b.x, b.y, yaw, b.width, 0.0, b.height,
-                            b.texture, two_sided=True)
-        depth[no_return & (depth > self.max_range * 0.999)] = 0.0
         np.clip(img, 0, 255, out=img)
-        return img.astype(np.uint8), depth
+        return img.astype(np.uint8), depth, no_return
 
     def _draw_quad(self, img, depth, position, rot, qx, qy, yaw, width, z0, z1, texture,
                    two_sided: bool) -> None:
-        """Draw an upright textured quad: the texture is warped by the quad's homography (OpenCV) and
-        z-tested per pixel; the plane's depth is a ratio of linear functions of the pixel coordinates."""
+        """Draw an upright textured quad into ``img`` (float32 or uint8: drawn values are in 0..255 and
+        truncated there, as the final conversion of a float image would): the texture is warped by the quad's
+        homography (OpenCV) and z-tested per pixel; the plane's depth is a ratio of linear functions of the
+        pixel coordinates."""
         import cv2
         cam = self.camera
-        n = np.array([math.cos(yaw), math.sin(yaw), 0.0])
-        t = np.array([-math.sin(yaw), math.cos(yaw), 0.0])
-        q = np.array([qx, qy, 0.0])
-        if not two_sided and float((position - q) @ n) <= 0:
+        cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
+        px, py, pz = float(position[0]), float(position[1]), float(position[2])
+        if not two_sided and (px - qx) * cos_yaw + (py - qy) * sin_yaw <= 0:
             return  # seen from behind
         # corners: top-left, top-right, bottom-right, bottom-left as the viewer sees the front
-        corners = [q - t * width / 2 + [0, 0, z1], q + t * width / 2 + [0, 0, z1],
-                   q + t * width / 2 + [0, 0, z0], q - t * width / 2 + [0, 0, z0]]
-        body = [rot.T @ (c - position) for c in corners]   # x forward, y left, z up
-        if any(b[0] <= 0.05 for b in body):
+        tx, ty = -sin_yaw * width / 2, cos_yaw * width / 2
+        corners = np.array([[qx - tx, qy - ty, z1], [qx + tx, qy + ty, z1],
+                            [qx + tx, qy + ty, z0], [qx - tx, qy - ty, z0]])
+        body = (corners - np.asarray(position, dtype=float)) @ rot       # rows: rot.T @ (c - p)
+        if (body[:, 0] <= 0.05).any():
             return  # crossing the image plane: too close to draw as a perspective warp
-        uv = np.float32([[cam.cx - cam.fx * b[1] / b[0], cam.cy - cam.fy * b[2] / b[0]] for b in body])
-        u0, v0 = np.floor(uv.min(axis=0)).astype(int)
-        u1, v1 = np.ceil(uv.max(axis=0)).astype(int)
+        uv = np.empty((4, 2), dtype=np.float32)
+        uv[:, 0] = cam.cx - cam.fx * body[:, 1] / body[:, 0]
+        uv[:, 1] = cam.cy - cam.fy * body[:, 2] / body[:, 0]
+        u0, v0 = (math.floor(float(c)) for c in uv.min(axis=0))
+        u1, v1 = (math.ceil(float(c)) for c in uv.max(axis=0))
         u0, v0, u1, v1 = max(u0, 0), max(v0, 0), min(u1, cam.width - 1), min(v1, cam.height - 1)
         if u0 > u1 or v0 > v1:
             return
@@ -241,23 +307,33 @@ class Renderer:
         box = (u1 - u0 + 1, v1 - v0 + 1)
         warped = cv2.warpPerspective(texture, homography, box, flags=cv2.INTER_LINEAR,
                                      borderMode=cv2.BORDER_CONSTANT, borderValue=(0, 0, 0, 0))
+        draw = warped[..., 3] > 127                     # the texture's opaque pixels in the box
+        if not draw.any():
+            return
         # plane depth: z = ((q - p) . n) / (n_body . (1, -(u - cx)/fx, -(v - cy)/fy))
-        nb = rot.T @ n
-        num = float((q - position) @ n)
+        nb = rot.T @ np.array([cos_yaw, sin_yaw, 0.0])
+        num = (qx - px) * cos_yaw + (qy - py) * sin_yaw
         us = np.arange(u0, u1 + 1, dtype=np.float32)
         vs = np.arange(v0, v1 + 1, dtype=np.float32)
         den = (np.float32(nb[0]) - np.float32(nb[1]) * (us[None, :] - cam.cx) / np.float32(cam.fx)
                - np.float32(nb[2]) * (vs[:, None] - cam.cy) / np.float32(cam.fy))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            z = np.float32(num) / den
         region_depth = depth[v0:v1 + 1, u0:u1 + 1]
-        draw = (warped[..., 3] > 127) & (z > 0) & (z < region_depth)
-        if not draw.any():
-            return
-        shade = np.clip(1.15 - 0.05 * z, 0.6, 1.0)
-        region = img[v0:v1 + 1, u0:u1 + 1]
-        region[draw] = warped[..., :3][draw] * shade[draw][:, None]
-        region_depth[draw] = z[draw]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z = np.divide(np.float32(num), den, out=den)
+            draw &= z > 0
+            draw &= z < region_depth
+            if not draw.any():
+                return
+            shade = z * np.float32(0.05)
+            np.subtract(np.float32(1.15), shade, out=shade)
+            np.clip(shade, 0.6, 1.0, out=shade)
+            colour = warped[..., :3] * shade[..., None]
+            if img.dtype != colour.dtype:
+                colour = colour.astype(img.dtype)       # values in 0..255: truncated as astype would
+        # masked copies into the views (OpenCV writes the image's own memory)
+        mask = draw.view(np.uint8)
+        cv2.copyTo(colour, mask, img[v0:v1 + 1, u0:u1 + 1])
+        cv2.copyTo(z, mask, region_depth)
 
 
 @dataclass
