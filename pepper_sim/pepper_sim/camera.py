@@ -283,7 +283,7 @@ class Renderer:
         import cv2
         cam = self.camera
         cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
-        px, py, pz = float(position[0]), float(position[1]), float(position[2])
+        px, py = float(position[0]), float(position[1])
         if not two_sided and (px - qx) * cos_yaw + (py - qy) * sin_yaw <= 0:
             return  # seen from behind
         # corners: top-left, top-right, bottom-right, bottom-left as the viewer sees the front
