@@ -64,9 +64,34 @@ def laser_scan(ranges: Sequence[float], geometry: LaserGeometry, rate: float) ->
     return msg
 
 
-def rgb_image(hdr: Header, rgb: np.ndarray) -> Image:
+def byte_array(values: np.ndarray) -> array.array:
+    """A message's uint8[] field from an array's bytes, copied once (the field takes an array.array as is)."""
+    out = array.array("B")
+    out.frombytes(np.ascontiguousarray(values).reshape(-1).view(np.uint8).data)
+    return out
+
+
+class PayloadCache:
+    """The last frame's image payloads, by the identity of its arrays: a simulator hands out the very same
+    arrays while nothing in view moved, and their conversion (a copy of the pixels, depth in millimetres) is
+    reused. The arrays are only read (CameraFrame's contract)."""
+
+    def __init__(self) -> None:
+        self._entries: dict[str, tuple[np.ndarray, array.array]] = {}
+
+    def get(self, kind: str, source: np.ndarray, make: Callable[[np.ndarray], array.array]) -> array.array:
+        entry = self._entries.get(kind)
+        if entry is not None and entry[0] is source:
+            return entry[1]
+        data = make(source)
+        self._entries[kind] = (source, data)
+        return data
+
+
+def rgb_image(hdr: Header, rgb: np.ndarray, cache: Optional[PayloadCache] = None) -> Image:
     h, w = rgb.shape[:2]
-    return Image(header=hdr, height=h, width=w, encoding="rgb8", step=w * 3, data=rgb.tobytes())
+    data = cache.get("rgb", rgb, byte_array) if cache is not None else byte_array(rgb)
+    return _image(hdr, h, w, "rgb8", w * 3, data)
 
 
 def jpeg_image(hdr: Header, rgb: np.ndarray, quality: int) -> Optional[CompressedImage]:
@@ -76,11 +101,26 @@ def jpeg_image(hdr: Header, rgb: np.ndarray, quality: int) -> Optional[Compresse
     return CompressedImage(header=hdr, format="jpeg", data=jpeg.tobytes()) if ok else None
 
 
-def depth_image(hdr: Header, depth_m: np.ndarray) -> Image:
+def _millimetres(depth_m: np.ndarray) -> array.array:
+    mm = np.empty(depth_m.shape, dtype=np.uint16)
+    np.clip(depth_m * 1000.0, 0, 65535, out=mm, casting="unsafe")    # truncated, as astype would
+    return byte_array(mm)
+
+
+def depth_image(hdr: Header, depth_m: np.ndarray, cache: Optional[PayloadCache] = None) -> Image:
     """16UC1 in millimetres (0: no return)."""
-    mm = np.clip(depth_m * 1000.0, 0, 65535).astype(np.uint16)
-    h, w = mm.shape
-    return Image(header=hdr, height=h, width=w, encoding="16UC1", step=w * 2, data=mm.tobytes())
+    h, w = depth_m.shape
+    data = cache.get("depth", depth_m, _millimetres) if cache is not None else _millimetres(depth_m)
+    return _image(hdr, h, w, "16UC1", w * 2, data)
+
+
+def _image(hdr: Header, height: int, width: int, encoding: str, step: int, data: array.array) -> Image:
+    # with checked fields the data setter keeps an array.array as it is (unchecked, the constructor and the
+    # setter each copy it): the pixels are copied once more only when published
+    msg = Image(header=hdr, height=int(height), width=int(width), encoding=encoding, step=int(step),
+                check_fields=True)
+    msg.data = data
+    return msg
 
 
 def camera_info(hdr: Header, model: CameraModel) -> CameraInfo:
@@ -92,14 +132,16 @@ def camera_info(hdr: Header, model: CameraModel) -> CameraInfo:
 
 
 def camera_messages(frame: CameraFrame, optical_frame: str, model: Callable[[str, int, int], CameraModel],
-                    jpeg_quality: Optional[int] = None, depth: bool = True) -> dict[str, object]:
+                    jpeg_quality: Optional[int] = None, depth: bool = True,
+                    cache: Optional[PayloadCache] = None) -> dict[str, object]:
     """Everything one front camera frame is published as, keyed like the bridge's publishers: the colour
     image and its camera_info, the JPEG (with ``jpeg_quality``), the depth image and its camera_info (with
     ``depth`` and a depth image), and a simulator's ground-truth faces. ``model(which, width, height)``
-    gives the intrinsics."""
+    gives the intrinsics; ``cache`` reuses the payloads of a frame whose arrays were converted last time."""
     hdr = header(optical_frame, frame.stamp)
     h, w = frame.rgb.shape[:2]
-    out: dict[str, object] = {"color": rgb_image(hdr, frame.rgb), "color_info": camera_info(hdr, model("front", w, h))}
+    out: dict[str, object] = {"color": rgb_image(hdr, frame.rgb, cache),
+                              "color_info": camera_info(hdr, model("front", w, h))}
     if frame.faces is not None:
         out["sim_faces"] = face_detection(hdr, frame.faces)
     jpeg = jpeg_image(hdr, frame.rgb, jpeg_quality) if jpeg_quality is not None else None
@@ -108,7 +150,7 @@ def camera_messages(frame: CameraFrame, optical_frame: str, model: Callable[[str
     if depth and frame.depth_m is not None:
         dh, dw = frame.depth_m.shape
         dhdr = header(frame.depth_frame, frame.stamp) if frame.depth_frame else hdr
-        out["depth"] = depth_image(dhdr, frame.depth_m)
+        out["depth"] = depth_image(dhdr, frame.depth_m, cache)
         out["depth_info"] = camera_info(dhdr, model("depth", dw, dh))
     return out
 

@@ -34,6 +34,7 @@ class SensorStreams:
         self._contacts: dict[str, bool] = {}
         self._sim_contacts_sent = 0
         self._efforts_t, self._last_efforts = 0.0, None
+        self._payloads = convert.PayloadCache()
 
     def joint_states(self) -> None:
         state = self._poll(self.backend.joint_states, "joint_states")
@@ -89,7 +90,7 @@ class SensorStreams:
             jpeg = self.jpeg_quality if wanted("compressed") else None
             depth = self.depth and (wanted("depth") or wanted("depth_info"))
             self._publish(convert.camera_messages(frame, self.optical_frame, self.backend.camera_model,
-                                                  jpeg, depth))
+                                                  jpeg, depth, self._payloads))
 
     def robot_sensors(self) -> None:
         """The robot's IMUs, sonars and contact events (pressed / released when a sensor changes): what the
