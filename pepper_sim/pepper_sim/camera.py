@@ -271,8 +271,9 @@ class Renderer:
         for quad in scene.quads:
             self._draw_quad(img, depth, position, rot, quad.x, quad.y, quad.yaw, quad.width,
                             quad.z_min, quad.z_max, quad.texture, two_sided=False)
-        np.clip(img, 0, 255, out=img)
-        return img.astype(np.uint8), depth, no_return
+        rgb = np.empty(img.shape, dtype=np.uint8)
+        np.clip(img, 0, 255, out=rgb, casting="unsafe")     # truncated, as astype would
+        return rgb, depth, no_return
 
     def _draw_quad(self, img, depth, position, rot, qx, qy, yaw, width, z0, z1, texture,
                    two_sided: bool) -> None:
