@@ -149,8 +149,7 @@ class Renderer:
         self._dirs_t = np.ascontiguousarray(bg_dirs.reshape(-1, 3).T)
         self._palette = np.array([scene.wall_color, scene.wall_color * 0.8, scene.floor_colors[0],
                                   scene.floor_colors[1], scene.ceiling_color], dtype=np.float32)
-        self._background_key: Optional[tuple] = None   # the camera pose the room below was rendered from
-        self._background: tuple = ()
+        self._background: Optional[tuple] = None   # (camera pose, the room rendered from it)
 
     def _body_dirs(self, width: int, height: int, scale: float) -> tuple[np.ndarray, np.ndarray]:
         """Unit body-frame ray directions (x forward, y left, z up) for an image of this size, and the
@@ -170,10 +169,10 @@ class Renderer:
         The static room (walls, floor, ceiling and exhibits) depends only on the camera pose: it is kept for
         the last pose, so a frame where only visitors moved draws just their billboards over a copy of it."""
         key = (position.tobytes(), rot.tobytes())
-        if self._background_key != key:
-            self._background = self._room(position, rot)
-            self._background_key = key
-        room_img, room_depth, no_return = self._background
+        kept = self._background            # (pose, room): one attribute, read and replaced whole
+        if kept is None or kept[0] != key:
+            kept = self._background = (key, self._room(position, rot))
+        room_img, room_depth, no_return = kept[1]
         billboards = list(billboards)
         if not billboards:
             return room_img.copy(), self._no_return_zeroed(room_depth.copy(), no_return)
