@@ -23,6 +23,16 @@ class Odometry:
     vx: float = 0.0
     vy: float = 0.0
     wz: float = 0.0
+    #: time.time() of the instant the reading describes; None: when it was read (the bridge stamps it then)
+    stamp: Optional[float] = None
+
+
+@dataclass
+class LaserReading:
+    """Ranges along ``laser_geometry().angles()`` and the instant they describe (time.time(); None: when
+    they were read)."""
+    ranges: np.ndarray
+    stamp: Optional[float] = None
 
 
 @dataclass
@@ -90,6 +100,7 @@ class GroundTruth:
     blocked: bool = False                      # the base is pressed against a wall
     sim_time: float = 0.0
     contacts: list[Contact] = field(default_factory=list)   # every contact since the start, oldest first
+    stamp: Optional[float] = None              # time.time() of the state; None: when it was read
 
 
 class BackendError(RuntimeError):
@@ -176,6 +187,11 @@ class RobotBackend(ABC):
     def laser(self) -> Optional[np.ndarray]:
         """Ranges of the base laser along ``laser_geometry().angles()``, or None."""
         return None
+
+    def laser_reading(self) -> Optional[LaserReading]:
+        """The laser's ranges with the instant they describe where the backend knows it (a simulator)."""
+        ranges = self.laser()
+        return None if ranges is None else LaserReading(ranges)
 
     def laser_geometry(self) -> LaserGeometry:
         """Angles and range limits of the ranges ``laser()`` returns."""

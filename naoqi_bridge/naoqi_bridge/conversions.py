@@ -38,8 +38,8 @@ def joint_state(names: Sequence[str], positions: Sequence[float], velocities: Se
     return msg
 
 
-def _pose_msg(frame: str, child: str, x: float, y: float, theta: float) -> Odometry:
-    msg = Odometry(header=header(frame), child_frame_id=child)
+def _pose_msg(frame: str, child: str, x: float, y: float, theta: float, stamp: Optional[float] = None) -> Odometry:
+    msg = Odometry(header=header(frame, stamp), child_frame_id=child)
     msg.pose.pose.position.x, msg.pose.pose.position.y = float(x), float(y)
     o = msg.pose.pose.orientation
     o.x, o.y, o.z, o.w = yaw_quaternion(theta)
@@ -47,15 +47,18 @@ def _pose_msg(frame: str, child: str, x: float, y: float, theta: float) -> Odome
 
 
 def odometry(odom: OdometryReading) -> Odometry:
-    """odom -> base_footprint with the body-frame velocity."""
-    msg = _pose_msg("odom", "base_footprint", odom.x, odom.y, odom.theta)
+    """odom -> base_footprint with the body-frame velocity, stamped with the reading's instant where the
+    backend knows it (now otherwise)."""
+    msg = _pose_msg("odom", "base_footprint", odom.x, odom.y, odom.theta, odom.stamp)
     msg.twist.twist.linear.x, msg.twist.twist.linear.y = float(odom.vx), float(odom.vy)
     msg.twist.twist.angular.z = float(odom.wz)
     return msg
 
 
-def laser_scan(ranges: Sequence[float], geometry: LaserGeometry, rate: float) -> LaserScan:
-    msg = LaserScan(header=header("base_footprint"), range_min=float(geometry.range_min),
+def laser_scan(ranges: Sequence[float], geometry: LaserGeometry, rate: float,
+               stamp: Optional[float] = None) -> LaserScan:
+    """The scan in base_footprint at ``stamp`` (time.time() of the instant it describes; now when None)."""
+    msg = LaserScan(header=header("base_footprint", stamp), range_min=float(geometry.range_min),
                     range_max=float(geometry.range_max))
     msg.angle_min, msg.angle_max = float(geometry.angle_min), float(geometry.angle_max)
     msg.angle_increment = float(geometry.increment)
@@ -130,14 +133,14 @@ def face_detection(hdr: Header, faces: Sequence[ImageFace]) -> FaceDetection:
 def ground_truth(truth: GroundTruth) -> dict[str, object]:
     """The robot's pose (Odometry in map), the visitors (PersonDetection in map) and the LEDs
     (DiagnosticStatus), keyed like the bridge's ground-truth topics."""
-    people = PersonDetection(header=header("map"))
+    people = PersonDetection(header=header("map", truth.stamp))
     for v in truth.visitors:
         people.persons.append(Person(label_id=v.id, class_name=v.view, confidence=1.0 if v.looks_at_robot else 0.5,
                                      position=Point(x=float(v.x), y=float(v.y), z=float(v.height)),
                                      centroid=Point(x=math.nan, y=math.nan, z=math.nan)))
     leds = truth.leds
     return {
-        "sim_pose": _pose_msg("map", "base_footprint", *truth.robot),
+        "sim_pose": _pose_msg("map", "base_footprint", *truth.robot, stamp=truth.stamp),
         "sim_visitors": people,
         "sim_leds": DiagnosticStatus(
             name="leds", message=f"{sum(1 for c in leds.values() if any(c))} of {len(leds)} lit",

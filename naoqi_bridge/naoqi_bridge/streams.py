@@ -76,9 +76,10 @@ class SensorStreams:
         self._publish({"tf_static": frames.tf_message(frames.mount_frames(), time.time())})
 
     def laser(self) -> None:
-        ranges = self._poll(self.backend.laser, "laser")
-        if ranges is not None:
-            self._publish({"laser": convert.laser_scan(ranges, self.backend.laser_geometry(), self.laser_rate)})
+        reading = self._poll(self.backend.laser_reading, "laser")
+        if reading is not None:
+            self._publish({"laser": convert.laser_scan(reading.ranges, self.backend.laser_geometry(), self.laser_rate,
+                                                       reading.stamp)})
 
     def camera(self) -> None:
         wanted = self._wanted

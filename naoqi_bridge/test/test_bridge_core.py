@@ -148,6 +148,10 @@ def test_sensor_streams_over_the_simulator(tmp_path):
     assert published["color"].width == 160 and published["color_info"].k[2] == pytest.approx(79.5)
     assert len(published["laser"].ranges) == 121 and len(published["sim_visitors"].persons) >= 1
     assert published["odom"].header.frame_id == "odom" and "HeadYaw" in published["joint_states"].name
+    # the simulator's readings carry the time of the physics state they describe (one stamp here: no step ran)
+    stamps = {key: published[key].header.stamp for key in ("odom", "laser", "sim_pose")}
+    assert len({(s.sec, s.nanosec) for s in stamps.values()}) == 1
+    assert stamps["odom"].sec + stamps["odom"].nanosec * 1e-9 == pytest.approx(backend.state_stamp, abs=1e-6)
     assert "sim_contacts" not in published                 # no contact yet
     backend.base.contacts.append(Contact(1.5, "visitor v1", 2.0, 3.0, 0.3))
     streams.ground_truth()

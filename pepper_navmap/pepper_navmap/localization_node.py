@@ -32,6 +32,19 @@ except ImportError:   # the workspace's tf2_msgs package not built: no tf, the t
     TFMessage = None
 
 
+def filter_params(params: dict[str, Any]) -> FilterParams:
+    """The particle filter's parameters from the node's."""
+    return FilterParams(
+        min_particles=params["min_particles"], max_particles=params["max_particles"],
+        alpha1=params["alpha1"], alpha2=params["alpha2"], alpha3=params["alpha3"], alpha4=params["alpha4"],
+        alpha5=params["alpha5"], max_beams=params["max_beams"], z_hit=params["z_hit"], z_rand=params["z_rand"],
+        sigma_hit=params["sigma_hit"], likelihood_max_dist=params["laser_likelihood_max_dist"],
+        update_min_d=params["update_min_d"], update_min_a=params["update_min_a"],
+        resample_interval=params["resample_interval"], pf_err=params["pf_err"], pf_z=params["pf_z"],
+        beam_model=params["beam_model"], beam_temperature=params["beam_temperature"],
+        seed=None if params["seed"] < 0 else params["seed"])
+
+
 class LocalizationNode(DecLifecycleNode):
     PARAMETERS = [
         ParamSpec("use_laser", True, "Particle filter on the laser; false: odometry anchor (no laser)."),
@@ -91,15 +104,7 @@ class LocalizationNode(DecLifecycleNode):
     def acquire(self, params: dict[str, Any]) -> None:
         if params["min_particles"] > params["max_particles"]:
             raise ValueError("min_particles must not exceed max_particles")
-        self.filter_params = FilterParams(
-            min_particles=params["min_particles"], max_particles=params["max_particles"],
-            alpha1=params["alpha1"], alpha2=params["alpha2"], alpha3=params["alpha3"], alpha4=params["alpha4"],
-            alpha5=params["alpha5"], max_beams=params["max_beams"], z_hit=params["z_hit"], z_rand=params["z_rand"],
-            sigma_hit=params["sigma_hit"], likelihood_max_dist=params["laser_likelihood_max_dist"],
-            update_min_d=params["update_min_d"], update_min_a=params["update_min_a"],
-            resample_interval=params["resample_interval"], pf_err=params["pf_err"], pf_z=params["pf_z"],
-            beam_model=params["beam_model"], beam_temperature=params["beam_temperature"],
-            seed=None if params["seed"] < 0 else params["seed"])
+        self.filter_params = filter_params(params)
         self.buffer = TransformBuffer(cache_time=10.0, tolerance=params["transform_tolerance"])
         self.pose_pub = self.create_lifecycle_publisher(Odometry, self.interface("localization"),
                                                         self.interface_qos("localization"))

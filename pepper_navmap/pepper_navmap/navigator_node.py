@@ -45,6 +45,32 @@ def _duration(seconds: float) -> Duration:
     return Duration(sec=int(seconds), nanosec=int((seconds - int(seconds)) * 1e9))
 
 
+def navigation_params(p: dict[str, Any]) -> tuple[NavigatorParams, ControllerParams, PlannerParams]:
+    """The navigation core's parameters from the node's."""
+    nav = NavigatorParams(
+        robot_radius=p["robot_radius"], global_inflation_radius=p["global_inflation_radius"],
+        local_inflation_radius=p["local_inflation_radius"], cost_scaling_factor=p["cost_scaling_factor"],
+        local_size=p["local_costmap_size"], replan_period=p["replan_period"],
+        social_distance=p["social_distance"], person_slow_distance=p["person_slow_distance"],
+        blocked_replan_after=p["blocked_replan_after"], blocked_timeout=p["blocked_timeout"],
+        max_recoveries=p["max_recoveries"], progress_radius=p["progress_radius"],
+        progress_time=p["progress_time"], wait_duration=p["wait_duration"], spin_angle=p["spin_angle"],
+        backup_distance=p["backup_distance"], backup_speed=p["backup_speed"], allow_unknown=p["allow_unknown"])
+    controller = ControllerParams(
+        desired_linear_vel=p["max_vel_x"], max_vel_theta=p["max_vel_theta"],
+        max_linear_accel=p["max_linear_accel"], max_linear_decel=p["max_linear_decel"],
+        max_angular_accel=p["max_angular_accel"], lookahead_dist=p["lookahead_dist"],
+        min_lookahead_dist=p["min_lookahead_dist"], max_lookahead_dist=p["max_lookahead_dist"],
+        lookahead_time=p["lookahead_time"], regulated_min_radius=p["regulated_min_radius"],
+        regulated_min_speed=min(p["regulated_min_speed"], p["max_vel_x"]), approach_dist=p["approach_dist"],
+        min_approach_vel=p["min_approach_vel"], rotate_to_heading_min_angle=p["rotate_to_heading_min_angle"],
+        collision_time=p["collision_time"], xy_goal_tolerance=p["xy_goal_tolerance"],
+        yaw_goal_tolerance=p["yaw_goal_tolerance"])
+    planner = PlannerParams(cost_weight=p["planner_cost_weight"], clearance_radius=p["planner_clearance"],
+                            goal_tolerance=p["planner_tolerance"], allow_unknown=p["allow_unknown"])
+    return nav, controller, planner
+
+
 class NavigatorNode(DecLifecycleNode):
     PARAMETERS = [
         ParamSpec("control_rate", 20.0, "Controller rate (Hz).", minimum=1.0, maximum=100.0),
@@ -132,29 +158,7 @@ class NavigatorNode(DecLifecycleNode):
     def acquire(self, params: dict[str, Any]) -> None:
         if params["min_lookahead_dist"] > params["max_lookahead_dist"]:
             raise ValueError("min_lookahead_dist must not exceed max_lookahead_dist")
-        p = params
-        self.nav_params = NavigatorParams(
-            robot_radius=p["robot_radius"], global_inflation_radius=p["global_inflation_radius"],
-            local_inflation_radius=p["local_inflation_radius"], cost_scaling_factor=p["cost_scaling_factor"],
-            local_size=p["local_costmap_size"], replan_period=p["replan_period"],
-            social_distance=p["social_distance"], person_slow_distance=p["person_slow_distance"],
-            blocked_replan_after=p["blocked_replan_after"], blocked_timeout=p["blocked_timeout"],
-            max_recoveries=p["max_recoveries"], progress_radius=p["progress_radius"],
-            progress_time=p["progress_time"], wait_duration=p["wait_duration"], spin_angle=p["spin_angle"],
-            backup_distance=p["backup_distance"], backup_speed=p["backup_speed"], allow_unknown=p["allow_unknown"])
-        self.controller_params = ControllerParams(
-            desired_linear_vel=p["max_vel_x"], max_vel_theta=p["max_vel_theta"],
-            max_linear_accel=p["max_linear_accel"], max_linear_decel=p["max_linear_decel"],
-            max_angular_accel=p["max_angular_accel"], lookahead_dist=p["lookahead_dist"],
-            min_lookahead_dist=p["min_lookahead_dist"], max_lookahead_dist=p["max_lookahead_dist"],
-            lookahead_time=p["lookahead_time"], regulated_min_radius=p["regulated_min_radius"],
-            regulated_min_speed=min(p["regulated_min_speed"], p["max_vel_x"]), approach_dist=p["approach_dist"],
-            min_approach_vel=p["min_approach_vel"], rotate_to_heading_min_angle=p["rotate_to_heading_min_angle"],
-            collision_time=p["collision_time"], xy_goal_tolerance=p["xy_goal_tolerance"],
-            yaw_goal_tolerance=p["yaw_goal_tolerance"])
-        self.planner_params = PlannerParams(cost_weight=p["planner_cost_weight"],
-                                            clearance_radius=p["planner_clearance"],
-                                            goal_tolerance=p["planner_tolerance"], allow_unknown=p["allow_unknown"])
+        self.nav_params, self.controller_params, self.planner_params = navigation_params(params)
         self.cmd_pub = self.create_lifecycle_publisher(Twist, self.interface("cmd_vel"), self.interface_qos("cmd_vel"))
         self.plan_pub = self.create_lifecycle_publisher(Path, self.interface("plan"), self.interface_qos("plan"))
         # numba compiles the planning kernels on a fresh checkout (tens of seconds on a loaded machine):
@@ -163,7 +167,8 @@ class NavigatorNode(DecLifecycleNode):
         self._warm.start()
         self.server = DecActionServer(self, NavigateToPose, self.interface("navigate_action"), self._execute,
                                       validate=self._validate, preempt=True,
-                                      feedback_period=1.0 / p["feedback_rate"], callback_group=ReentrantCallbackGroup(),
+                                      feedback_period=1.0 / params["feedback_rate"],
+                                      callback_group=ReentrantCallbackGroup(),
                                       failure_fields={"error_code": Result.GOAL_REJECTED})
 
     def start(self) -> None:

@@ -20,6 +20,7 @@ from dec_common.robot_backend import (
     Contact,
     GroundTruth,
     ImuReading,
+    LaserReading,
     Log,
     Odometry,
     RobotBackend,
@@ -88,6 +89,10 @@ class SimBackend(RobotBackend):
         self._mic_callback = None
         self._t_start = 0.0
         self.sim_time = 0.0
+        # time.time() of the physics state: readings carry it, so that their stamps match the state they
+        # describe however late a loaded machine gets round to publishing them
+        self.state_stamp = time.time()
+        self._wall_offset = time.time() - time.monotonic()
         self._base_accel = (0.0, 0.0)
 
     @classmethod
@@ -155,6 +160,8 @@ class SimBackend(RobotBackend):
             if now - next_t > 0.5:  # far behind (suspended): skip instead of catching up
                 next_t = now + self.physics_dt
             with self._lock:
+                # the state after this step is that of the step's scheduled end (a late step catches up)
+                self.state_stamp = next_t + self._wall_offset
                 self.joints.step(self.physics_dt)
                 before = (self.base.true.vx, self.base.true.vy)
                 contacts = self.step_base(self.physics_dt, now - self._t_start)
@@ -230,7 +237,7 @@ class SimBackend(RobotBackend):
     def odometry(self) -> Odometry:
         with self._lock:
             o = self.base.odom
-            return Odometry(o.x, o.y, o.theta, o.vx, o.vy, o.wz)
+            return Odometry(o.x, o.y, o.theta, o.vx, o.vy, o.wz, stamp=self.state_stamp)
 
     def reset_odometry(self) -> None:
         with self._lock:
@@ -246,7 +253,7 @@ class SimBackend(RobotBackend):
             visitors = [VisitorTruth(v.id, v.x, v.y, v.height, v.view, v.looks_at_robot)
                         for v in self.runner.present()]
             return GroundTruth((t.x, t.y, t.theta), visitors, self.led_state.snapshot(), self.base.blocked,
-                               self.sim_time, list(self.base.contacts))
+                               self.sim_time, list(self.base.contacts), stamp=self.state_stamp)
 
     # ------------------------------------------------------------------ commands
     def set_angles(self, names, angles, speed, relative) -> None:
@@ -379,8 +386,14 @@ class SimBackend(RobotBackend):
         return self.laser_shape
 
     def laser(self) -> np.ndarray:
+        return self.laser_reading().ranges
+
+    def laser_reading(self) -> LaserReading:
+        """The scan from the base's pose of one physics step, stamped with that step's time."""
         with self._lock:
             b = self.base.true
+            x, y, theta, stamp = b.x, b.y, b.theta, self.state_stamp
             obstacles = [(v.x, v.y, VISITOR_RADIUS) for v in self.runner.present()]
-        return laser_scan(self.scene.room, b.x, b.y, b.theta, self.laser_angles, obstacles,
-                          self.laser_shape.range_max, self.laser_shape.range_min)
+        ranges = laser_scan(self.scene.room, x, y, theta, self.laser_angles, obstacles,
+                            self.laser_shape.range_max, self.laser_shape.range_min)
+        return LaserReading(ranges, stamp)
