@@ -164,6 +164,9 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
                 t0 = time.monotonic()
                 call = ActionCall(client, goal, server_timeout=10.0)
                 done = call.state if wait_for(lambda c=call: c.poll().done, 180.0) else CallState.TIMEOUT
+                # the true pose of the moment the goal ended (the newest message may be older on a loaded machine)
+                done_at = time.time()
+                wait_for(lambda: stamp_seconds(state["truth"].header.stamp) >= done_at, 10.0)
                 truth = state["truth"].pose.pose
                 d = math.hypot(truth.position.x - x, truth.position.y - y)
                 dth = abs(math.remainder(yaw_of(truth.orientation) - theta, 2 * math.pi))

@@ -39,6 +39,7 @@ MAP = config_dir() / "maps" / "dec_exhibition.yaml"
 @dataclass
 class Options:
     goals: int = 50
+    first_goal: int = 1          # run goals first_goal.. of the sequence, starting at the one before's pose
     seed: int = 11
     filter_seed: int = 5
     physics_rate: float = 100.0
@@ -136,7 +137,13 @@ def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> 
     nav = Navigation(room, None, *navigation_params(nav_params))
     base = BaseSim(room=room, odom_scale_error=opts.odom_scale_error, odom_yaw_drift=opts.odom_yaw_drift,
                    odom_noise=opts.odom_noise, seed=4)
-    base.place(*opts.start)
+    rng = np.random.default_rng(opts.seed)
+    sequence = []
+    for _ in range(opts.first_goal - 1 + opts.goals):
+        gx, gy = free_points(nav, rng, 1)[0]
+        sequence.append((gx, gy, float(rng.uniform(-math.pi, math.pi))))
+    start = opts.start if opts.first_goal == 1 or opts.start != Options.start else sequence[opts.first_goal - 2]
+    base.place(*start)
     angles = PEPPER_LASER.angles()
     dt = 1.0 / opts.physics_rate
     odom_every = max(1, round(opts.physics_rate / opts.odom_rate))
@@ -149,13 +156,12 @@ def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> 
     def truth_now():
         return (base.true.x, base.true.y, base.true.theta)
 
-    loc = OfflineLocalization(room, loc_params, opts.start, odom_now(), 0.0)
+    loc = OfflineLocalization(room, loc_params, start, odom_now(), 0.0)
     jitter_rng = np.random.default_rng(opts.seed + 1000)
     events: list = []          # (delivery time, order, kind, stamp, payload, truth at sampling)
     order = 0
     published = None
     last_scan = None
-    rng = np.random.default_rng(opts.seed)
     log = open(log_path, "w") if log_path else None
     if log:
         log.write("t\tgoal\tphase\ttrue_x\ttrue_y\ttrue_th\test_x\test_y\test_th\terr_m\terr_deg\tparticles\t"
@@ -199,9 +205,8 @@ def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> 
                           f"{loc.pf.particle_count}\t{cmd[0]:.3f}\t{cmd[1]:.3f}\n")
 
     g = 0
-    for g in range(opts.goals):
-        gx, gy = free_points(nav, rng, 1)[0]
-        gth = float(rng.uniform(-math.pi, math.pi))
+    for g in range(opts.first_goal - 1, len(sequence)):
+        gx, gy, gth = sequence[g]
         t0 = step_i * dt
         status, message, recoveries = None, "", 0
         started = False
@@ -268,6 +273,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--goals", type=int, default=50)
     parser.add_argument("--seed", type=int, default=11)
+    parser.add_argument("--start", type=float, nargs=3, default=None, metavar=("X", "Y", "THETA"))
+    parser.add_argument("--first-goal", type=int, default=1, help="start at the pose of the goal before it")
     parser.add_argument("--filter-seed", type=int, default=5)
     parser.add_argument("--scan-delay", type=float, default=0.0)
     parser.add_argument("--jitter", type=float, nargs=2, default=(0.0, 0.0), metavar=("P", "MAX_S"),
@@ -283,7 +290,8 @@ def main() -> int:
             k, v = item.split("=", 1)
             out[k] = json.loads(v) if v[:1] in "-0123456789tf[" else v
         return out
-    opts = Options(goals=args.goals, seed=args.seed, filter_seed=args.filter_seed, scan_delay=args.scan_delay,
+    opts = Options(goals=args.goals, first_goal=args.first_goal, seed=args.seed, filter_seed=args.filter_seed,
+                   scan_delay=args.scan_delay, start=tuple(args.start) if args.start else Options.start,
                    stamp_jitter=tuple(args.jitter),
                    localization=parse(args.set), navigator=parse(args.nav))
     result = run(opts, args.log)

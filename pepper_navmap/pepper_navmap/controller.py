@@ -40,7 +40,6 @@ class ControllerParams:
     min_approach_vel: float = 0.05
     rotate_to_heading_min_angle: float = 0.785
     rotate_to_heading_vel: float = 1.8   # clipped to max_vel_theta
-    blocked_rotate_min_angle: float = 0.1   # an arc into an obstacle: turn toward a carrot further off than this
     collision_time: float = 1.0
     xy_goal_tolerance: float = 0.15
     yaw_goal_tolerance: float = 0.15
@@ -149,12 +148,7 @@ class RegulatedPurePursuit:
             return math.inf
         return p.inscribed_radius - math.log(cost / MAX_NON_OBSTACLE) / p.cost_scaling_factor
 
-    def _collides(self, costmap: Optional[Costmap], x: float, y: float, th: float, v: float,
-                  curvature: float) -> bool:
-        """Whether the arc of ``curvature`` (1/m) driven at ``v`` (at least 0.1 m/s) for ``collision_time``
-        reaches an inscribed or lethal cell. The arc keeps the path's curvature whatever the speed: just
-        after a start ``v`` is tiny, and its turn rate ``v * curvature`` would make the checked arc a
-        straight line where the robot turns toward the carrot."""
+    def _collides(self, costmap: Optional[Costmap], x: float, y: float, th: float, v: float, w: float) -> bool:
         if costmap is None:
             return False
         p = self.params
@@ -162,13 +156,12 @@ class RegulatedPurePursuit:
         horizon = p.collision_time
         steps = max(2, int(math.ceil(speed * horizon / (costmap.resolution))))
         dt = horizon / steps
-        signed = math.copysign(speed, v if v != 0 else 1.0)
         px, py, pth = x, y, th
         xs, ys = [], []
         for _ in range(steps):
-            px += signed * math.cos(pth) * dt
-            py += signed * math.sin(pth) * dt
-            pth += signed * curvature * dt
+            px += math.copysign(speed, v if v != 0 else 1.0) * math.cos(pth) * dt
+            py += math.copysign(speed, v if v != 0 else 1.0) * math.sin(pth) * dt
+            pth += w * dt if v != 0 else 0.0
             xs.append(px)
             ys.append(py)
         cost = costmap.cost_at(np.array(xs), np.array(ys), outside=NO_INFORMATION)
@@ -243,14 +236,8 @@ class RegulatedPurePursuit:
         w_next = w if v <= 1e-6 else v_next * curvature
         if abs(w_next) > p.max_vel_theta:
             w_next = math.copysign(p.max_vel_theta, w_next)
-        if self._collides(costmap, x, y, th, max(v_next, 0.05), curvature):
-            if abs(angle) > p.blocked_rotate_min_angle:
-                # a round base can always turn in place: face the carrot rather than stand beside the
-                # obstacle that the arc toward it would touch (stopped there, it waits for recoveries)
-                w = math.copysign(min(p.rotate_to_heading_vel, p.max_vel_theta), angle)
-                cmd = self._out(0.0, w, dt, rotating=True, hard_stop=True)
-            else:
-                cmd = self._out(0.0, 0.0, dt, blocked=True, hard_stop=True)
+        if self._collides(costmap, x, y, th, max(v_next, 0.05), w_next):
+            cmd = self._out(0.0, 0.0, dt, blocked=True, hard_stop=True)
             cmd.distance_remaining = remaining
             return cmd
         cmd = self._out(v_next, w_next, dt)

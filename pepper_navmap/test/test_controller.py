@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from dec_common.occupancy_map import OccupancyMap, load_map
+from dec_common.occupancy_map import OccupancyMap
 from pepper_navmap.controller import ControllerParams, ProgressChecker, RegulatedPurePursuit
 from pepper_navmap.costmap import CostmapParams, global_costmap, rolling_costmap
 from pepper_navmap.planner import densify
@@ -81,25 +81,3 @@ def test_progress_checker():
     assert check.check(9.5, 0.6, 0.0, 0.0)            # progress: the clock restarts
     assert check.check(19.0, 0.6, 0.0, 0.4)
     assert not check.check(20.0, 0.7, 0.0, 0.4)
-
-
-
-def test_beside_a_corner_it_turns_toward_the_path_instead_of_waiting_for_recoveries():
-    """Goal 35 of the simulator runs (bench/offline_sim.py): the robot stood 0.3 m below the exhibition's
-    box, had turned until the carrot was 45 degrees off, and the collision check then followed the heading
-    straight into the box's corner (the turn rate of the first, tiny speed): stopped there, it waited for
-    the recoveries' spin (60 s for the goal instead of 25)."""
-    from dec_common.paths import config_dir
-    from dec_common.pepper import PEPPER_LASER
-    from pepper_navmap.navigation import Navigation, NavigatorParams, scan_points
-    from pepper_navmap.planner import PlannerParams
-    from pepper_navmap.toy_sim import cast_rays
-    room = load_map(config_dir() / "maps" / "dec_exhibition.yaml")
-    nav = Navigation(room, None, NavigatorParams(), ControllerParams(),
-                     PlannerParams(cost_weight=0.5, clearance_radius=0.55, goal_tolerance=0.5))
-    pose = (9.6393, 1.6981, 2.0923)
-    angles = PEPPER_LASER.angles()
-    obstacles = scan_points(pose, cast_rays(room, 9.6469, 1.6858, 2.0923, angles, 5.0), angles, 0.1, 5.0)
-    nav.start((10.125, 7.125, -2.798), pose, 0.0, obstacles)
-    steps = [nav.update(0.05 * (k + 1), pose, obstacles) for k in range(3)]
-    assert all(not s.blocked and s.wz > 0.0 and s.vx == 0.0 for s in steps), [(s.vx, s.wz, s.message) for s in steps]

@@ -3,6 +3,7 @@ goals reached within tolerance, localization within 0.10 m and 3 degrees of the 
 contact with a wall; a visitor crossing the path makes the robot stop and go on, untouched. The 50-goal
 statistic is in bench/bench_navmap.py."""
 import math
+import time
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -65,6 +66,10 @@ def test_goals_in_the_simulator_with_odometry_drift(tmp_path):
             assert wait_for(lambda c=call: c.poll().done, 150.0), navigator.output()[-3000:]
             assert call.state is CallState.SUCCEEDED, (call.result, navigator.output()[-3000:])
             assert call.result.error_code == 0
+            # the true pose of the moment the goal ended: on a loaded machine the newest message can describe
+            # the robot a second earlier, still turning (the simulator stamps the state's time)
+            done_at = time.time()
+            assert wait_for(lambda: stamp_seconds(state["truth"].header.stamp) >= done_at, 10.0)
             truth = state["truth"].pose.pose
             assert math.hypot(truth.position.x - x, truth.position.y - y) <= 0.15 + 0.05
             assert abs(math.remainder(yaw_of(truth.orientation) - theta, 2 * math.pi)) <= 0.15 + 0.05
