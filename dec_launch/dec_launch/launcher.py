@@ -21,6 +21,11 @@ from .shared_memory import clean_shared_memory
 STOP_SIGNALS = ((signal.SIGINT, 5.0), (signal.SIGTERM, 3.0), (signal.SIGKILL, 2.0))
 PR_SET_PDEATHSIG = 1
 DISCOVERY_WAIT = 3.0   # s: how long start-up looks for nodes of the same names already running
+# Every node's environment unless the caller's environment or the profile sets them. MALLOC_ARENA_MAX: glibc
+# gives threads their own malloc arenas (up to 8 per core) and returns little of an arena's freed memory;
+# text_to_speech, with a thread per utterance, grew about 0.1 MB per utterance for good, and flat with two
+# arenas. These nodes are mostly GIL-bound, so fewer arenas cost them little lock contention.
+NODE_ENV_DEFAULTS = {"PYTHONUNBUFFERED": "1", "RCUTILS_COLORIZED_OUTPUT": "0", "MALLOC_ARENA_MAX": "2"}
 
 
 def _die_with_parent(parent: int) -> Callable[[], None]:
@@ -47,6 +52,17 @@ def default_run_dir(profile: str) -> Path:
         n += 1
         path = base / f"{stamp}-{profile}-{n}"
     return path
+
+
+def node_environment(spec: NodeSpec, run_dir: Path, base: Optional[dict] = None) -> dict[str, str]:
+    """A node's environment: ``base`` (default: this process's), the profile's ``env`` over it, the run
+    folder, and NODE_ENV_DEFAULTS for what neither sets."""
+    env = dict(os.environ if base is None else base)
+    env.update(spec.env)
+    env["DEC_RUN_DIR"] = str(run_dir)
+    for key, value in NODE_ENV_DEFAULTS.items():
+        env.setdefault(key, value)
+    return env
 
 
 def node_command(spec: NodeSpec, run_dir: Path) -> list[str]:
@@ -139,11 +155,7 @@ class Launcher:
         return self.run_dir / f"{node.spec.name}.log"
 
     def _spawn(self, node: NodeProcessState) -> None:
-        env = dict(os.environ)
-        env.update(node.spec.env)
-        env["DEC_RUN_DIR"] = str(self.run_dir)
-        env.setdefault("PYTHONUNBUFFERED", "1")
-        env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
+        env = node_environment(node.spec, self.run_dir)
         if node.log is None or node.log.closed:
             node.log = open(self._log_path(node), "a")
         node.proc = self._spawner.submit(

@@ -2,7 +2,7 @@
 import pytest
 
 from dec_launch.executables import NotFoundError, find_executable, resolve_params_file
-from dec_launch.launcher import node_command
+from dec_launch.launcher import node_command, node_environment
 from dec_launch.profile import ProfileError, load_profile, parse_set
 
 
@@ -76,3 +76,13 @@ def test_command_line_and_lookup(tmp_path):
         find_executable("no_pkg", "x")
     with pytest.raises(NotFoundError, match="params file 'missing.yaml' not found"):
         resolve_params_file("missing.yaml", "dec_common")
+
+
+def test_node_environment_defaults_yield_to_the_caller_and_the_profile(tmp_path):
+    node = load_profile("heartbeat_trio").node("beat_a")
+    env = node_environment(node, tmp_path, base={"PATH": "/bin"})
+    assert env["MALLOC_ARENA_MAX"] == "2" and env["PYTHONUNBUFFERED"] == "1"      # glibc arenas: see launcher.py
+    assert env["DEC_RUN_DIR"] == str(tmp_path) and env["DEC_PROFILE"] == "heartbeat_trio" and env["PATH"] == "/bin"
+    assert node_environment(node, tmp_path, base={"MALLOC_ARENA_MAX": "8"})["MALLOC_ARENA_MAX"] == "8"
+    node.env["MALLOC_ARENA_MAX"] = "4"
+    assert node_environment(node, tmp_path, base={"MALLOC_ARENA_MAX": "8"})["MALLOC_ARENA_MAX"] == "4"

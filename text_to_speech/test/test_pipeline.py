@@ -9,7 +9,7 @@ import pytest
 from dec_common.audio import read_wav
 from text_to_speech.engine import EngineError, SpeechEngine
 from text_to_speech.pepper_sinks import PEPPER_RATE, PepperStreamSink
-from text_to_speech.pipeline import Hooks, RobotSpeech, SpeechQueue, Utterance, speak
+from text_to_speech.pipeline import Hooks, RobotSpeech, SpeechQueue, SynthesisWorker, Utterance, speak
 from text_to_speech.sinks import WavSink
 
 RATE = 16000
@@ -75,6 +75,25 @@ def test_an_engine_failure_fails_the_utterance_with_its_message():
     utt, events, _ = run("Hello there. Now explode. Never said.")
     assert not utt.success and utt.message == "sentence 2: the engine exploded"
     assert ("end", ) == tuple(e[0] for e in events[-1:])          # playback still properly ended
+
+
+def test_utterances_share_one_synthesis_thread_and_a_stuck_engine_delays_no_other():
+    worker = SynthesisWorker()
+    for text in ("One two. Three.", "Four five.", "Six. Seven eight."):
+        utt = Utterance(text)
+        speak(utt, ToneEngine(delay=0.01), WavSink(None), Hooks(), worker=worker)
+        assert utt.success, utt.message
+    assert worker.threads_started == 1          # a thread per utterance fragmented the node's memory
+
+    release = threading.Event()
+    stuck = worker.submit(lambda: release.wait(5.0))        # an engine call that does not return
+    t0 = time.monotonic()
+    utt = Utterance("Nine ten.")
+    speak(utt, ToneEngine(delay=0.01), WavSink(None), Hooks(), worker=worker)
+    assert utt.success and time.monotonic() - t0 < 2.0 and worker.threads_started == 2
+    release.set()
+    assert stuck.wait(2.0)
+    worker.close()
 
 
 def test_nothing_to_say_succeeds_at_once():

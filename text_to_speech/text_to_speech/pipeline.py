@@ -1,6 +1,6 @@
 """The speech pipeline (ROS-free): utterances queue in order; each is split into sentences, and the
-synthesis of sentence n+1 runs in a thread while sentence n plays, so long text starts speaking at once.
-Stops (cancel, barge-in, shutdown) drop the remaining sentences and halt the sink."""
+synthesis of sentence n+1 runs in a long-lived synthesis thread while sentence n plays, so long text starts
+speaking at once. Stops (cancel, barge-in, shutdown) drop the remaining sentences and halt the sink."""
 from __future__ import annotations
 
 import queue
@@ -72,8 +72,10 @@ class Hooks:
     sentence_started: Callable[[Utterance], None] = lambda u: None
 
 
-def speak(utt: Utterance, engine, sink: Optional[AudioSink], hooks: Hooks, lookahead: int = 2) -> None:
-    """Speak ``utt`` to the end (or until stopped) and fill in its outcome. Never raises."""
+def speak(utt: Utterance, engine, sink: Optional[AudioSink], hooks: Hooks, lookahead: int = 2,
+          worker: Optional["SynthesisWorker"] = None) -> None:
+    """Speak ``utt`` to the end (or until stopped) and fill in its outcome. Never raises. PCM engines
+    synthesise in ``worker`` (default: the process's shared one)."""
     sentences = split_sentences(clean_text(utt.text))
     utt.sentence_count = len(sentences)
     if not sentences:
@@ -84,7 +86,7 @@ def speak(utt: Utterance, engine, sink: Optional[AudioSink], hooks: Hooks, looka
         if isinstance(engine, RobotSpeech):
             _speak_on_robot(utt, engine, sentences, hooks)
         else:
-            _speak_pcm(utt, engine, sink, sentences, hooks, lookahead)
+            _speak_pcm(utt, engine, sink, sentences, hooks, lookahead, worker)
     except Exception as exc:     # an engine or sink bug must fail the utterance, not the node
         _finish(utt, False, f"speech failed: {type(exc).__name__}: {exc}")
 
@@ -112,8 +114,78 @@ def _speak_on_robot(utt: Utterance, engine: RobotSpeech, sentences: list[str], h
     _finish_stopped_or_done(utt)
 
 
+class SynthesisWorker:
+    """A long-lived thread that runs synthesis jobs one after another. One per node rather than a thread per
+    utterance: with a new thread for every utterance glibc's malloc arenas fragmented and the node's resident
+    memory grew by about 0.1 MB per utterance, for good. A job that has not ended when the next one comes (an
+    engine stuck in a call) keeps its thread, which exits after it; the next job gets a new thread, so a
+    stuck engine never delays the next utterance's synthesis."""
+
+    def __init__(self, name: str = "tts_synthesis"):
+        self.name = name
+        self._lock = threading.Lock()
+        self._jobs: Optional[queue.SimpleQueue] = None
+        self._busy: Optional[threading.Event] = None     # set while the current thread runs a job
+        self._thread: Optional[threading.Thread] = None
+        self.threads_started = 0
+
+    def submit(self, job: Callable[[], None]) -> threading.Event:
+        """Run ``job`` in the worker thread; the event is set when it has returned."""
+        done = threading.Event()
+        with self._lock:
+            if self._thread is None or not self._thread.is_alive() or self._busy.is_set():
+                if self._jobs is not None:
+                    self._jobs.put(None)               # the old thread exits after its job
+                self._jobs, self._busy = queue.SimpleQueue(), threading.Event()
+                self._thread = threading.Thread(target=self._work, args=(self._jobs, self._busy),
+                                                name=self.name, daemon=True)
+                self.threads_started += 1
+                self._thread.start()
+            self._busy.set()
+            self._jobs.put((job, done))
+        return done
+
+    @staticmethod
+    def _work(jobs: queue.SimpleQueue, busy: threading.Event) -> None:
+        while True:
+            item = jobs.get()
+            if item is None:
+                return
+            job, done = item
+            try:
+                job()
+            except Exception:        # a job reports its own errors; the worker must outlive a broken one
+                pass
+            finally:
+                busy.clear()
+                done.set()
+
+    def close(self, timeout: float = 5.0) -> None:
+        """End the thread (after its current job, waiting at most ``timeout``)."""
+        with self._lock:
+            thread, jobs = self._thread, self._jobs
+            self._thread = self._jobs = self._busy = None
+        if jobs is not None:
+            jobs.put(None)
+        if thread is not None and thread is not threading.current_thread():
+            thread.join(timeout)
+
+
+_shared_worker: Optional[SynthesisWorker] = None
+_shared_lock = threading.Lock()
+
+
+def shared_worker() -> SynthesisWorker:
+    """The process's default synthesis worker (for callers of ``speak`` that do not bring their own)."""
+    global _shared_worker
+    with _shared_lock:
+        if _shared_worker is None:
+            _shared_worker = SynthesisWorker()
+        return _shared_worker
+
+
 def _speak_pcm(utt: Utterance, engine: SpeechEngine, sink: AudioSink, sentences: list[str], hooks: Hooks,
-               lookahead: int) -> None:
+               lookahead: int, worker: Optional[SynthesisWorker]) -> None:
     ready: queue.Queue = queue.Queue(maxsize=lookahead)
     abandon = threading.Event()
 
@@ -141,8 +213,7 @@ def _speak_pcm(utt: Utterance, engine: SpeechEngine, sink: AudioSink, sentences:
                 return
         hand_over(None)
 
-    worker = threading.Thread(target=synthesise, name="tts_synthesis", daemon=True)
-    worker.start()
+    synthesised = (worker or shared_worker()).submit(synthesise)
     sink.begin(utt.label or utt.text[:30])
     started = False
     error = None
@@ -181,7 +252,7 @@ def _speak_pcm(utt: Utterance, engine: SpeechEngine, sink: AudioSink, sentences:
         sink.halt()
     finally:
         abandon.set()
-        worker.join(timeout=5.0)
+        synthesised.wait(timeout=5.0)
         utt.spans = list(sink.spans)
         utt.playing = False
         if started:

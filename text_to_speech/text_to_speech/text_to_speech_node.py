@@ -24,7 +24,7 @@ from .elevenlabs_engine import DEFAULT_BASE_URL, OUTPUT_FORMATS, ElevenLabsEngin
 from .engine import EngineError
 from .espeak_engine import EspeakEngine
 from .kokoro_engine import KokoroEngine
-from .pipeline import Hooks, RobotSpeech, SpeechQueue, Utterance, speak
+from .pipeline import Hooks, RobotSpeech, SpeechQueue, SynthesisWorker, Utterance, speak
 from .sinks import AplaySink, WavSink, sound_card_available
 
 ENGINES = ("naoqi_ros", "espeak_local", "espeak_pepper", "kokoro_local", "kokoro_pepper", "elevenlabs_local",
@@ -89,6 +89,7 @@ class TextToSpeechNode(DecLifecycleNode):
         self.engine = None
         self.sink = None
         self.queue: Optional[SpeechQueue] = None
+        self.synthesis: Optional[SynthesisWorker] = None   # one long-lived synthesis thread while active
         self.server: Optional[DecActionServer] = None
         self.speaking_pub = self.speech_pub = None
         self.bridge_clients: dict[str, Any] = {}   # service and action clients by role
@@ -154,6 +155,7 @@ class TextToSpeechNode(DecLifecycleNode):
         return BridgeFiles(load, player, unload, p["bridge_timeout"], p["file_volume"]).sink()
 
     def start(self) -> None:
+        self.synthesis = SynthesisWorker()
         self.queue = SpeechQueue(self._speak)
         self.subs = [
             self.create_subscription(String, self.interface("tts_input"), self._on_text,
@@ -169,6 +171,9 @@ class TextToSpeechNode(DecLifecycleNode):
         if self.queue is not None:
             self.queue.close("text_to_speech deactivated")
             self.queue = None
+        if self.synthesis is not None:
+            self.synthesis.close(timeout=1.0)     # the queue's close already waited for it
+            self.synthesis = None
         for sub in self.subs:
             self.destroy_subscription(sub)
         self.subs = []
@@ -261,7 +266,7 @@ class TextToSpeechNode(DecLifecycleNode):
         self.debug(f"speaking ({utt.source}): {utt.text!r}")
         self.last_utterance = utt
         speak(utt, self.engine, self.sink, Hooks(playback_started=self._playback_started,
-                                                 playback_ended=self._playback_ended))
+                                                 playback_ended=self._playback_ended), worker=self.synthesis)
         self.debug(f"done: {utt.message}")
 
     def _playback_started(self, utt: Utterance) -> None:
