@@ -59,7 +59,7 @@ TICKS_KEPT = 20000          # tick statistics cover the last 400 s at 50 Hz
 
 class BehaviorControllerNode(DecLifecycleNode):
     PARAMETERS = (
-        ParamSpec("scenario_specification", "first_tour", "Mission XML: a path, or a name under config/tour/."),
+        ParamSpec("scenario_specification", "dec_tour", "Mission XML: a path, or a name under config/tour/."),
         ParamSpec("environment_knowledge_base", "dec_environment", "Environment knowledge base: path or name."),
         ParamSpec("culture_knowledge_base", "dec_culture", "Culture knowledge base: path or name."),
         ParamSpec("main_tree", "", "Tree to run (empty: main_tree_to_execute)."),

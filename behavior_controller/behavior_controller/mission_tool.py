@@ -1,6 +1,6 @@
 """Check, export and render missions without ROS:
 
-    python -m behavior_controller.mission_tool check first_tour            # load + validate, print the tree
+    python -m behavior_controller.mission_tool check dec_tour              # load + validate, print the tree
     python -m behavior_controller.mission_tool export dec_tour -o out.xml  # Groot2 XML with TreeNodesModel
     python -m behavior_controller.mission_tool render dec_tour -o tree.png # an image of the tree
 """

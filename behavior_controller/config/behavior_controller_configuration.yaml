@@ -3,7 +3,7 @@
 # interface registry (config/interfaces.yaml).
 behavior_controller:
   ros__parameters:
-    scenario_specification: "first_tour"
+    scenario_specification: "dec_tour"
     environment_knowledge_base: "dec_environment"
     culture_knowledge_base: "dec_culture"
     main_tree: ""

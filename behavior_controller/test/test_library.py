@@ -1,6 +1,7 @@
 """The DEC leaves against a fake host: goals and requests built from ports, success, failure, a server
 that is not up (the leaf fails with an event naming it), cancel on halt, perception conditions, the
-exhibit list leaves and blackboard leaves."""
+exhibit list leaves and blackboard leaves; and the tour mission (config/tour/dec_tour.xml) run to the end
+against a scripted visitor, conversation manager and navigation stack."""
 import math
 from types import SimpleNamespace
 
@@ -141,81 +142,6 @@ def test_failure_missing_server_and_cancel_on_halt(tmp_path):
     assert host.calls[0][1].cancelled and m.root.status == Status.INVALID
 
 
-def _first_tour(main_tree, host):
-    k = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
-    mission = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=k, clock=Clock())).load(
-        TOUR / "first_tour.xml", main_tree=main_tree)
-    mission.blackboard.set("tour_intent", "AFFIRMATIVE")
-    mission.blackboard.set("tour_outcome", "completed")
-    for key, value in k.blackboard_entries().items():
-        mission.blackboard.set(key, value)
-    # a visitor who stays in view and says nothing after the descriptions
-    host.topics.setdefault("faces", (SimpleNamespace(faces=[SimpleNamespace(mutual_gaze=True)]), Clock.t))
-    host.script.setdefault("speech_recognition", (["pending", "succeeded"], SimpleNamespace(transcription=""), ""))
-    return mission, k
-
-
-def _requests(host):
-    """What the mission asked, in order: (role, the request's telling field)."""
-    out = []
-    for role, call in host.calls:
-        r = call.request
-        if role == "navigate":
-            p = r.pose.pose
-            out.append((role, (p.position.x, p.position.y, round(2 * math.atan2(p.orientation.z, p.orientation.w), 4))))
-        elif role == "attention_enabled":
-            out.append((role, r.data))
-        elif role == "attention_mode":
-            out.append((role, r.mode))
-    return out
-
-
-def test_first_tour_drives_to_each_exhibit_with_attention_off(tmp_path):
-    host = FakeHost()
-    mission, k = _first_tour("PresentExhibits", host)
-    assert run(mission, 400) == S
-    asked = _requests(host)
-    navigated = [(i, value) for i, (role, value) in enumerate(asked) if role == "navigate"]
-    # after each exhibit but the last the robot turns round on the spot (to see the visitor who followed)
-    turns = [(i, g) for n, (i, g) in enumerate(navigated) if n and g[:2] == navigated[n - 1][1][:2]]
-    goals = [g for i, g in navigated if (i, g) not in turns]
-    # each exhibit's pose, theta from the knowledge base's degrees in radians
-    assert goals == [(loc.x, loc.y, round(loc.theta, 4)) for loc in k.exhibits()]
-    assert goals[0] == (3.0, 7.6, round(math.pi / 2, 4)) and goals[-1] == (9.9, 3.9, round(3 * math.pi / 2, 4))
-    assert [g for _, g in turns] == [(loc.x, loc.y, round(loc.theta + 3.14159, 4)) for loc in k.exhibits()[:-1]]
-    drives = {i for i, g in navigated if (i, g) not in turns}
-    for i in sorted(drives):                 # attention off before every drive, back on after it
-        assert asked[i - 1] == ("attention_enabled", False) and asked[i + 1] == ("attention_mode", "social")
-        assert asked[i + 2] == ("attention_mode", "location")
-    reached = [m for _, e, m in host.events if e == "exhibit_reached"]
-    assert reached == [loc.description for loc in k.exhibits()]
-    assert [m for _, e, m in host.events if e == "exhibit_presented"] == reached
-
-
-def test_first_tour_skips_an_exhibit_it_cannot_reach_and_returns_to_the_start(tmp_path):
-    host = FakeHost()
-    failed = (["pending", "failed"], NavigateToPose.Result(error_code=9000, error_msg="no path"), "")
-    host.script["navigate"] = failed
-    mission, k = _first_tour("PresentExhibits", host)
-    assert run(mission, 400) == S
-    goals = [value for role, value in _requests(host) if role == "navigate"]
-    assert len(goals) == 2 * len(k.exhibits())                     # two tries each
-    assert [m for _, e, m in host.events if e == "exhibit_skipped"] == \
-        [loc.description for loc in k.exhibits()]
-    assert not [e for e in host.events if e[1] == "exhibit_presented"]
-    assert _requests(host)[-1] == ("attention_mode", "social")     # attention back after the last try
-    host = FakeHost()
-    mission, k = _first_tour("EndTour", host)
-    host.script["speech_recognition"] = (["pending", "succeeded"], SimpleNamespace(transcription="No thanks"), "")
-    host.script["conversation"] = (["pending", "succeeded"], SimpleNamespace(response="Goodbye", intent="NEGATIVE"),
-                                   "")
-    assert run(mission, 200) == S
-    goals = [value for role, value in _requests(host) if role == "navigate"]
-    start = k.start()
-    assert goals == [(start.x, start.y, round(start.theta, 4))]
-    assert ("info", "returned_to_start", "back at the start") in host.events
-
-
 def test_services_and_conditions(tmp_path):
     m, host = build(tmp_path, '<Sequence><SetOvertAttention enabled="false"/><SetOvertAttentionMode mode="seeking"/>'
                               '<StopAnimateBehavior/></Sequence>')
@@ -266,218 +192,310 @@ def test_a_missing_blackboard_entry_fails_the_leaf_with_an_event(tmp_path):
     assert host.events[-1][0] == "error" and "blackboard entry 'never_set' is not set" in host.events[-1][2]
 
 
+# ---------------------------------------------------------------------- the tour mission (dec_tour.xml)
 class TourHost(FakeHost):
-    """A visitor who looks at the robot and answers from ``answers`` (one per listening goal), a conversation
-    manager that answers every prompt, a navigation stack that fails the goals whose (x, y) is in
-    ``unreachable``, and an animation that runs until it is cancelled."""
+    """A visitor who looks at the robot and answers from ``answers`` (one per listening goal; "" is silence),
+    a conversation manager whose intent follows the words (stop, no, yes, anything else a question it
+    answers), a navigation stack that fails the goals whose (x, y) is in ``unreachable``, an animation that
+    runs until it is cancelled. The visitor can vanish from view once an exhibit has been presented
+    (``leaves``), coming back when asked whether they are still there (``comes_back``)."""
 
-    def __init__(self, clock, answers, unreachable=()):
+    def __init__(self, clock, answers, unreachable=(), leaves=False, comes_back=False):
         super().__init__()
         self.clock, self.answers, self.unreachable = clock, list(answers), set(unreachable)
+        self.leaves, self.comes_back, self.gone = leaves, comes_back, False
         self.script["animate"] = (["pending"], None, "")
+        self.values, self.listened = [], 0
+        self.conversation_down = False
 
     def send_goal(self, role, goal):
         if role == "speech_recognition":
+            self.listened += 1
             text = self.answers.pop(0) if self.answers else ""
             self.script[role] = (["pending", "succeeded"], SimpleNamespace(transcription=text), "")
         elif role == "conversation":
+            low = goal.prompt.lower()
+            intent = "STOP" if "stop" in low else "NEGATIVE" if low.startswith("no") else \
+                "AFFIRMATIVE" if "yes" in low else "ASK_EXHIBIT_QUESTION"
             self.script[role] = (["pending", "succeeded"], SimpleNamespace(
-                success=True, response=f"You asked: {goal.prompt}", intent="ASK_EXHIBIT_QUESTION"), "")
+                success=True, response=f"You asked: {goal.prompt}", intent=intent), "")
+            if self.conversation_down:
+                self.script[role] = (["waiting", "unavailable"], None,
+                                     "action server /conversation_manager not available within 5.0 s")
         elif role == "navigate":
             where = (goal.pose.pose.position.x, goal.pose.pose.position.y)
             code = 1 if where in self.unreachable else 0
             self.script[role] = (["pending", "succeeded"], SimpleNamespace(error_code=code, error_msg="blocked"), "")
+        elif role == "tts" and self.comes_back and goal.text == KNOWLEDGE.phrase("still_there"):
+            self.gone = False
         return super().send_goal(role, goal)
 
+    def event(self, level, source, event, message, **values):
+        super().event(level, source, event, message, **values)
+        self.values.append((event, values))
+        if event == "exhibit_presented" and self.leaves:
+            self.gone, self.leaves = True, False
+
     def latest(self, role):
-        if role == "faces":
+        if role == "faces" and not self.gone:
             return SimpleNamespace(faces=[SimpleNamespace(mutual_gaze=True)]), self.clock.t
         return None, -1.0
 
     def said(self):
         return [call.request.text for role, call in self.calls if role == "tts"]
 
-
-def run_dec_tour(host, clock, max_ticks=5000):
-    k = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
-    m = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=k, clock=clock)).load(
-        TOUR / "dec_tour.xml")
-    for key, value in k.blackboard_entries("english").items():
-        m.blackboard.set(key, value)
-    for _ in range(max_ticks):
-        m.root.tick_once()
-        clock.t += 0.02
-        if m.root.status != R:
-            break
-    return m.root.status, k
-
-
-def test_the_dec_tour_mission_runs_to_the_end_with_a_willing_visitor():
-    clock = Clock()
-    answers = ["yes please", "what powers this kiosk"] + ["no"] * 10
-    host = TourHost(clock, answers)
-    status, k = run_dec_tour(host, clock)
-    assert status == S
-    goals = [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in host.calls
-             if r == "navigate"]
-    exhibits = k.exhibits()
-    assert goals == [(e.x, e.y) for e in exhibits] + [(k.start().x, k.start().y)]   # each exhibit, then home
-    points = [(c.request.location_x, c.request.location_y) for r, c in host.calls
-              if r == "gesture" and c.request.gesture_type == "point"]
-    assert points == [pytest.approx(e.target[:2]) for e in exhibits]
-    said = host.said()
-    assert k.phrase("offer_tour") in said and k.phrase("goodbye") in said
-    assert [e.message() for e in exhibits] == [t for t in said if t in {e.message() for e in exhibits}]
-    assert "You asked: what powers this kiosk" in said                     # the answer to the one question
-    assert host.calls[0][0] == "attention_enabled" and host.calls[1][1].cancelled   # animation halted on sight
-    assert len(answers) - len(host.answers) == 1 + len(exhibits)          # the offer, then once per exhibit
-
-
-def test_the_dec_tour_mission_when_the_visitor_declines_or_an_exhibit_cannot_be_reached():
-    clock = Clock()
-    host = TourHost(clock, ["no thank you"])
-    status, k = run_dec_tour(host, clock)
-    assert status == S
-    assert not [r for r, _ in host.calls if r == "navigate"]
-    assert k.phrase("decline") in host.said()
-    assert any(r == "gesture" and c.request.gesture_type == "bow" for r, c in host.calls)
-
-    clock = Clock()
-    exhibits = k.exhibits()
-    host = TourHost(clock, ["yes"] + ["no"] * 10, unreachable=[(exhibits[1].x, exhibits[1].y)])
-    status, _ = run_dec_tour(host, clock)
-    assert status == S
-    goals = [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in host.calls
-             if r == "navigate"]
-    second = (exhibits[1].x, exhibits[1].y)
-    assert goals == [(exhibits[0].x, exhibits[0].y)] + [second] * 3 + [(k.start().x, k.start().y)]  # 3 tries, end
-    assert sum(1 for level, event, _ in host.events if event == "navigation_failed") == 3
-    assert k.phrase("goodbye") in host.said()
-
-
-class FirstTourHost(TourHost):
-    """TourHost for first_tour.xml: the conversation manager's intent follows the words (yes, no, stop), and
-    the visitor can vanish from view once an exhibit has been presented (``leaves``), coming back when asked
-    whether they are still there (``comes_back``)."""
-
-    def __init__(self, clock, answers, leaves=False, comes_back=False):
-        super().__init__(clock, answers)
-        self.leaves, self.comes_back, self.gone = leaves, comes_back, False
-
-    def send_goal(self, role, goal):
-        call = super().send_goal(role, goal)
-        if role == "conversation":
-            low = goal.prompt.lower()
-            intent = "STOP" if "stop" in low else "NEGATIVE" if low.startswith("no") else \
-                "AFFIRMATIVE" if "yes" in low else "ASK_EXHIBIT_QUESTION"
-            call.result = SimpleNamespace(success=True, response=f"You asked: {goal.prompt}", intent=intent)
-        elif role == "tts" and goal.text == "Are you still with me?" and self.comes_back:
-            self.gone = False
-        return call
-
-    def event(self, level, source, event, message, **values):
-        super().event(level, source, event, message, **values)
-        self.values = getattr(self, "values", []) + [(event, values)]
-        if event == "exhibit_presented" and self.leaves:
-            self.gone, self.leaves = True, False
-
-    def latest(self, role):
-        return (None, -1.0) if role == "faces" and self.gone else super().latest(role)
-
     def names(self):
         return [e for _, e, _ in self.events]
 
+    def goals(self):
+        return [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in self.calls
+                if r == "navigate"]
 
-def run_first_tour(host, clock, max_ticks=20000):
-    k = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
-    m = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=k, clock=clock)).load(
-        TOUR / "first_tour.xml")
-    for key, value in k.blackboard_entries("english").items():
-        m.blackboard.set(key, value)
+
+KNOWLEDGE = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
+
+
+def _tour(main_tree, host, clock=None):
+    """dec_tour.xml (or one of its trees) on the fake host, the knowledge base's entries on the blackboard."""
+    mission = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=KNOWLEDGE,
+                                                               clock=clock or Clock())).load(
+        TOUR / "dec_tour.xml", main_tree=main_tree)
+    for key, value in KNOWLEDGE.blackboard_entries("english").items():
+        mission.blackboard.set(key, value)
+    return mission
+
+
+def _requests(host):
+    """What the mission asked, in order: (role, the request's telling field)."""
+    out = []
+    for role, call in host.calls:
+        r = call.request
+        if role == "navigate":
+            p = r.pose.pose
+            out.append((role, (p.position.x, p.position.y, round(2 * math.atan2(p.orientation.z, p.orientation.w), 4))))
+        elif role == "attention_enabled":
+            out.append((role, r.data))
+        elif role == "attention_mode":
+            out.append((role, r.mode))
+    return out
+
+
+def run_tour(host, clock, main_tree="", outcome="", max_ticks=30000):
+    """Tick the mission (or one of its trees, with tour_outcome set) on a clock 20 ms a tick."""
+    m = _tour(main_tree, host, clock)
+    if outcome:
+        m.blackboard.set("tour_outcome", outcome)
     for _ in range(max_ticks):
         m.root.tick_once()
         clock.t += 0.02
         if m.root.status != R:
             break
-    return m.root.status, k
+    return m.root.status
 
 
 def _messages(host, event):
     return [m for _, e, m in host.events if e == event]
 
 
-def test_first_tour_a_willing_visitor_gets_every_exhibit_a_question_and_the_goodbye():
+def test_the_tour_drives_to_each_exhibit_with_attention_off():
     clock = Clock()
-    count = len(KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml").exhibits())
-    host = FirstTourHost(clock, ["yes please"] + [""] * count + ["what powers this kiosk"])   # silent after each
-    status, k = run_first_tour(host, clock)
-    assert status == S
-    assert _messages(host, "exhibit_presented") == [e.description for e in k.exhibits()]
+    host = TourHost(clock, [])
+    assert run_tour(host, clock, "VisitExhibits", "completed") == S
+    asked = _requests(host)
+    navigated = [(i, value) for i, (role, value) in enumerate(asked) if role == "navigate"]
+    # after each exhibit but the last the robot turns round on the spot (to see the visitor who followed)
+    turns = [(i, g) for n, (i, g) in enumerate(navigated) if n and g[:2] == navigated[n - 1][1][:2]]
+    goals = [g for i, g in navigated if (i, g) not in turns]
+    exhibits = KNOWLEDGE.exhibits()
+    # each exhibit's pose, theta from the knowledge base's degrees in radians
+    assert goals == [(loc.x, loc.y, round(loc.theta, 4)) for loc in exhibits]
+    assert [g for _, g in turns] == [(loc.x, loc.y, round(loc.theta + 3.14159, 4)) for loc in exhibits[:-1]]
+    drives = {i for i, g in navigated if (i, g) not in turns}
+    for i in sorted(drives):                 # attention off before every drive, back on after it
+        assert asked[i - 1] == ("attention_enabled", False) and asked[i + 1] == ("attention_mode", "social")
+        assert asked[i + 2] == ("attention_mode", "location")
+    reached = _messages(host, "exhibit_reached")
+    assert reached == [loc.description for loc in exhibits]
+    assert _messages(host, "exhibit_presented") == reached
+
+
+def test_the_tour_skips_an_exhibit_it_cannot_reach_and_returns_to_the_start():
+    exhibits = KNOWLEDGE.exhibits()
+    clock = Clock()
+    host = TourHost(clock, [], unreachable=[(e.x, e.y) for e in exhibits])
+    assert run_tour(host, clock, "VisitExhibits", "completed") == S
+    assert len(host.goals()) == 2 * len(exhibits)                     # two tries each, no turning round
+    assert _messages(host, "exhibit_skipped") == [loc.description for loc in exhibits]
+    assert "exhibit_presented" not in host.names()
+    assert _requests(host)[-1] == ("attention_mode", "social")        # attention back after the last try
+    clock = Clock()
+    host = TourHost(clock, ["No thanks"])
+    assert run_tour(host, clock, "EndTour", "completed") == S
+    start = KNOWLEDGE.start()
+    assert [v for r, v in _requests(host) if r == "navigate"] == [(start.x, start.y, round(start.theta, 4))]
+    assert ("info", "returned_to_start", "back at the start") in host.events
+    assert "question_answered" not in host.names()                    # a no is not a question
+
+
+def test_a_willing_visitor_gets_every_exhibit_questions_answered_the_goodbye_and_the_way_back():
+    clock = Clock()
+    exhibits = KNOWLEDGE.exhibits()
+    # the offer; per exhibit the 3 s listen, then (more to come) the question asked; the last: the listen;
+    # the end of the tour: the last question
+    answers = ["yes please", "", "what powers this kiosk"] + [""] * (2 * (len(exhibits) - 2)) + \
+        ["", "how does mobile money work"]
+    host = TourHost(clock, answers)
+    assert run_tour(host, clock) == S
+    assert host.listened == len(answers) == 1 + 2 * (len(exhibits) - 1) + 1 + 1
+    start = KNOWLEDGE.start()
+    expected = []
+    for n, e in enumerate(exhibits):
+        expected += [(e.x, e.y)] * (2 if n < len(exhibits) - 1 else 1)        # there, then turn round
+    assert host.goals() == expected + [(start.x, start.y)]
+    points = [(c.request.location_x, c.request.location_y) for r, c in host.calls
+              if r == "gesture" and c.request.gesture_type == "point"]
+    assert points == [pytest.approx(e.target[:2]) for e in exhibits]
+    said = host.said()
+    speeches = [e.message() for e in exhibits]
+    assert [t for t in said if t in speeches] == speeches
+    assert said[:3] == [KNOWLEDGE.phrase("greeting"), KNOWLEDGE.phrase("offer_tour"), KNOWLEDGE.phrase("tour_start")]
+    # the question after the first exhibit is answered before the walk to the second
+    first_answer = said.index("You asked: what powers this kiosk")
+    assert said.index(speeches[0]) < first_answer < said.index(speeches[1])
+    assert said.count(KNOWLEDGE.utility_phrase(5)) == len(exhibits) - 1
+    end = said.index(KNOWLEDGE.utility_phrase(4))
+    assert said[end:] == [KNOWLEDGE.utility_phrase(4), KNOWLEDGE.phrase("last_question"),
+                          "You asked: how does mobile money work", KNOWLEDGE.phrase("goodbye")]
+    assert _messages(host, "question_answered") == ["what powers this kiosk", "how does mobile money work"]
     assert _messages(host, "visitor_intent") == ["AFFIRMATIVE"]
-    said = host.said()
-    assert k.phrase("goodbye") in said and "That was our last exhibit." in said
-    assert "You asked: what powers this kiosk" in said
-    assert "visitor_lost" not in host.names() and host.names()[-1] == "tour_finished"
+    names = host.names()
+    assert "visitor_lost" not in names and names[-1] == "tour_finished"
+    assert names.index("returned_to_start") > names.index("question_answered")
+    assert host.calls[0][0] == "attention_enabled" and host.calls[0][1].request.data is True
+    assert [c for r, c in host.calls if r == "animate"][0].cancelled               # animation halted on sight
     modes = [values.get("mode") for event, values in host.values if event == "attention_mode"]
-    assert modes[:2] == ["scanning", "social"] and "location" in modes
+    assert modes[:3] == ["scanning", "seeking", "social"] and "location" in modes
     located = [values for event, values in host.values if event == "attention_mode" and "x" in values]
-    assert located and all(v["mode"] == "location" for v in located)
+    assert len(located) == len(exhibits) and all(v["mode"] == "location" for v in located)
 
 
-def test_first_tour_a_declining_visitor_gets_a_polite_goodbye_without_the_end_of_tour():
-    for answer in ("no thank you", "stop"):
-        clock = Clock()
-        host = FirstTourHost(clock, [answer])
-        status, k = run_first_tour(host, clock)
-        assert status == S, answer
-        said = host.said()
-        assert not [r for r, _ in host.calls if r == "navigate"], answer
-        assert any(t.startswith("No problem") and "Goodbye" in t for t in said), said
-        assert "That was our last exhibit." not in said and "Do you have a question for me?" not in said
-        assert k.phrase("goodbye") not in said and host.names()[-1] == "tour_finished"
-
-
-def test_first_tour_stop_after_an_exhibit_ends_the_tour_politely():
+def test_a_question_in_the_listen_after_a_description_is_answered_at_once():
     clock = Clock()
-    host = FirstTourHost(clock, ["yes please", "stop please, I have to go"])
-    status, k = run_first_tour(host, clock)
-    assert status == S
-    assert _messages(host, "exhibit_presented") == [k.exhibits()[0].description]
-    assert _messages(host, "visitor_intent") == ["AFFIRMATIVE", "STOP"]
+    host = TourHost(clock, ["yes", "how far can the drone fly"])
+    assert run_tour(host, clock) == S
     said = host.said()
-    assert any("stop here" in t and "Goodbye" in t for t in said), said
-    assert "That was our last exhibit." not in said and "Do you have a question for me?" not in said
-    goals = [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in host.calls
-             if r == "navigate"]
-    assert goals[-1] == (k.start().x, k.start().y) and len(goals) == 2       # the exhibit, then home
-    assert host.names()[-1] == "tour_finished"
+    speeches = [e.message() for e in KNOWLEDGE.exhibits()]
+    answer = said.index("You asked: how far can the drone fly")
+    assert said.index(speeches[0]) < answer < said.index(speeches[1])
+    assert KNOWLEDGE.utility_phrase(5) not in said[:said.index(speeches[1])]     # not asked again
+    assert _messages(host, "question_answered") == ["how far can the drone fly"]
 
 
-def test_first_tour_a_visitor_who_leaves_is_sought_once_then_the_tour_ends():
+def test_a_bare_yes_to_the_question_gets_a_go_ahead():
     clock = Clock()
-    host = FirstTourHost(clock, ["yes please"], leaves=True)
-    status, k = run_first_tour(host, clock)
-    assert status == S
-    assert _messages(host, "exhibit_presented") == [k.exhibits()[0].description]
+    host = TourHost(clock, ["yes", "", "yes I do", "what is mobile money"])
+    assert run_tour(host, clock) == S
+    said = host.said()
+    go = said.index(KNOWLEDGE.phrase("go_ahead"))
+    assert said[go + 1] == "You asked: what is mobile money"
+    assert _messages(host, "question_answered") == ["what is mobile money"]
+
+
+def test_a_declining_visitor_gets_the_decline_and_a_bow():
+    for answer, intent in (("no thank you", "NEGATIVE"), ("stop", "STOP")):
+        clock = Clock()
+        host = TourHost(clock, [answer])
+        assert run_tour(host, clock) == S, answer
+        said = host.said()
+        assert not host.goals(), answer
+        assert said[-1] == KNOWLEDGE.phrase("decline"), said
+        assert any(r == "gesture" and c.request.gesture_type == "bow" for r, c in host.calls)
+        assert KNOWLEDGE.utility_phrase(4) not in said and KNOWLEDGE.phrase("goodbye") not in said
+        assert _messages(host, "visitor_intent") == [intent] and host.names()[-1] == "tour_finished"
+
+
+def test_silence_is_asked_again_then_taken_as_a_yes():
+    clock = Clock()
+    host = TourHost(clock, ["", "sure, yes"])
+    assert run_tour(host, clock) == S
+    said = host.said()
+    assert said[1:4] == [KNOWLEDGE.phrase("offer_tour"), KNOWLEDGE.utility_phrase(6), KNOWLEDGE.phrase("offer_tour")]
+    assert _messages(host, "visitor_intent") == ["AFFIRMATIVE"]
+    clock = Clock()
+    host = TourHost(clock, [])                      # never a word
+    assert run_tour(host, clock) == S
+    assert "visitor_intent" not in host.names() and "question_answered" not in host.names()
+    assert _messages(host, "exhibit_presented") == [e.description for e in KNOWLEDGE.exhibits()]
+    assert host.said()[-1] == KNOWLEDGE.phrase("goodbye")
+
+
+def test_without_the_conversation_manager_the_yes_words_decide():
+    for answer, presented in (("yes please", True), ("no thanks", False)):
+        clock = Clock()
+        host = TourHost(clock, [answer, "what is this"])
+        host.conversation_down = True
+        assert run_tour(host, clock) == S, answer
+        assert _messages(host, "visitor_intent") == ["AFFIRMATIVE" if presented else "NEGATIVE"]
+        assert bool(_messages(host, "exhibit_presented")) is presented
+        assert "question_answered" not in host.names()                # nothing to answer with
+        assert ("warn", "server_problem", "action server /conversation_manager not available within 5.0 s") \
+            in host.events
+
+
+def test_stop_after_an_exhibit_ends_the_tour_politely():
+    for answers in (["yes please", "stop please, I have to go"],      # in the listen after the description
+                    ["yes please", "", "stop"]):                       # as the answer to "do you have a question"
+        clock = Clock()
+        host = TourHost(clock, answers)
+        assert run_tour(host, clock) == S
+        first = KNOWLEDGE.exhibits()[0]
+        assert _messages(host, "exhibit_presented") == [first.description]
+        assert _messages(host, "visitor_intent") == ["AFFIRMATIVE", "STOP"]
+        said = host.said()
+        assert said[-1] == KNOWLEDGE.phrase("stopped"), said
+        assert KNOWLEDGE.utility_phrase(4) not in said and KNOWLEDGE.phrase("last_question") not in said
+        start = KNOWLEDGE.start()
+        assert host.goals() == [(first.x, first.y), (start.x, start.y)]    # the exhibit, then home
+        assert host.names()[-2:] == ["returned_to_start", "tour_finished"]
+
+
+def test_a_visitor_who_leaves_is_sought_once_then_the_tour_ends():
+    clock = Clock()
+    host = TourHost(clock, ["yes please"], leaves=True)
+    assert run_tour(host, clock) == S
+    assert _messages(host, "exhibit_presented") == [KNOWLEDGE.exhibits()[0].description]
     names = host.names()
     assert names.index("visitor_lost") < names.index("visitor_reengagement") < names.index("visitor_gone")
     assert ("warn", "visitor_lost", "the visitor is no longer seen") in host.events
     said = host.said()
-    assert said.count("Are you still with me?") == 1 and any("Goodbye" in t for t in said)
-    assert "That was our last exhibit." not in said and names[-1] == "tour_finished"
+    assert said.count(KNOWLEDGE.phrase("still_there")) == 1 and said[-1] == KNOWLEDGE.phrase("visitor_gone")
+    assert KNOWLEDGE.utility_phrase(4) not in said and names[-2:] == ["returned_to_start", "tour_finished"]
     asked = [c.request.mode for r, c in host.calls if r == "attention_mode"]
-    assert "seeking" in asked
+    assert asked[asked.index("seeking", 2):][:2] == ["seeking", "social"]
 
 
-def test_first_tour_a_visitor_won_back_continues_the_tour():
+def test_a_visitor_won_back_continues_the_tour():
     clock = Clock()
-    host = FirstTourHost(clock, ["yes please"], leaves=True, comes_back=True)
-    status, k = run_first_tour(host, clock)
-    assert status == S
-    assert _messages(host, "exhibit_presented") == [e.description for e in k.exhibits()]
+    host = TourHost(clock, ["yes please"], leaves=True, comes_back=True)
+    assert run_tour(host, clock) == S
+    assert _messages(host, "exhibit_presented") == [e.description for e in KNOWLEDGE.exhibits()]
     names = host.names()
     assert names.count("visitor_lost") == 1 and "visitor_reengaged" in names and "visitor_gone" not in names
-    assert k.phrase("goodbye") in host.said()
+    assert KNOWLEDGE.phrase("goodbye") in host.said()
+
+
+def test_an_unreachable_exhibit_is_skipped_and_the_tour_goes_on():
+    clock = Clock()
+    exhibits = KNOWLEDGE.exhibits()
+    host = TourHost(clock, ["yes"], unreachable=[(exhibits[1].x, exhibits[1].y)])
+    assert run_tour(host, clock) == S
+    goals = host.goals()
+    first, second, third = ((e.x, e.y) for e in exhibits[:3])
+    assert goals[:5] == [first, first, second, second, third]       # there, turn; two tries; the next one
+    assert sum(1 for _, event, _ in host.events if event == "navigation_failed") == 2
+    assert _messages(host, "exhibit_skipped") == [exhibits[1].description]
+    assert _messages(host, "exhibit_presented") == [e.description for e in exhibits if e is not exhibits[1]]
+    assert KNOWLEDGE.phrase("goodbye") in host.said()
 
 
 def test_is_visitor_present_needs_a_fresh_face(tmp_path):

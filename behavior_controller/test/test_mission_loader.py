@@ -1,6 +1,8 @@
 """Loading BT.CPP v4 missions: the shipped ones load (under 200 ms), SubTree remapping and _autoremap,
 include, TreeNodesModel defaults; broken missions are refused with file, line and node path."""
 
+import xml.etree.ElementTree as ET
+
 import pytest
 from py_trees.common import Status
 
@@ -23,17 +25,30 @@ def write(tmp_path, body, name="m.xml", main="Main"):
     return path
 
 
-@pytest.mark.parametrize("mission", ["first_tour.xml", "dec_tour.xml"])
+@pytest.mark.parametrize("mission", sorted(p.name for p in TOUR.glob("*.xml") if p.name != "dec_tour_nodes.xml"))
 def test_shipped_missions_load(mission):
     """(How fast they load is the benchmark's: bench_behavior_controller.py.)"""
     m = loader().load(TOUR / mission)
     ids = {getattr(n, "node_id", "") for n in m.nodes()}
     assert {"Parallel", "SubTree", "TTS", "Gesture"} <= ids
-    if mission == "dec_tour.xml":
-        assert {"Navigate", "GetVisitorResponse", "ConversationManager", "RetryUntilSuccessful", "Fallback"} <= ids
-        assert len(m.files) == 2                                     # the include was read
     text = render_ascii(m.root)
     assert "(SubTree DetectVisitor)" in text
+
+
+def test_the_tour_mission_uses_the_dec_library_and_its_model():
+    m = loader().load(TOUR / "dec_tour.xml")
+    ids = {getattr(n, "node_id", "") for n in m.nodes()}
+    assert {"Navigate", "GetVisitorResponse", "ConversationManager", "RetryUntilSuccessful", "Fallback",
+            "IsVisitorPresent", "SetOvertAttentionMode", "KeepRunningUntilFailure", "Switch3"} <= ids
+    assert len(m.files) == 2                                     # the include was read
+    # the TreeNodesModel declares every library node the mission uses, with the library's defaults
+    registry = Registry(DEC_LIBRARY)
+    model = {el.get("ID"): {p.get("name"): p.get("default") for p in el}
+             for el in ET.parse(TOUR / "dec_tour_nodes.xml").getroot().find("TreeNodesModel")}
+    for node_id in sorted(ids & set(DEC_LIBRARY)):
+        ports = registry.specs[node_id].ports
+        assert model.get(node_id) == {name: None if port.default is None else str(port.default)
+                                      for name, port in ports.items()}, node_id
 
 
 def test_subtree_remapping_autoremap_and_literals(tmp_path):

@@ -89,5 +89,5 @@ nodes:
     package: behavior_controller
     executable: behavior_controller
     params_files: [behavior_controller_configuration.yaml]
-    parameters: {scenario_specification: first_tour, exit_when_done: true}
+    parameters: {scenario_specification: dec_tour, exit_when_done: true}
     ends_launch: true

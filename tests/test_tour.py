@@ -1,12 +1,13 @@
-"""The simulated tour end to end, through the same launch profile as `make tour` (tour_sim), with a
-one-exhibit environment knowledge base so it stays short: every node comes up, the running graph matches
-the interface registry (`dec graph check --profile tour_sim`), tf connects the map to the head camera
-(`dec tf echo`), the mission greets, drives to each exhibit (localised on the laser: the simulator's true
-pose, read here by the test alone, is within the goal tolerance where the navigator reported success),
-points at and describes it, drives back to the start, says goodbye and ends the launch with exit 0; on
-the way it asks whether the visitor wants a tour and routes on the intent of the spoken answer, and
-answers the visitor's question at the end; the run folder keeps the TourEvents, the transcript, the
-summary and the robot's audio."""
+"""The simulated tour end to end: the mission of `make tour` (config/tour/dec_tour.xml) through the same
+launch profile (tour_sim), with a one-exhibit environment knowledge base so it stays short: every node
+comes up, the running graph matches the interface registry (`dec graph check --profile tour_sim`), tf
+connects the map to the head camera (`dec tf echo`), the mission greets, drives to each exhibit (localised
+on the laser: the simulator's true pose, read here by the test alone, is within the goal tolerance where
+the navigator reported success), points at and describes it, drives back to the start, says goodbye and
+ends the launch with exit 0; on the way it asks whether the visitor wants a tour and routes on the intent
+of the spoken answer (speech_event, conversation_manager), and answers the visitor's question at the end
+of the tour from the knowledge base; the run folder keeps the TourEvents, the transcript, the summary and
+the robot's audio."""
 import json
 import math
 import subprocess
@@ -42,7 +43,7 @@ def _why(run_dir) -> str:
     return "\n--- behavior_controller ---\n" + "\n".join(lines)
 
 
-def test_first_tour_runs_to_the_end(tmp_path):
+def test_the_tour_runs_to_the_end(tmp_path):
     env = yaml.safe_load((config_dir() / "tour" / "dec_environment.yaml").read_text())
     env["tour_specification"] = [1, 2]          # one exhibit: there and back to the start
     kb = tmp_path / "short_environment.yaml"
@@ -64,7 +65,7 @@ def test_first_tour_runs_to_the_end(tmp_path):
     reader = threading.Thread(target=read, daemon=True)
     reader.start()
     harness = RosHarness()
-    probe = harness.make_node("first_tour_probe")
+    probe = harness.make_node("tour_probe")
     truth = {"pose": None}
     reached = []                  # (navigation_succeeded event, the true pose then)
     probe.create_subscription(Odometry, "/sim/robot_pose", lambda m: truth.__setitem__("pose", m.pose.pose),
@@ -108,8 +109,11 @@ def test_first_tour_runs_to_the_end(tmp_path):
     intents = [e["message"] for e in events if e["event"] == "visitor_intent"]
     assert intents == ["AFFIRMATIVE"], [e for e in events if e["event"] in ("visitor_speech", "visitor_intent")]
     assert any(e["event"] == "visitor_speech" for e in events)        # (tiny.en may mishear "tour")
-    # and their question at the end was answered from the knowledge base
-    assert [e["message"] for e in events if e["event"] == "question_answered"], _why(run_dir)
+    # and their question at the end was answered from the knowledge base: the answer was spoken next
+    asked = [i for i, e in enumerate(events) if e["event"] == "question_answered"]
+    assert asked, _why(run_dir)
+    answer = next((e["message"] for e in events[asked[0]:] if e["event"] == "robot_speech"), "")
+    assert answer and "goodbye" not in answer.lower(), (answer, _why(run_dir))
     presented = [e["message"] for e in events if e["event"] == "exhibit_presented"]
     assert presented == ["Smart farming kiosk"]
     # driven to each exhibit's pose and back to the start (theta: the knowledge base's degrees in radians)
