@@ -17,8 +17,9 @@ from dec_launch.tour_scenarios import (
     scenario_tests,
 )
 
-pytestmark = pytest.mark.process
-IN_MAKE_TEST = ("visitor_declines", "visitor_never_answers")   # short: no exhibit, or no waiting for speech
+# a tour takes minutes on a loaded machine: more than the suite's 300 s per test
+pytestmark = [pytest.mark.process, pytest.mark.timeout(900)]
+IN_MAKE_TEST = ("visitor_declines", "visitor_never_answers")   # short: no exhibit, or no speech to recognise
 
 
 def _run_dir(name: str, tmp_path: Path) -> Path:

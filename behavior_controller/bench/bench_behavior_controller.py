@@ -1,5 +1,5 @@
 """Benchmark: mission load time (the DEC tour, with its include and TreeNodesModel), and the tree's tick
-period p50 / p99 / jitter at 50 Hz while the first tour runs with the whole simulated system (tour_sim,
+period p50 / p99 / jitter at 50 Hz while the tour runs with the whole simulated system (tour_sim,
 three exhibits) on this machine.
 
 The tick period's tail is mostly the machine's: a thread that sleeps until a deadline wakes late when the
@@ -97,8 +97,8 @@ def tour_ticks() -> tuple[dict, dict]:
         try:
             proc = subprocess.run([sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet",
                                    "--run-dir", str(run), "--set",
-                                   f"behavior_controller.environment_knowledge_base={kb}", "--duration", "240"],
-                                  capture_output=True, text=True, timeout=300)
+                                   f"behavior_controller.environment_knowledge_base={kb}", "--duration", "420"],
+                                  capture_output=True, text=True, timeout=480)
         finally:
             reference.terminate()
             reference.wait(10)

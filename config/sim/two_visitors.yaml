@@ -36,4 +36,5 @@ test:
     intents: [AFFIRMATIVE]
     presented: ["Smart farming kiosk", "Drone delivery model"]
     events: [visitor_discovered, question_answered, tour_finished]
+    answered: ["mobile money"]          # the second visitor's question, after an exhibit or at the end
     robot_says: ["mobile money"]

@@ -24,4 +24,6 @@ test:
     intents: [AFFIRMATIVE]
     presented: ["Smart farming kiosk", "Drone delivery model"]
     events: [visitor_discovered, visitor_speech, question_answered, tour_finished]
-    robot_says: ["mobile money"]        # the answer comes from the knowledge base
+    # asked "Do you have a question?" after the first exhibit, answered from the knowledge base
+    answered: ["mobile money"]
+    robot_says: ["mobile money"]

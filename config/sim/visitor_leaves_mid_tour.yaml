@@ -23,4 +23,4 @@ test:
     intents: [AFFIRMATIVE]
     presented: {max: 1}                 # the tour stops once the visitor has gone
     events: [visitor_lost, visitor_reengagement, tour_finished]
-    robot_says: ["goodbye"]
+    robot_says: ["are you still with me", "you had to go"]

@@ -14,7 +14,8 @@ test:
   tour: [1, 2, 4]
   expect:
     status: SUCCESS
-    intents: []                 # nothing heard, nothing to classify: the mission takes silence as a yes
+    intents: []                 # nothing heard, nothing to classify: asked again, then silence is a yes
     presented: ["Smart farming kiosk", "Drone delivery model"]
     events: [visitor_discovered, tour_finished]
     absent: [visitor_speech, question_answered]
+    robot_says: ["did not catch that", "goodbye"]

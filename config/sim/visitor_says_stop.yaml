@@ -24,4 +24,4 @@ test:
     intents: [AFFIRMATIVE, STOP]
     presented: ["Smart farming kiosk"]
     events: [tour_finished]
-    robot_says: ["goodbye"]
+    robot_says: ["we will stop here"]

@@ -9,6 +9,9 @@ exhibits of the environment knowledge base, so it stays short), what the run nee
   presented: [name, ...]          the exhibit_presented messages, in order; or {min: n} / {max: n}
   events: [tour_finished, ...]    events that must occur
   absent: [question_answered]     events that must not occur
+  answered: ["mobile money"]      questions answered during the tour (after an exhibit or at its end): each
+                                  phrase is in the heard question of a question_answered event that comes
+                                  after an exhibit_presented, and the robot spoke after it
   robot_says: ["goodbye"]         phrases some robot_speech contains (case-insensitive)
   errors: false                   whether error-level events are allowed (default false)
 """
@@ -27,7 +30,7 @@ import yaml
 
 from dec_common.paths import config_dir
 
-EXPECT_KEYS = {"status", "intents", "presented", "events", "absent", "robot_says", "errors"}
+EXPECT_KEYS = {"status", "intents", "presented", "events", "absent", "robot_says", "answered", "errors"}
 
 
 class ScenarioSpecError(ValueError):
@@ -121,6 +124,7 @@ def check_outcome(events: list[dict], expect: dict[str, Any]) -> list[str]:
     present = [name for name in expect.get("absent", []) if name in names]
     if present:
         problems.append(f"unexpected event(s) {present}")
+    problems += _unanswered(events, expect.get("answered", []))
     said = " | ".join(e.get("message", "") for e in events if e.get("event") == "robot_speech").lower()
     unsaid = [phrase for phrase in expect.get("robot_says", []) if phrase.lower() not in said]
     if unsaid:
@@ -130,6 +134,22 @@ def check_outcome(events: list[dict], expect: dict[str, Any]) -> list[str]:
         if errors:
             problems.append(f"error events {errors[:5]}")
     return problems
+
+
+def _unanswered(events: list[dict], phrases: list[str]) -> list[str]:
+    """The phrases no question answered after an exhibit (with robot speech after it) contains."""
+    first = next((i for i, e in enumerate(events) if e.get("event") == "exhibit_presented"), None)
+    answered = []
+    for i, e in enumerate(events):
+        if e.get("event") != "question_answered" or first is None or i < first:
+            continue
+        if any(later.get("event") == "robot_speech" for later in events[i + 1:]):
+            answered.append(str(e.get("message", "")).lower())
+    missing = [p for p in phrases if not any(p.lower() in question for question in answered)]
+    if not missing:
+        return []
+    heard = [e.get("message") for e in events if e.get("event") == "question_answered"]
+    return [f"no question with {missing} answered after an exhibit (answered: {heard})"]
 
 
 def profile_has_navigation(profile: str = "tour_sim") -> bool:
@@ -158,7 +178,7 @@ class ScenarioRun:
     events: list[dict]
 
 
-def run_scenario(test: ScenarioTest, run_dir: Path, duration: float = 300.0, env: Optional[dict] = None,
+def run_scenario(test: ScenarioTest, run_dir: Path, duration: float = 480.0, env: Optional[dict] = None,
                  extra_sets: tuple[str, ...] = ()) -> ScenarioRun:
     """Run the tour_sim profile with the scenario's visitors and tour until the mission ends the launch."""
     run_dir = Path(run_dir)

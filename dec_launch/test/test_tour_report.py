@@ -267,6 +267,18 @@ def test_scenario_outcome_checker():
     assert check_outcome(errors, {"errors": True}) == []
 
 
+def test_scenario_outcome_checker_questions_answered_during_the_tour():
+    asked = ("info", "question_answered", "Well, how does mobile money work?", {})
+    answer = ("info", "robot_speech", "Mobile money lets you pay with your phone.", {})
+    presented = ("info", "exhibit_presented", "Smart farming kiosk", {})
+    assert check_outcome(_events(presented, asked, answer), {"answered": ["mobile money"]}) == []
+    for events in (_events(asked, answer, presented),          # before any exhibit: the offer, not a question
+                   _events(presented, asked),                   # never answered aloud
+                   _events(presented, ("info", "question_answered", "what is a drone", {}), answer)):
+        problems = check_outcome(events, {"answered": ["mobile money"]})
+        assert len(problems) == 1 and "no question with ['mobile money'] answered after an exhibit" in problems[0]
+
+
 def test_every_scenario_test_section_loads():
     names = scenario_tests()
     assert {"visitor_declines", "visitor_never_answers", "visitor_accepts_and_asks", "visitor_leaves_mid_tour",
