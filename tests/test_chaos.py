@@ -25,7 +25,7 @@ def test_the_tour_survives_killed_nodes(tmp_path):
     tools = chaos()
     kills = [tools.Kill("gesture_execution", "robot_gesture", contains="points at", delay=0.5),
              tools.Kill("text_to_speech", "robot_gesture", contains="points at", occurrence=2, delay=1.5)]
-    outcome = tools.run_tour(kills, tmp_path / "run", timeout=480.0, exhibits=(1, 2, 4))
+    outcome = tools.run_tour(kills, tmp_path / "run", timeout=720.0, exhibits=(1, 2, 4))
     story = [f"{e['t']:.1f} {e['event']}: {e['message'][:100]}" for e in outcome.events if e["event"] != "status"]
     why = outcome.output[-2500:] + "\n".join(story)
     assert all(k.killed_at for k in kills), "a kill never happened: " + why

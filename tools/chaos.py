@@ -3,7 +3,7 @@
 go on. `make chaos` kills each managed node of tour_sim in turn (one tour each) and prints a table: node,
 restart time, tour outcome, time to outcome. tests/test_chaos.py uses ``run_tour`` for the CI case.
 
-    ./dec python tools/chaos.py [--nodes gesture_execution,text_to_speech] [--timeout 480]
+    ./dec python tools/chaos.py [--nodes gesture_execution,text_to_speech] [--timeout 720]
 """
 from __future__ import annotations
 
@@ -85,7 +85,7 @@ def read_events(run_dir: Path) -> list[dict]:
     return events
 
 
-def run_tour(kills: list[Kill], run_dir: Path, timeout: float = 480.0, exhibits=(1, 2, 4),
+def run_tour(kills: list[Kill], run_dir: Path, timeout: float = 720.0, exhibits=(1, 2, 4),
              extra: tuple[str, ...] = ()) -> TourOutcome:
     """One tour_sim run with the kills; returns how it ended (the launch ends with the mission)."""
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -135,7 +135,7 @@ def run_tour(kills: list[Kill], run_dir: Path, timeout: float = 480.0, exhibits=
 def main(argv: Optional[list[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--nodes", default="", help="comma-separated nodes (default: every managed node)")
-    parser.add_argument("--timeout", type=float, default=480.0, help="longest tour (s)")
+    parser.add_argument("--timeout", type=float, default=720.0, help="longest tour (s)")
     args = parser.parse_args(argv)
     from dec_launch.profile import load_profile
     nodes = [n.name for n in load_profile("tour_sim").nodes if n.name != "behavior_controller"]

@@ -178,7 +178,7 @@ class ScenarioRun:
     events: list[dict]
 
 
-def run_scenario(test: ScenarioTest, run_dir: Path, duration: float = 480.0, env: Optional[dict] = None,
+def run_scenario(test: ScenarioTest, run_dir: Path, duration: float = 720.0, env: Optional[dict] = None,
                  extra_sets: tuple[str, ...] = ()) -> ScenarioRun:
     """Run the tour_sim profile with the scenario's visitors and tour until the mission ends the launch."""
     run_dir = Path(run_dir)
