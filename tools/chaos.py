@@ -92,7 +92,9 @@ def run_tour(kills: list[Kill], run_dir: Path, timeout: float = 720.0, exhibits=
     kb = short_environment(run_dir.parent if run_dir.parent.exists() else run_dir, exhibits)
     command = [sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir", str(run_dir),
                "--set", f"behavior_controller.environment_knowledge_base={kb}", "--set", "naoqi_bridge.camera_fps=10.0",
-               "--duration", str(timeout - 20), *extra]
+               "--duration", str(timeout - 20),
+               "--transition-timeout", "60",      # a loaded machine: a node may take long to configure
+               *extra]
     t0 = time.monotonic()
     proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     lines: list[str] = []
