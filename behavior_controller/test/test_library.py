@@ -498,6 +498,25 @@ def test_an_unreachable_exhibit_is_skipped_and_the_tour_goes_on():
     assert KNOWLEDGE.phrase("goodbye") in host.said()
 
 
+def test_after_a_skipped_exhibit_the_visitor_check_waits_for_the_next_presentation():
+    class Host(TourHost):           # out of view from the skip until the robot asks them to follow again
+        def event(self, level, source, event, message, **values):
+            super().event(level, source, event, message, **values)
+            self.gone = self.gone or event == "exhibit_skipped"
+
+        def send_goal(self, role, goal):
+            if role == "tts" and goal.text == KNOWLEDGE.utility_phrase(1):
+                self.gone = False
+            return super().send_goal(role, goal)
+
+    clock = Clock()
+    exhibits = KNOWLEDGE.exhibits()
+    host = Host(clock, ["yes"], unreachable=[(exhibits[1].x, exhibits[1].y)])
+    assert run_tour(host, clock) == S
+    assert "visitor_lost" not in host.names()
+    assert _messages(host, "exhibit_presented") == [e.description for e in exhibits if e is not exhibits[1]]
+
+
 def test_is_visitor_present_needs_a_fresh_face(tmp_path):
     clock = Clock()
     m, host = build(tmp_path, '<IsVisitorPresent timeout="2" max_age="1.0"/>', clock=clock)

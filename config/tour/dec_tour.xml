@@ -127,9 +127,10 @@
               <SubTree ID="PresentExhibit" _autoremap="true"/>
               <LogEvent level="warn" event="exhibit_skipped" message="{exhibit_name}"/>
             </IfThenElse>
-            <!-- before the next exhibit: is the visitor still with us? -->
+            <!-- before the next exhibit: is the visitor still with us? (after a skipped exhibit the robot is
+                 not where the visitor expects it: the check waits for the next presentation) -->
             <IfThenElse>
-              <ScriptCondition code="remaining > 0"/>
+              <ScriptCondition code="remaining > 0 &amp;&amp; at_exhibit == 'yes'"/>
               <SubTree ID="KeepVisitor" _autoremap="true"/>
               <AlwaysSuccess/>
             </IfThenElse>
@@ -218,22 +219,18 @@
     </Sequence>
   </BehaviorTree>
 
-  <!-- the engaged visitor must still be seen. A visitor who follows stands behind the robot at an exhibit,
+  <!-- (at an exhibit) the engaged visitor must still be seen. A visitor who follows stands behind the robot,
        so it first turns round on the spot (attention stays social). Then a face within the last second,
        waiting up to 4 s; if not: visitor_lost, one re-engagement try (seek, ask, wait for mutual gaze), and
        the subtree fails when the visitor does not come back (tour_outcome visitor_gone) -->
   <BehaviorTree ID="KeepVisitor">
     <Sequence>
-      <IfThenElse>
-        <ScriptCondition code="at_exhibit == 'yes'"/>
-        <ForceSuccess>
-          <Sequence name="TurnToVisitor">
-            <Script code="facing_back := exhibit_goal_theta + 3.14159"/>
-            <Navigate goal_x="{exhibit_goal_x}" goal_y="{exhibit_goal_y}" goal_theta="{facing_back}"/>
-          </Sequence>
-        </ForceSuccess>
-        <AlwaysSuccess/>
-      </IfThenElse>
+      <ForceSuccess>
+        <Sequence name="TurnToVisitor">
+          <Script code="facing_back := exhibit_goal_theta + 3.14159"/>
+          <Navigate goal_x="{exhibit_goal_x}" goal_y="{exhibit_goal_y}" goal_theta="{facing_back}"/>
+        </Sequence>
+      </ForceSuccess>
       <Fallback>
         <IsVisitorPresent timeout="4" max_age="1.0"/>
         <Sequence name="Reengage">
