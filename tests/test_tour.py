@@ -52,7 +52,8 @@ def test_the_tour_runs_to_the_end(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir", str(run_dir),
          "--set", f"behavior_controller.environment_knowledge_base={kb}",
-         "--set", "naoqi_bridge.camera_fps=10.0", "--duration", "480"],
+         "--set", "naoqi_bridge.camera_fps=10.0", "--duration", "480",
+         "--transition-timeout", "60"],     # a loaded machine: speech_event's models take a while to load
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=ros_env())
     lines, up = [], threading.Event()
 
