@@ -9,9 +9,9 @@ targets for nodes with no active goal (gestures, speech synthesis, animation: un
 there; the attention controller's and the simulator's hold in both windows.
 
 Beside each node runs its floor: an empty rclpy lifecycle node with the same subscriptions (topics, types
-and QoS read from the live graph) and callbacks that do nothing, spun the same way (dec_common's
-DecExecutor). Its CPU is what the middleware alone costs for that node's inputs on this machine, its RSS what
-an rclpy process costs before any module code. The subscriptions are read from the graph once, when the
+and QoS read from the live graph) and callbacks that do nothing, spun the same way (dec_common.floor_node).
+Its CPU is what the middleware alone costs for that node's inputs on this machine, its RSS what an rclpy
+process costs before any module code. The subscriptions are read from the graph once, when the
 window opens: a node that subscribes only during goals (OnDemandSubscription) gets a floor with them if a
 goal runs at that moment, so its floor can exceed its own average (each floor's topics are in the JSON).
 The table puts each node's floor beside its target; a node over its target but near its floor is bound by
@@ -40,6 +40,7 @@ from typing import Callable, Optional
 
 import yaml
 
+from dec_common.floor_node import floor_command, node_subscriptions
 from dec_common.paths import config_dir
 
 BENCH_TIMEOUT_S = 1200   # an idle window, then the tour, each with its start-up (and one retry)
@@ -141,72 +142,14 @@ class Tracked:
         return sum(last - start for start, last in self.pids.values())
 
 
-# ---------------------------------------------------------------------- the floor node
-def floor_node(name: str, subscriptions_json: str) -> None:
-    """An empty lifecycle node with the given subscriptions, spun as every pepper-tour node is."""
-    import rclpy
-    from rclpy.executors import ExternalShutdownException
-    from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-
-    from dec_common.executor import DecExecutor
-    from dec_common.messages import get_interface
-
-    subscriptions = json.loads(subscriptions_json)
-
-    class FloorNode(LifecycleNode):
-        def on_activate(self, state):
-            self.subs = []
-            for topic, type_name, reliable, transient, depth in subscriptions:
-                qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=max(1, depth),
-                                 reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-                                 durability=(DurabilityPolicy.TRANSIENT_LOCAL if transient
-                                             else DurabilityPolicy.VOLATILE))
-                self.subs.append(self.create_subscription(get_interface(type_name), topic, lambda m: None, qos))
-            return TransitionCallbackReturn.SUCCESS
-
-    rclpy.init()
-    node = FloorNode(name)
-    node.trigger_configure()
-    node.trigger_activate()
-    executor = DecExecutor()
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-
-
+# ---------------------------------------------------------------------- the floors
 def graph_subscriptions(node_names: list[str], settle: float = 6.0) -> dict[str, list]:
     """Each node's subscriptions from the live graph: [topic, type, reliable, transient_local, depth]."""
-    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
-
     from dec_launch.graph import CliNode
 
-    out: dict[str, list] = {}
     with CliNode("budget_probe") as cli:
         cli.settle(settle)
-        for name in node_names:
-            subs = []
-            try:
-                topics = cli.node.get_subscriber_names_and_types_by_node(name, "/")
-            except Exception:
-                topics = []
-            for topic, types in topics:
-                if "/_action/" in topic or topic.endswith(("/transition_event", "/parameter_events")) or \
-                        topic == "/parameter_events":
-                    continue
-                infos = [i for i in cli.node.get_subscriptions_info_by_topic(topic) if i.node_name == name]
-                qos = infos[0].qos_profile if infos else None
-                subs.append([topic, types[0],
-                             qos is None or qos.reliability == ReliabilityPolicy.RELIABLE,
-                             qos is not None and qos.durability == DurabilityPolicy.TRANSIENT_LOCAL,
-                             int(qos.depth) if qos is not None and qos.depth else 10])
-            out[name] = subs
-    return out
+        return {name: node_subscriptions(cli.node, name) for name in node_names}
 
 
 # ---------------------------------------------------------------------- the phases
@@ -277,8 +220,7 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
                 nodes.setdefault(name, Tracked()).sample(pid, window_open=True)
             floor_subs = graph_subscriptions(sorted(nodes))
             for name, subs in floor_subs.items():
-                floor_procs[name] = subprocess.Popen([sys.executable, __file__, "--floor-node", f"floor_{name}",
-                                                      json.dumps(subs)])
+                floor_procs[name] = subprocess.Popen(floor_command(f"floor_{name}", subs))
             time.sleep(2.0)   # floors import and subscribe before their window opens
             for name, proc in floor_procs.items():
                 floors.setdefault(name, Tracked()).sample(proc.pid, window_open=True)
@@ -461,7 +403,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) == 4 and sys.argv[1] == "--floor-node":
-        floor_node(sys.argv[2], sys.argv[3])
-    else:
-        main()
+    main()

@@ -1,6 +1,9 @@
 """Benchmark: the model's floor (CPU per frame of onnxruntime alone, float and int8), person detection +
 tracking time per 640x480 frame (1 and 2 onnxruntime threads), and the node in its own process fed at
-15 fps: latency from image stamp to published message, and its CPU (also per frame, beside the floor)."""
+15 fps: latency from image stamp to published message, and its CPU (also per frame, beside the model floor)
+beside its middleware floor: an empty lifecycle twin (dec_common.floor_node) with the node's subscriptions,
+fed the same colour, depth and camera info messages in the same window, whose CPU is what rclpy and the DDS
+alone cost to receive them."""
 import json
 import os
 import time
@@ -72,10 +75,13 @@ def _cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def node_at_15_fps() -> tuple[float, float, float, int, int]:
-    """(p50 ms, p95 ms, % of a core, messages, frames) of the node process fed at 15 fps."""
+def node_at_15_fps() -> dict:
+    """The node process fed at 15 fps beside its middleware floor, an empty lifecycle twin with the same
+    subscriptions (read from the graph: topics, types, QoS) fed the same messages in the same window:
+    latency p50 / p95 (ms), each process's % of a core, messages and frames."""
     from sensor_msgs.msg import CameraInfo, Image
 
+    from dec_common.floor_node import floor_command, node_subscriptions
     from dec_common.lifecycle_client import LifecycleClient
     from dec_common.qos import SENSOR_QOS
     from dec_common.testing import NodeProcess, RosHarness, wait_for
@@ -102,42 +108,58 @@ def node_at_15_fps() -> tuple[float, float, float, int, int]:
         assert client.change_state("configure", timeout=60.0), proc.output()
         assert client.change_state("activate", timeout=30.0), proc.output()
         assert wait_for(lambda: color.get_subscription_count() and depth_pub.get_subscription_count(), 10.0)
-        k = [580.0, 0.0, 319.5, 0.0, 580.0, 239.5, 0.0, 0.0, 1.0]
+        subs: list = []
 
-        def send():
-            stamp = clock.now().to_msg()
-            ci = CameraInfo(width=640, height=480, k=k)
-            ci.header.stamp = stamp
-            info.publish(ci)
-            depth_pub.publish(Image(header=ci.header, height=480, width=640, encoding="16UC1", step=1280,
-                                    data=mm.tobytes()))
-            color.publish(Image(header=ci.header, height=480, width=640, encoding="rgb8", step=1920,
-                                data=rgb.tobytes()))
+        def graph_has_inputs() -> bool:     # colour, depth and camera info
+            subs[:] = node_subscriptions(node, "person_detection")
+            return len(subs) >= 3
 
-        for _ in range(int(FPS * 2)):                # warm-up: tracks confirmed, caches filled
-            send()
-            time.sleep(1.0 / FPS)
-        latencies.clear()
-        cpu0, t0 = _cpu_seconds(proc.pid), time.monotonic()
-        frames, next_t = 0, time.monotonic()
-        while time.monotonic() - t0 < SECONDS:
-            send()
-            frames += 1
-            next_t += 1.0 / FPS
-            time.sleep(max(0.0, next_t - time.monotonic()))
-        cpu = (_cpu_seconds(proc.pid) - cpu0) / (time.monotonic() - t0) * 100.0
+        assert wait_for(graph_has_inputs, 10.0), subs
+        with NodeProcess(floor_command("person_detection_floor", subs)) as twin:
+            assert wait_for(lambda: color.get_subscription_count() == 2 and depth_pub.get_subscription_count() == 2
+                            and info.get_subscription_count() == 2, 30.0), twin.output()
+            k = [580.0, 0.0, 319.5, 0.0, 580.0, 239.5, 0.0, 0.0, 1.0]
+
+            def send():
+                stamp = clock.now().to_msg()
+                ci = CameraInfo(width=640, height=480, k=k)
+                ci.header.stamp = stamp
+                info.publish(ci)
+                depth_pub.publish(Image(header=ci.header, height=480, width=640, encoding="16UC1", step=1280,
+                                        data=mm.tobytes()))
+                color.publish(Image(header=ci.header, height=480, width=640, encoding="rgb8", step=1920,
+                                    data=rgb.tobytes()))
+
+            for _ in range(int(FPS * 2)):                # warm-up: tracks confirmed, caches filled
+                send()
+                time.sleep(1.0 / FPS)
+            latencies.clear()
+            cpu0, twin0, t0 = _cpu_seconds(proc.pid), _cpu_seconds(twin.pid), time.monotonic()
+            frames, next_t = 0, time.monotonic()
+            while time.monotonic() - t0 < SECONDS:
+                send()
+                frames += 1
+                next_t += 1.0 / FPS
+                time.sleep(max(0.0, next_t - time.monotonic()))
+            elapsed = time.monotonic() - t0
+            cpu = (_cpu_seconds(proc.pid) - cpu0) / elapsed * 100.0
+            floor = (_cpu_seconds(twin.pid) - twin0) / elapsed * 100.0
         time.sleep(0.5)
         client.change_state("deactivate", timeout=10.0)
     ms = np.array(latencies) * 1000.0
-    return float(np.percentile(ms, 50)), float(np.percentile(ms, 95)), cpu, len(ms), frames
+    return {"p50": float(np.percentile(ms, 50)), "p95": float(np.percentile(ms, 95)), "cpu": cpu, "floor": floor,
+            "messages": len(ms), "frames": frames, "floor_topics": [sub[0] for sub in subs]}
 
 
 def main():
     floors = {precision: model_floor(precision) for precision in MODELS}
     (one, one_cpu), (two, _) = frame_time(1), frame_time(2)
     _, float_cpu = frame_time(1, "float")
-    p50, p95, cpu, messages, frames = node_at_15_fps()
-    print(f"# {messages} messages for {frames} frames at {FPS:.0f} fps", flush=True)
+    run = node_at_15_fps()
+    p50, p95, cpu, floor, messages, frames = (run[key] for key in ("p50", "p95", "cpu", "floor", "messages",
+                                                                    "frames"))
+    print(f"# {messages} messages for {frames} frames at {FPS:.0f} fps; node {cpu:.1f} % of a core beside its "
+          f"floor {floor:.1f} % (empty twin on {', '.join(run['floor_topics'])})", flush=True)
     rows = [{"name": f"person model floor ({precision}): onnxruntime CPU per frame, 1 thread", "value": ms,
              "unit": "ms", "target": "-", "ok": True} for precision, ms in floors.items()]
     print(json.dumps(rows + [
@@ -158,9 +180,16 @@ def main():
          "target": "< 60", "ok": bool(p95 < 60)},
         {"name": f"person_detection CPU at 15 fps ({PRECISION})", "value": cpu, "unit": "% of a core",
          "target": "< 35", "ok": bool(cpu < 35)},
+        # the middleware floor: an empty twin with the same subscriptions, fed the same frames at the same time
+        {"name": "person_detection middleware floor at 15 fps (empty twin, same subscriptions)", "value": floor,
+         "unit": "% of a core", "target": "-", "ok": True},
         # beside the model floor above: what the node spends per frame in all (ROS, decoding, tracking)
         {"name": f"person_detection CPU per frame at 15 fps ({PRECISION}, beside its model floor)",
          "value": cpu / 100.0 / FPS * 1000.0, "unit": "ms", "target": "-", "ok": True},
+        {"name": "person_detection middleware floor CPU per frame at 15 fps (empty twin)",
+         "value": floor / 100.0 / FPS * 1000.0, "unit": "ms", "target": "-", "ok": True},
+        {"name": f"person_detection CPU per frame at 15 fps above its middleware floor ({PRECISION})",
+         "value": (cpu - floor) / 100.0 / FPS * 1000.0, "unit": "ms", "target": "-", "ok": True},
         {"name": "person_detection messages per frame at 15 fps", "value": messages / max(frames, 1),
          "unit": "ratio", "target": "-", "ok": True},
     ]))

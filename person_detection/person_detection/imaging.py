@@ -1,5 +1,5 @@
 """A person's depth and 3D position from a depth image in metres (no rclpy; images are decoded by
-dec_common.images)."""
+dec_common.images: an array in metres, or a DepthImage that converts only the box cores read)."""
 from __future__ import annotations
 
 import math
@@ -7,11 +7,13 @@ from typing import Optional
 
 import numpy as np
 
+from dec_common.images import DepthImage
+
 #: the central fraction of a box (in width and height) whose depth is the person's depth
 CORE_FRACTION = 0.4
 
 
-def box_depth(depth_m: np.ndarray, box: np.ndarray, image_size: tuple[int, int],
+def box_depth(depth_m: np.ndarray | DepthImage, box: np.ndarray, image_size: tuple[int, int],
               core: float = CORE_FRACTION) -> float:
     """Median of the valid depth pixels in the central ``core`` of ``box`` (x1 y1 x2 y2 in colour image
     pixels; ``image_size`` = colour (width, height), the depth image may be smaller). NaN when none."""

@@ -14,10 +14,10 @@ from typing import Any, Optional
 
 import numpy as np
 from geometry_msgs.msg import Point
-from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
-from dec_common.images import ImageError, compressed_depth_to_m, compressed_to_rgb, depth_to_m, image_to_rgb
+from dec_common.images import ImageError, compressed_depth, compressed_to_rgb, image_to_rgb, raw_depth
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
@@ -101,7 +101,9 @@ class PersonDetectionNode(DecLifecycleNode):
                                + (f", depth {self.topics['depth']}" if params["use_depth"] else ", no depth"))
 
     def start(self) -> None:
-        group = ReentrantCallbackGroup()
+        # the callbacks only store (the worker decodes): run inline in the spinning thread (DecExecutor), in a
+        # group of their own so a lifecycle transition in the default group does not hold them up
+        group = MutuallyExclusiveCallbackGroup()
         color_type = CompressedImage if self.params["use_compressed"] else Image
         self.subs = [self.create_subscription(color_type, self.topics["color"], self._on_color,
                                               self.interface_qos("color_image"), callback_group=group),
@@ -200,11 +202,11 @@ class PersonDetectionNode(DecLifecycleNode):
             rgb = image_to_rgb(color.encoding, color.height, color.width, color.step, color.data)
         depth = None
         if depth_msg is not None:
-            try:
-                depth = (compressed_depth_to_m(depth_msg.format, depth_msg.data)
+            try:       # read in place: only the box cores are converted to metres
+                depth = (compressed_depth(depth_msg.format, depth_msg.data)
                          if isinstance(depth_msg, CompressedImage) else
-                         depth_to_m(depth_msg.encoding, depth_msg.height, depth_msg.width, depth_msg.step,
-                                    depth_msg.data))
+                         raw_depth(depth_msg.encoding, depth_msg.height, depth_msg.width, depth_msg.step,
+                                   depth_msg.data))
             except ImageError as exc:
                 self.get_logger().warning(f"depth ignored: {exc}", throttle_duration_sec=5.0)
         h, w = rgb.shape[:2]
@@ -215,7 +217,7 @@ class PersonDetectionNode(DecLifecycleNode):
             self.pubs["debug"].publish(_image_msg(color.header, draw_persons(rgb, persons)))
         if depth is not None and (self.verbose or self.pubs["depth_debug"].get_subscription_count() > 0):
             self.pubs["depth_debug"].publish(_image_msg(color.header, draw_depth(
-                depth, persons, (w, h), self.params["depth_core_fraction"])))
+                depth.metres(), persons, (w, h), self.params["depth_core_fraction"])))
         if self.verbose:
             self.debug(f"frame {self.frames}: " + ", ".join(
                 f"{p.track_id} {p.confidence:.2f} {p.depth:.2f} m" for p in persons))

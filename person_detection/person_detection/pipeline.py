@@ -8,6 +8,7 @@ from typing import Optional, Sequence
 import cv2
 import numpy as np
 
+from dec_common.images import DepthImage
 from dec_common.tracking import ByteTracker
 
 from .imaging import CORE_FRACTION, back_project, box_depth
@@ -36,7 +37,7 @@ class PersonPipeline:
         self.tracker = tracker
         self.core_fraction = core_fraction
 
-    def process(self, rgb: np.ndarray, depth_m: Optional[np.ndarray] = None,
+    def process(self, rgb: np.ndarray, depth_m: Optional[np.ndarray | DepthImage] = None,
                 intrinsics: Optional[tuple[float, float, float, float]] = None) -> list[TrackedPerson]:
         dets = self.detector.detect(rgb)
         tracks = self.tracker.update(dets.boxes, dets.scores, dets.class_ids)

@@ -91,17 +91,16 @@ def process_cpu_seconds(pid: int) -> float:
 def node_cpu_listening(seconds: float = 20.0, node_args: tuple = ()) -> tuple[float, float]:
     """CPU (fractions of a core) of the speech_event process listening to the simulated bridge's empty,
     quietly noisy room (message delivery, VAD, the per-frame publications), and of its floor beside it: an
-    empty lifecycle node with the same subscriptions (dec_launch's system budget benchmark's floor node)."""
+    empty lifecycle node with the same subscriptions (dec_common.floor_node)."""
 
+    from dec_common.floor_node import floor_command
     from dec_common.testing import NodeProcess, RosHarness, bring_up
     bridge_args = ["-p", "camera_fps:=0.0", "-p", "laser_rate:=0.0", "-p", "scenario:=empty_room"]
     subs = [["/naoqi_driver/audio", "naoqi_bridge_msgs/msg/AudioBuffer", True, False, 10],
             ["/text_to_speech/speaking", "std_msgs/msg/Bool", True, True, 1]]
-    floor_script = ROOT / "dec_launch" / "bench" / "bench_system_budget.py"
     with NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=bridge_args), \
             NodeProcess.module("speech_event.speech_event_node", ros_args=list(node_args)) as node_proc, \
-            NodeProcess([sys.executable, str(floor_script), "--floor-node", "floor_speech_event",
-                         json.dumps(subs)]) as floor, RosHarness() as harness:
+            NodeProcess(floor_command("floor_speech_event", subs)) as floor, RosHarness() as harness:
         probe = harness.make_node("speech_event_bench")
         bring_up(probe, "/naoqi_bridge")
         bring_up(probe, "/speech_event", timeout=90.0)
