@@ -1,7 +1,9 @@
 """person_detection (lifecycle): people in the camera image, tracked with stable ids and metric depth.
 
-Colour and aligned depth (raw, or JPEG and compressedDepth with ``use_compressed``) are paired by stamp;
-a worker thread runs detector -> ByteTrack -> depth on the newest pair and publishes
+Colour and aligned depth (raw, or JPEG and compressedDepth with ``use_compressed``) are paired by stamp
+(the callbacks only store: frames replaced before the worker takes them are never decoded); a worker thread
+decodes the newest pair (the depth read in place, only the box cores converted to metres), runs
+detector -> ByteTrack -> depth on it and publishes
 ``person_detection/data`` with the image's stamp for every processed frame (an empty list when nobody is
 seen). Debug images are drawn only in verbose mode or while someone subscribes.
 """

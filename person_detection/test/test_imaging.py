@@ -8,11 +8,13 @@ import pytest
 
 from dec_common.images import (
     ImageError,
+    compressed_depth,
     compressed_depth_to_m,
     compressed_to_rgb,
     depth_to_m,
     encode_compressed_depth,
     image_to_rgb,
+    raw_depth,
 )
 from person_detection.imaging import back_project, box_depth
 from person_detection.sync import StampPairer
@@ -100,6 +102,40 @@ def test_box_depth_on_a_smaller_depth_image():
     depth = np.full((240, 320), 5.0, np.float32)
     depth[50:200, 100:150] = 1.7                               # the person in half-resolution pixels
     assert box_depth(depth, np.array([200, 100, 300, 400]), (640, 480)) == pytest.approx(1.7)
+
+
+def test_depth_read_in_place_gives_the_converted_values_of_each_region():
+    rng = np.random.default_rng(3)
+    mm = rng.integers(0, 9000, (48, 64)).astype(np.uint16)
+    mm[::7, ::5] = 0                                           # holes
+    padded = np.zeros((48, 70 * 2), np.uint8)                 # rows with a 12-byte pad
+    padded[:, :128] = mm.view(np.uint8)
+    metres = np.where(mm > 0, mm.astype(np.float32) / 1000.0, np.nan)
+    f = metres.astype(np.float32)
+    f[3, 4] = np.inf
+    payload = encode_compressed_depth(mm)
+    for image, whole in ((raw_depth("16UC1", 48, 64, 140, bytearray(padded.tobytes())), metres),
+                         (raw_depth("32FC1", 48, 64, 256, f.tobytes()), np.where(np.isfinite(f), f, np.nan)),
+                         (compressed_depth("16UC1; compressedDepth png", payload), metres)):
+        assert image.shape == (48, 64)
+        np.testing.assert_array_equal(image.metres(), whole)
+        np.testing.assert_array_equal(image[10:30, 5:40], whole[10:30, 5:40])
+    np.testing.assert_array_equal(raw_depth("16UC1", 48, 64, 140, padded.tobytes()).metres(),
+                                  depth_to_m("16UC1", 48, 64, 140, padded.tobytes()))
+    with pytest.raises(ImageError, match="too short"):
+        raw_depth("16UC1", 48, 64, 128, bytes(100))
+
+
+def test_box_depth_of_a_depth_image_read_in_place_equals_the_converted_arrays():
+    mm = np.full((480, 640), 6000, np.uint16)
+    mm[100:400, 200:300] = 2000
+    mm[240:260, 240:246] = 0
+    mm[200:215, 245:255] = 400
+    data = mm.tobytes()
+    for box in (np.array([200, 100, 300, 400]), np.array([100, 100, 400, 400]), np.array([600.5, 0, 640, 3.2])):
+        for core in (0.4, 1.0):
+            assert box_depth(raw_depth("16UC1", 480, 640, 1280, data), box, (640, 480), core) == \
+                box_depth(depth_to_m("16UC1", 480, 640, 1280, data), box, (640, 480), core)
 
 
 def test_back_projection():
