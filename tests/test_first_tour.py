@@ -42,6 +42,15 @@ def _why(run_dir) -> str:
     return "\n--- behavior_controller ---\n" + "\n".join(lines)
 
 
+def _assert_only_the_test_reads_ground_truth(graph_check: str) -> None:
+    """`graph check --no-ground-truth` listed the sim/ topics' subscribers: no module among them, and this
+    test's probe seen on the true pose (the check looked at the running subscribers)."""
+    rows = [line.split() for line in graph_check.splitlines()]
+    assert not [r for r in rows if r[:3] == ["reads", "ground", "truth"]], graph_check[-3000:]
+    pose = [r for r in rows if "/sim/robot_pose" in r and r[:2] == ["truth", "readers"]]
+    assert pose and "/first_tour_probe" in [w.rstrip(",") for w in pose[0]], graph_check[-3000:]
+
+
 def test_first_tour_runs_to_the_end(tmp_path):
     env = yaml.safe_load((config_dir() / "tour" / "dec_environment.yaml").read_text())
     env["tour_specification"] = [1, 2]          # one exhibit: there and back to the start
@@ -77,8 +86,8 @@ def test_first_tour_runs_to_the_end(tmp_path):
     probe.create_subscription(TourEvent, "/behavior_controller/events", on_event, 50)
     try:
         assert up.wait(150), "".join(lines)[-2500:]
-        graph = subprocess.run([sys.executable, "-m", "dec_launch.cli", "graph", "check", "--profile", "tour_sim"],
-                               capture_output=True, text=True, timeout=60, env=ros_env())
+        graph = subprocess.run([sys.executable, "-m", "dec_launch.cli", "graph", "check", "--profile", "tour_sim",
+                                "--no-ground-truth"], capture_output=True, text=True, timeout=60, env=ros_env())
         tf = subprocess.run([sys.executable, "-m", "dec_launch.cli", "tf", "echo", "map", "CameraTop_optical_frame",
                              "--times", "1", "--timeout", "30"], capture_output=True, text=True, timeout=90,
                             env=ros_env())
@@ -96,6 +105,7 @@ def test_first_tour_runs_to_the_end(tmp_path):
     out = "".join(lines)
     assert graph.returncode == 0, graph.stdout[-3000:] + graph.stderr[-1000:]
     assert "present" in graph.stdout and " 0 mismatches" in graph.stdout
+    _assert_only_the_test_reads_ground_truth(graph.stdout)
     assert tf.returncode == 0 and "Translation" in tf.stdout, tf.stdout[-1000:] + tf.stderr[-1000:]
     assert proc.returncode == 0, out[-2500:] + _why(run_dir)
     assert "behavior_controller ends the launch" in out, out[-3000:]

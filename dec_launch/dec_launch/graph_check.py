@@ -2,7 +2,9 @@
 
 Per registry entry: present, missing (its provider runs but the name is absent), type mismatch, or an
 endpoint on a node the registry does not list for it; plus every name a registry node offers that the
-registry does not know (unexpected extra). The comparison is ROS-free; ``snapshot`` reads a live graph.
+registry does not know (unexpected extra). ``ground_truth_rows`` lists who subscribes to the simulator's
+ground truth (sim/ topics) and fails where a module does. The comparison is ROS-free; ``snapshot`` reads a
+live graph.
 """
 from __future__ import annotations
 
@@ -19,7 +21,9 @@ _NODE_PRIVATE = ("/change_state", "/get_state", "/get_available_states", "/get_a
                  "/get_parameter_types", "/list_parameters", "/set_parameters", "/set_parameters_atomically",
                  "/get_type_description")
 _GLOBAL_INFRASTRUCTURE = ("/rosout", "/parameter_events")
-FAILING = ("missing", "type mismatch", "unexpected extra", "missing node")
+FAILING = ("missing", "type mismatch", "unexpected extra", "missing node", "reads ground truth")
+#: the simulator's ground truth, relative to the robot's namespace: for tests, recorders and the report only
+GROUND_TRUTH = "sim/"
 
 
 @dataclass
@@ -107,6 +111,29 @@ def check(registry: InterfaceRegistry, graph: GraphSnapshot, namespace: str = "/
     return rows
 
 
+def ground_truth_rows(registry: InterfaceRegistry, graph: GraphSnapshot, namespace: str = "/") -> list[Row]:
+    """A row per topic under the namespace's ``sim/`` naming its subscribers: "reads ground truth" (failing)
+    where one of them is a module (a node of the registry), "truth readers" where only other nodes listen
+    (a test's probe, a bag recorder, the report), "no truth reader" where nobody does. The registry may
+    list modules as users of sim/ topics for test profiles; a running tour must have none."""
+    registry_nodes = {_node_fqn(n, namespace) for n in registry.nodes}
+    prefix = qualify(GROUND_TRUTH, namespace)
+    rows = []
+    for name, found in sorted(graph.topics.items()):
+        if not name.startswith(prefix):
+            continue
+        modules = sorted(n for n in found.users if n in registry_nodes)
+        others = sorted(found.users - set(modules))
+        if modules:
+            rows.append(Row("reads ground truth", "topic", name, detail=f"subscribed by {', '.join(modules)}"
+                            + (f" (and {', '.join(others)})" if others else "")))
+        elif others:
+            rows.append(Row("truth readers", "topic", name, detail=f"subscribed by {', '.join(others)}"))
+        else:
+            rows.append(Row("no truth reader", "topic", name))
+    return rows
+
+
 def _infrastructure(name: str, registry_nodes: dict[str, str]) -> bool:
     if name in _GLOBAL_INFRASTRUCTURE or name.endswith(tuple(_GLOBAL_INFRASTRUCTURE)):
         return True
@@ -114,8 +141,9 @@ def _infrastructure(name: str, registry_nodes: dict[str, str]) -> bool:
 
 
 def format_rows(rows: list[Row], show_all: bool = False) -> str:
-    """A table; rows that are neither failing nor present are shown with ``show_all``."""
-    shown = [r for r in rows if show_all or r.status in ("present", *FAILING)]
+    """A table; rows that are neither failing nor present (nor a ground-truth check's) are shown with
+    ``show_all``."""
+    shown = [r for r in rows if show_all or r.status in ("present", "truth readers", "no truth reader", *FAILING)]
     width = max((len(r.name) for r in shown), default=10)
     lines = [f"{r.status:<18} {r.kind:<8} {r.name:<{width}}  {r.logical}{'  ' + r.detail if r.detail else ''}"
              .rstrip() for r in shown]

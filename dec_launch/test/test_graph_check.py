@@ -1,6 +1,6 @@
 """graph check's comparison on constructed graphs (no ROS): every status it can report."""
 from dec_common.interfaces import InterfaceRegistry
-from dec_launch.graph_check import Endpoints, GraphSnapshot, check, format_rows
+from dec_launch.graph_check import Endpoints, GraphSnapshot, check, format_rows, ground_truth_rows
 
 
 def registry():
@@ -84,3 +84,29 @@ def test_namespaces_and_camera_types():
 def test_expected_nodes_from_a_profile():
     rows = check(registry(), graph(), expected_nodes=["/bridge", "/navigator"])
     assert by_name(rows)["/navigator"].status == "missing node"
+
+
+def test_ground_truth_read_by_a_module_fails_and_other_readers_are_listed():
+    """sim/ topics: a module subscribed fails even where the registry lists it as a user (test profiles);
+    a test probe or recorder is listed by name and passes; a topic nobody reads is listed too."""
+    odometry = "nav_msgs/msg/Odometry"
+    clean = graph(topics={"/sim/pose": Endpoints([odometry], {"/bridge"}, {"/tour_probe", "/dec_bag_record"}),
+                          "/sim/leds": Endpoints(["diagnostic_msgs/msg/DiagnosticStatus"], {"/bridge"})})
+    rows = by_name(ground_truth_rows(registry(), clean))
+    assert set(rows) == {"/sim/pose", "/sim/leds"}           # /joint_states and the rest are not ground truth
+    assert rows["/sim/pose"].status == "truth readers" and not rows["/sim/pose"].failing
+    assert rows["/sim/pose"].detail == "subscribed by /dec_bag_record, /tour_probe"
+    assert rows["/sim/leds"].status == "no truth reader" and not rows["/sim/leds"].failing
+    assert "0 mismatches" in format_rows(ground_truth_rows(registry(), clean))
+
+    cheating = graph(topics={"/sim/pose": Endpoints([odometry], {"/bridge"}, {"/gesture", "/tour_probe"})})
+    rows = ground_truth_rows(registry(), cheating)
+    assert [(r.status, r.detail) for r in rows] == [
+        ("reads ground truth", "subscribed by /gesture (and /tour_probe)")]
+    assert rows[0].failing and "1 mismatch" in format_rows(rows)
+    # in a robot's namespace: its own sim/ topics, its own modules
+    ns = graph("/pepper1", topics={"/pepper1/sim/pose": Endpoints([odometry], {"/pepper1/bridge"},
+                                                                  {"/pepper1/navigator"}),
+                                   "/sim/pose": Endpoints([odometry], {"/bridge"}, {"/navigator"})})
+    rows = by_name(ground_truth_rows(registry(), ns, namespace="/pepper1"))
+    assert set(rows) == {"/pepper1/sim/pose"} and rows["/pepper1/sim/pose"].status == "reads ground truth"
