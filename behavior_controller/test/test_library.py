@@ -298,25 +298,26 @@ class TourHost(FakeHost):
         return [call.request.text for role, call in self.calls if role == "tts"]
 
 
-def run_dec_tour(host, clock, max_ticks=5000):
+def run_mission(host, mission, max_ticks=20000):
+    """A tour mission of config/tour ticked against ``host`` (its clock advanced 20 ms a tick) until it ends:
+    (status, knowledge)."""
     k = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
-    m = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=k, clock=clock)).load(
-        TOUR / "dec_tour.xml")
+    m = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=k, clock=host.clock)).load(
+        TOUR / mission)
     for key, value in k.blackboard_entries("english").items():
         m.blackboard.set(key, value)
     for _ in range(max_ticks):
         m.root.tick_once()
-        clock.t += 0.02
+        host.clock.t += 0.02
         if m.root.status != R:
             break
     return m.root.status, k
 
 
 def test_the_dec_tour_mission_runs_to_the_end_with_a_willing_visitor():
-    clock = Clock()
     answers = ["yes please", "what powers this kiosk"] + ["no"] * 10
-    host = TourHost(clock, answers)
-    status, k = run_dec_tour(host, clock)
+    host = TourHost(Clock(), answers)
+    status, k = run_mission(host, "dec_tour.xml", max_ticks=5000)
     assert status == S
     goals = [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in host.calls
              if r == "navigate"]
@@ -334,18 +335,16 @@ def test_the_dec_tour_mission_runs_to_the_end_with_a_willing_visitor():
 
 
 def test_the_dec_tour_mission_when_the_visitor_declines_or_an_exhibit_cannot_be_reached():
-    clock = Clock()
-    host = TourHost(clock, ["no thank you"])
-    status, k = run_dec_tour(host, clock)
+    host = TourHost(Clock(), ["no thank you"])
+    status, k = run_mission(host, "dec_tour.xml", max_ticks=5000)
     assert status == S
     assert not [r for r, _ in host.calls if r == "navigate"]
     assert k.phrase("decline") in host.said()
     assert any(r == "gesture" and c.request.gesture_type == "bow" for r, c in host.calls)
 
-    clock = Clock()
     exhibits = k.exhibits()
-    host = TourHost(clock, ["yes"] + ["no"] * 10, unreachable=[(exhibits[1].x, exhibits[1].y)])
-    status, _ = run_dec_tour(host, clock)
+    host = TourHost(Clock(), ["yes"] + ["no"] * 10, unreachable=[(exhibits[1].x, exhibits[1].y)])
+    status, _ = run_mission(host, "dec_tour.xml", max_ticks=5000)
     assert status == S
     goals = [(c.request.pose.pose.position.x, c.request.pose.pose.position.y) for r, c in host.calls
              if r == "navigate"]
@@ -388,29 +387,14 @@ class FirstTourHost(TourHost):
         return [e for _, e, _ in self.events]
 
 
-def run_first_tour(host, clock, max_ticks=20000):
-    k = KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml")
-    m = MissionLoader(Registry(DEC_LIBRARY), TreeContext(host=host, knowledge=k, clock=clock)).load(
-        TOUR / "first_tour.xml")
-    for key, value in k.blackboard_entries("english").items():
-        m.blackboard.set(key, value)
-    for _ in range(max_ticks):
-        m.root.tick_once()
-        clock.t += 0.02
-        if m.root.status != R:
-            break
-    return m.root.status, k
-
-
 def _messages(host, event):
     return [m for _, e, m in host.events if e == event]
 
 
 def test_first_tour_a_willing_visitor_gets_every_exhibit_a_question_and_the_goodbye():
-    clock = Clock()
     count = len(KnowledgeManager.load(TOUR / "dec_environment.yaml", TOUR / "dec_culture.yaml").exhibits())
-    host = FirstTourHost(clock, ["yes please"] + [""] * count + ["what powers this kiosk"])   # silent after each
-    status, k = run_first_tour(host, clock)
+    host = FirstTourHost(Clock(), ["yes please"] + [""] * count + ["what powers this kiosk"])   # silent after each
+    status, k = run_mission(host, "first_tour.xml")
     assert status == S
     assert _messages(host, "exhibit_presented") == [e.description for e in k.exhibits()]
     assert _messages(host, "visitor_intent") == ["AFFIRMATIVE"]
@@ -426,9 +410,8 @@ def test_first_tour_a_willing_visitor_gets_every_exhibit_a_question_and_the_good
 
 def test_first_tour_a_declining_visitor_gets_a_polite_goodbye_without_the_end_of_tour():
     for answer in ("no thank you", "stop"):
-        clock = Clock()
-        host = FirstTourHost(clock, [answer])
-        status, k = run_first_tour(host, clock)
+        host = FirstTourHost(Clock(), [answer])
+        status, k = run_mission(host, "first_tour.xml")
         assert status == S, answer
         said = host.said()
         assert not [r for r, _ in host.calls if r == "navigate"], answer
@@ -438,9 +421,8 @@ def test_first_tour_a_declining_visitor_gets_a_polite_goodbye_without_the_end_of
 
 
 def test_first_tour_stop_after_an_exhibit_ends_the_tour_politely():
-    clock = Clock()
-    host = FirstTourHost(clock, ["yes please", "stop please, I have to go"])
-    status, k = run_first_tour(host, clock)
+    host = FirstTourHost(Clock(), ["yes please", "stop please, I have to go"])
+    status, k = run_mission(host, "first_tour.xml")
     assert status == S
     assert _messages(host, "exhibit_presented") == [k.exhibits()[0].description]
     assert _messages(host, "visitor_intent") == ["AFFIRMATIVE", "STOP"]
@@ -454,9 +436,8 @@ def test_first_tour_stop_after_an_exhibit_ends_the_tour_politely():
 
 
 def test_first_tour_a_visitor_who_leaves_is_sought_once_then_the_tour_ends():
-    clock = Clock()
-    host = FirstTourHost(clock, ["yes please"], leaves=True)
-    status, k = run_first_tour(host, clock)
+    host = FirstTourHost(Clock(), ["yes please"], leaves=True)
+    status, k = run_mission(host, "first_tour.xml")
     assert status == S
     assert _messages(host, "exhibit_presented") == [k.exhibits()[0].description]
     names = host.names()
@@ -470,9 +451,8 @@ def test_first_tour_a_visitor_who_leaves_is_sought_once_then_the_tour_ends():
 
 
 def test_first_tour_a_visitor_won_back_continues_the_tour():
-    clock = Clock()
-    host = FirstTourHost(clock, ["yes please"], leaves=True, comes_back=True)
-    status, k = run_first_tour(host, clock)
+    host = FirstTourHost(Clock(), ["yes please"], leaves=True, comes_back=True)
+    status, k = run_mission(host, "first_tour.xml")
     assert status == S
     assert _messages(host, "exhibit_presented") == [e.description for e in k.exhibits()]
     names = host.names()
