@@ -78,14 +78,43 @@ def ensure_type(typestore, msgtype: str, _seen: Optional[set] = None) -> None:
 
 
 # ---------------------------------------------------------------------- QoS
-def _subscription_qos(node: Node, topic: str) -> QoSProfile:
-    infos = node.get_publishers_info_by_topic(topic)
+def _subscription_qos(infos) -> QoSProfile:
+    """What the recorder subscribes with: best effort if any publisher offers only that, transient local
+    (a latched topic's last messages, e.g. /tf_static, even when published before the recorder came)
+    if every publisher keeps them."""
     qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000)
     if infos and any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for i in infos):
         qos.reliability = ReliabilityPolicy.BEST_EFFORT
     if infos and all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos):
         qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
     return qos
+
+
+def offered_qos(infos) -> list:
+    """The publishers' QoS as rosbag2 records it (offered_qos_profiles, rosbags ``Qos``)."""
+    from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+
+    def enum(kind, value):
+        return kind.__members__.get(getattr(value, "name", ""), kind.UNKNOWN)
+
+    def time_of(duration) -> QosTime:
+        sec, nsec = divmod(int(duration.nanoseconds), 1_000_000_000)
+        return QosTime(sec, nsec)
+
+    return [Qos(enum(QosHistory, q.history), int(q.depth), enum(QosReliability, q.reliability),
+                enum(QosDurability, q.durability), time_of(q.deadline), time_of(q.lifespan),
+                enum(QosLiveliness, q.liveliness), time_of(q.liveliness_lease_duration),
+                bool(q.avoid_ros_namespace_conventions))
+            for q in (i.qos_profile for i in infos)]
+
+
+def latched(conn) -> bool:
+    """Whether a bag connection is a latched (transient local) topic: as recorded, or for a bag recorded
+    without QoS, a tf_static topic (tf2's convention)."""
+    offered = getattr(conn.ext, "offered_qos_profiles", None) or []
+    if offered:
+        return getattr(offered[0].durability, "name", "") == "TRANSIENT_LOCAL"
+    return conn.topic.rstrip("/").rsplit("/", 1)[-1] == "tf_static"
 
 
 # ---------------------------------------------------------------------- record
@@ -100,16 +129,20 @@ class BagRecorder:
     """Record topics of a running system into a rosbag2 bag (mcap by default, or sqlite3).
 
     ``topics=None`` records every topic (action and other hidden topics excluded); topics that appear
-    later are picked up by a periodic discovery. Subscription callbacks only queue the bytes: one writer
-    thread owns the bag (sqlite3 connections must stay in the thread that made them, and disk I/O must
-    not hold up the executor).
+    later are picked up by a periodic discovery. ``compress``: zstd chunk compression (mcap only, as
+    ros2 bag's zstd storage presets write it; any mcap reader reads it). Subscription callbacks only
+    queue the bytes: one writer thread owns the bag (sqlite3 connections must stay in the thread that
+    made them, and disk I/O must not hold up the executor).
     """
 
     def __init__(self, node: Node, path: str | Path, topics: Optional[Iterable[str]] = None,
-                 storage: str = "mcap", discovery_period: float = 0.25):
+                 storage: str = "mcap", discovery_period: float = 0.25, compress: bool = False):
         from rosbags.rosbag2 import StoragePlugin, Writer
+        from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
         if storage not in STORAGES:
             raise BagError(f"storage must be one of {', '.join(STORAGES)}, not '{storage}'")
+        if compress and storage != "mcap":
+            raise BagError("compression is for mcap storage only")
         self.node = node
         self.path = Path(path)
         self.wanted = None if topics is None else set(topics)
@@ -117,6 +150,8 @@ class BagRecorder:
         plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3
         try:
             self.writer = Writer(self.path, version=Writer.VERSION_LATEST, storage_plugin=plugin)
+            if compress:
+                self.writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
         except Exception as exc:
             raise BagError(f"cannot write bag {self.path}: {exc}") from None
         self.counts: dict[str, int] = {}
@@ -151,8 +186,9 @@ class BagRecorder:
                     self.writer.close()
                     return
                 if kind == "connection":
-                    _, topic, msgtype = item
-                    connections[topic] = self.writer.add_connection(topic, msgtype, typestore=self.typestore)
+                    _, topic, msgtype, qos = item
+                    connections[topic] = self.writer.add_connection(topic, msgtype, typestore=self.typestore,
+                                                                    offered_qos_profiles=qos)
                 else:
                     _, topic, stamp, data = item
                     self.writer.write(connections[topic], stamp, data)
@@ -184,11 +220,12 @@ class BagRecorder:
                 self.node.get_logger().warning(f"not recording {topic}: {exc}")
                 self._subs[topic] = None
                 continue
+            infos = self.node.get_publishers_info_by_topic(topic)
             self.counts[topic] = 0
-            self._queue.put(("connection", topic, msgtype))
+            self._queue.put(("connection", topic, msgtype, offered_qos(infos)))
             self._subs[topic] = self.node.create_subscription(
                 cls, topic, lambda data, info, t=topic: self._queue.put(("message", t, _received_ns(info), data)),
-                _subscription_qos(self.node, topic), raw=True)
+                _subscription_qos(infos), raw=True)
 
     def missing(self) -> list[str]:
         """Wanted topics not seen yet."""
@@ -276,6 +313,7 @@ class BagPlayer:
             raise BagError(f"cannot remap {', '.join(unknown)}: not in the bag (topics: "
                            f"{', '.join(sorted({c.topic for c in self.reader.connections}))})")
         self.publishers = {}
+        self.latched = {c.topic for c in self.connections if latched(c)}
         for conn in self.connections:
             if conn.topic in self.publishers:
                 continue
@@ -296,22 +334,24 @@ class BagPlayer:
 
     @staticmethod
     def _qos(conn) -> QoSProfile:
+        """The recorded publisher's reliability and durability: a latched topic is played latched, so a
+        subscriber that comes after its message was played still gets it."""
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100)
         offered = getattr(conn.ext, "offered_qos_profiles", None) or []
-        if offered:
-            first = offered[0]
-            if getattr(first.reliability, "name", "") == "BEST_EFFORT":
-                qos.reliability = ReliabilityPolicy.BEST_EFFORT
-            if getattr(first.durability, "name", "") == "TRANSIENT_LOCAL":
-                qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
+        if offered and getattr(offered[0].reliability, "name", "") == "BEST_EFFORT":
+            qos.reliability = ReliabilityPolicy.BEST_EFFORT
+        if latched(conn):
+            qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
         return qos
 
     def wait_for_subscribers(self, timeout: float, settle: float = 0.25) -> bool:
         """Wait until every topic has a subscriber, then ``settle`` s more: a publisher sees the match
-        before the subscriber has matched it back, and what is sent in between is not taken."""
+        before the subscriber has matched it back, and what is sent in between is not taken. Latched
+        topics are not waited for (a late subscriber gets their messages), unless the bag has nothing else."""
+        waited = [p for t, p in self.publishers.items() if t not in self.latched] or list(self.publishers.values())
         end = time.monotonic() + timeout
         while time.monotonic() < end:
-            if all(p.get_subscription_count() > 0 for p in self.publishers.values()):
+            if all(p.get_subscription_count() > 0 for p in waited):
                 time.sleep(settle)
                 return True
             time.sleep(0.02)
@@ -345,6 +385,7 @@ class BagPlayer:
             clock_thread = threading.Thread(target=self._clock_loop, args=(clock_stop,), daemon=True)
             clock_thread.start()
         start_ns = self.reader.start_time + int(self.start_offset * 1e9)
+        self._publish_latched_before(start_ns, stats)
         # the read-ahead thread must not hold the GIL for long when a message is due
         switch_interval = sys.getswitchinterval()
         sys.setswitchinterval(0.0005)
@@ -378,6 +419,18 @@ class BagPlayer:
             if clock_thread is not None:
                 clock_thread.join(timeout=1.0)
         return stats
+
+    def _publish_latched_before(self, start_ns: int, stats: PlayStats) -> None:
+        """Played from an offset, a latched topic's messages from before it are published first (as
+        the recorded system held them for late joiners): /tf_static comes once, at the start."""
+        if start_ns <= self.reader.start_time:
+            return
+        conns = [c for c in self.connections if c.topic in self.latched]
+        if not conns:
+            return
+        for conn, _, data in self.reader.messages(conns, stop=start_ns):
+            self.publishers[conn.topic].publish(bytes(data))
+            stats.published[conn.topic] += 1
 
     def _prefetched(self, start_ns: int, stop: threading.Event, depth: int = 64):
         """The bag's messages, read ahead by a thread: storage reads come in chunks, and reading a chunk

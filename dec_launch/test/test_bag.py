@@ -9,6 +9,7 @@ from sensor_msgs.msg import Image
 from std_msgs.msg import String
 
 from dec_common.messages import message_to_dict
+from dec_common.qos import LATCHED_QOS
 from dec_common.testing import NodeProcess, RosHarness, wait_for
 from dec_interfaces.msg import Face, FaceDetection
 from dec_launch.bag import (
@@ -16,6 +17,7 @@ from dec_launch.bag import (
     BagPlayer,
     BagRecorder,
     info_text,
+    latched,
     open_reader,
     parse_remaps,
     replay_and_collect,
@@ -130,6 +132,54 @@ def test_play_remaps_topics(tmp_path):
     with RosHarness() as harness:
         with pytest.raises(BagError, match="cannot remap /nope: not in the bag"):
             BagPlayer(harness.make_node("remap_player"), path, remap={"/nope": "/x"})
+
+
+def test_a_latched_topic_is_recorded_and_played_latched(tmp_path):
+    """A transient-local topic (tf_static's QoS) published before the recorder came is recorded with its
+    QoS (into zstd-compressed mcap chunks); played, a subscriber that comes after its message still gets
+    it, the player does not wait for one, and a play from an offset publishes it first."""
+    path = tmp_path / "latched"
+    with RosHarness() as harness:
+        pub_node = harness.make_node("latched_publisher")
+        static = pub_node.create_publisher(String, "/bag_test/static", LATCHED_QOS)
+        text = pub_node.create_publisher(String, "/bag_test/text", 100)
+        static.publish(String(data="mounts"))
+        recorder = BagRecorder(harness.make_node("latched_recorder"), path, ["/bag_test/static", "/bag_test/text"],
+                               discovery_period=0.05, compress=True)
+        assert wait_for(lambda: recorder.counts.get("/bag_test/static") == 1 and text.get_subscription_count(),
+                        10.0), recorder.counts
+        for i in range(10):
+            text.publish(String(data=f"line {i}"))
+            time.sleep(0.05)
+        assert wait_for(lambda: recorder.counts.get("/bag_test/text") == 10, 5.0), recorder.counts
+        assert recorder.close() == {"/bag_test/static": 1, "/bag_test/text": 10}
+    reader = open_reader(path)
+    conns = {c.topic: c for c in reader.connections}
+    total = reader.duration / 1e9
+    reader.close()
+    assert latched(conns["/bag_test/static"]) and not latched(conns["/bag_test/text"])
+    assert b"zstd" in next(path.glob("*.mcap")).read_bytes()          # the chunks' compression
+    with pytest.raises(BagError, match="mcap storage only"):
+        with RosHarness() as harness:
+            BagRecorder(harness.make_node("sqlite_recorder"), tmp_path / "z", ["/x"], storage="sqlite3", compress=True)
+    with RosHarness() as harness:
+        node = harness.make_node("latched_player")
+        listener = harness.make_node("late_listener")
+        texts = []
+        listener.create_subscription(String, "/bag_test/text", lambda m: texts.append(m.data), 100)
+        player = BagPlayer(node, path)
+        t0 = time.monotonic()
+        assert player.wait_for_subscribers(10.0)       # /bag_test/static has none: not waited for
+        assert time.monotonic() - t0 < 5.0
+        assert player.play().published == {"/bag_test/static": 1, "/bag_test/text": 10}
+        late = []
+        listener.create_subscription(String, "/bag_test/static", lambda m: late.append(m.data), LATCHED_QOS)
+        assert wait_for(lambda: late == ["mounts"], 10.0), late
+        player.close()
+        player = BagPlayer(node, path, start_offset=total / 2)
+        stats = player.play()
+        player.close()
+        assert stats.published["/bag_test/static"] == 1 and 0 < stats.published["/bag_test/text"] < 10
 
 
 @pytest.mark.process

@@ -20,6 +20,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument("-a", "--all", action="store_true")
     p.add_argument("-o", "--output", default=None)
     p.add_argument("-s", "--storage", choices=("mcap", "sqlite3"), default="mcap")
+    p.add_argument("--compress", action="store_true", help="zstd chunk compression (mcap)")
     p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
     p.add_argument("--max-wait", type=float, default=5.0, help="seconds to wait for the topics to appear")
     p = verbs["play"]
@@ -56,7 +57,8 @@ def _record(args: argparse.Namespace) -> int:
         raise CliError("name the topics to record, or pass --all")
     output = Path(args.output or time.strftime("rosbag2_%Y_%m_%d-%H_%M_%S"))
     with cli_node("dec_bag_record") as cli:
-        recorder = BagRecorder(cli.node, output, None if args.all else args.topics, args.storage)
+        recorder = BagRecorder(cli.node, output, None if args.all else args.topics, args.storage,
+                               compress=args.compress)
         print(f"[dec bag] recording to {output} ({args.storage}); Ctrl-C to stop", flush=True)
         end = time.monotonic() + args.duration if args.duration else None
         warned = time.monotonic() + args.max_wait
