@@ -11,36 +11,20 @@ from __future__ import annotations
 
 import argparse
 import shutil
-import struct
 import sys
 import time
 from pathlib import Path
 
+from sim_recording import COLOR, COLOR_INFO, DEPTH, bag_size_mb, compressed_depth
+
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "face_detection" / "test" / "data"
-COLOR = "/naoqi_driver/camera/front/image_raw"
-DEPTH = "/naoqi_driver/camera/depth/image_raw"
 TOPICS = {"compressed": (COLOR + "/compressed", "sensor_msgs/msg/CompressedImage"),
-          "color_info": ("/naoqi_driver/camera/front/camera_info", "sensor_msgs/msg/CameraInfo"),
+          "color_info": (COLOR_INFO, "sensor_msgs/msg/CameraInfo"),
           "depth": (DEPTH + "/compressedDepth", "sensor_msgs/msg/CompressedImage"),
           "sim_faces": ("/sim/face_detection/data", "dec_interfaces/msg/FaceDetection")}
 OPTICAL_FRAME = "CameraTop_optical_frame"
 PHYSICS_DT = 0.01
-
-
-def compressed_depth(msg):
-    """image_transport compressedDepth of a 16UC1 image at half resolution (Pepper's depth camera gives
-    320x240; it keeps the bag small): a 12-byte header (format 0 = PNG, two unused quantisation floats)
-    and the PNG."""
-    import cv2
-    import numpy as np
-    from sensor_msgs.msg import CompressedImage
-    mm = np.frombuffer(bytes(msg.data), "<u2").reshape(msg.height, msg.step // 2)[::2, :msg.width:2]
-    ok, png = cv2.imencode(".png", np.ascontiguousarray(mm), [cv2.IMWRITE_PNG_COMPRESSION, 3])
-    if not ok:
-        raise RuntimeError("PNG encoding failed")
-    return CompressedImage(header=msg.header, format="16UC1; compressedDepth png",
-                           data=struct.pack("<iff", 0, 0.0, 0.0) + png.tobytes())
 
 
 def main() -> int:
@@ -86,7 +70,7 @@ def main() -> int:
             frame = sim.camera("front")
             frame.stamp = epoch + frame_t
             msgs = convert.camera_messages(frame, OPTICAL_FRAME, sim.camera_model, args.jpeg_quality, True)
-            msgs["depth"] = compressed_depth(msgs["depth"])
+            msgs["depth"] = compressed_depth(msgs["depth"], level=3)
             stamp_ns = int(round(frame.stamp * 1e9))
             for key in TOPICS:
                 writer.write(connections[key], stamp_ns, serialize_message(msgs[key]))
@@ -94,8 +78,7 @@ def main() -> int:
             frame_t = round(frame_t + 1.0 / args.fps, 6)
     finally:
         writer.close()
-    size = sum(f.stat().st_size for f in out.rglob("*") if f.is_file())
-    print(f"{out}: {size / 1e6:.1f} MB, {counts}")
+    print(f"{out}: {bag_size_mb(out):.1f} MB, {counts}")
     return 0 if all(counts.values()) else 1
 
 

@@ -4,8 +4,10 @@ The NAOqi bridge (sim backend) plays the scenario config/sim/robot_bag.yaml with
 script drives the base (still while the visitors speak, then forward and a small turn there and back),
 republishes the raw depth at half resolution (320 x 240, Pepper's depth camera) as image_transport
 compressedDepth, and records what a robot's bag holds: JPEG colour, compressedDepth, colour camera_info,
-the microphones (48 kHz x 4), joint states, odometry, the laser and /tf, /tf_static when the bridge
-publishes them, plus the simulator's ground truth (/sim/visitors, /sim/robot_pose, /sim/face_detection/data).
+the microphones (48 kHz x 4), joint states, odometry, the laser, /tf (odom -> base_footprint, base_link,
+Head) and the latched /tf_static (the camera mounts; recorded with its transient-local QoS, so
+``dec bag play`` plays it latched), plus the simulator's ground truth (/sim/visitors, /sim/robot_pose,
+/sim/face_detection/data).
 Written to tests/data/robot_sim_bag (mcap) and tests/data/robot_sim_bag_truth.yaml (what each visitor said
 and when, their gaze, the robot's true path). It also writes tests/data/dec_format_bag: a few seconds of the
 colour stream in DEC's format (sqlite3 storage, sensor_msgs/CompressedImage on
@@ -27,16 +29,14 @@ import time
 from pathlib import Path
 
 import yaml
+from sim_recording import COLOR, COLOR_INFO, DEPTH, RecordingError, SimRecording, bag_size_mb
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"
 SCENARIO = "robot_bag"
-COLOR = "/naoqi_driver/camera/front/image_raw"
-DEPTH = "/naoqi_driver/camera/depth/image_raw"
-INFO = "/naoqi_driver/camera/front/camera_info"
+INFO = COLOR_INFO
 SENSORS = [COLOR + "/compressed", DEPTH + "/compressedDepth", INFO, "/naoqi_driver/audio", "/joint_states",
-           "/naoqi_driver/odom", "/naoqi_driver/laser"]
-OPTIONAL = ["/tf", "/tf_static"]          # recorded when the bridge publishes them
+           "/naoqi_driver/odom", "/naoqi_driver/laser", "/tf", "/tf_static"]
 TRUTH = ["/sim/visitors", "/sim/robot_pose", "/sim/face_detection/data"]
 DEC_COLOR = "/camera/color/image_raw/compressed"
 DEC_INFO = "/camera/color/camera_info"
@@ -70,6 +70,69 @@ def write_dec_bag(src: Path, out: Path, seconds: float) -> dict[str, int]:
     return counts
 
 
+def add_frames(src: Path, out: Path) -> dict[str, int]:
+    """Copy the bag ``src`` to ``out`` (zstd-compressed mcap) with the frames the bridge publishes added from
+    its own odometry and joint states (naoqi_bridge.frames): odom -> base_footprint on /tf with each
+    odometry message (same stamp), base_link and Head on /tf with each joint state, and the camera mounts
+    once on /tf_static (latched QoS) at the bag's start. For a recording made before the bridge had tf;
+    messages per added topic."""
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import deserialize_message, serialize_message
+    from rosbags.rosbag2 import Reader, StoragePlugin, Writer
+    from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
+    from sensor_msgs.msg import JointState
+
+    from dec_common.geometry import yaw_of
+    from dec_common.qos import COMMAND_QOS, LATCHED_QOS
+    from dec_common.time_stamps import stamp_from_ns
+    from dec_launch.bag import ensure_type, make_typestore, offered_qos
+    from naoqi_bridge import frames
+
+    def qos(profile):
+        return offered_qos([type("Endpoint", (), {"qos_profile": profile})()])
+
+    if out.exists():
+        shutil.rmtree(out)
+    store = make_typestore()
+    with Reader(src) as reader:
+        items = [(stamp, conn.topic, conn.msgtype, bytes(data)) for conn, stamp, data in reader.messages()]
+        start = reader.start_time
+    added = []
+    for stamp, topic, _, data in items:
+        if topic == "/naoqi_driver/odom":
+            odom = deserialize_message(data, Odometry)
+            p = odom.pose.pose
+            tf = frames.tf_message([frames.odom_frame(p.position.x, p.position.y, yaw_of(p.orientation))], 0.0)
+            tf.transforms[0].header.stamp = odom.header.stamp
+            added.append((stamp, "/tf", serialize_message(tf)))
+        elif topic == "/joint_states":
+            joints = deserialize_message(data, JointState)
+            tf = frames.tf_message(frames.joint_frames(dict(zip(joints.name, joints.position))), 0.0)
+            for t in tf.transforms:
+                t.header.stamp = joints.header.stamp
+            added.append((stamp, "/tf", serialize_message(tf)))
+    static = frames.tf_message(frames.mount_frames(), 0.0)
+    for t in static.transforms:
+        t.header.stamp = stamp_from_ns(start)
+    added.append((start, "/tf_static", serialize_message(static)))
+    writer = Writer(out, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP)
+    writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+    writer.open()
+    try:
+        conns = {}
+        for topic, msgtype, profile in sorted({(t, m, None) for _, t, m, _ in items}) + [
+                ("/tf", "tf2_msgs/msg/TFMessage", COMMAND_QOS), ("/tf_static", "tf2_msgs/msg/TFMessage", LATCHED_QOS)]:
+            ensure_type(store, msgtype)
+            conns[topic] = writer.add_connection(topic, msgtype, typestore=store,
+                                                 offered_qos_profiles=qos(profile) if profile else ())
+        merged = sorted([(stamp, topic, data) for stamp, topic, _, data in items] + added, key=lambda m: m[0])
+        for stamp, topic, data in merged:
+            writer.write(conns[topic], stamp, data)
+    finally:
+        writer.close()
+    return {"/tf": sum(1 for a in added if a[1] == "/tf"), "/tf_static": 1}
+
+
 def robot_path(bag: Path, period: float = 0.5) -> list[list[float]]:
     """[t (s from the bag's start), x, y, theta] of the true robot pose, every ``period`` s."""
     from rosbags.rosbag2 import Reader
@@ -90,6 +153,20 @@ def robot_path(bag: Path, period: float = 0.5) -> list[list[float]]:
     return path
 
 
+def add_frames_to_recording(src: Path, out: Path, truth_file: Path) -> int:
+    """``--add-frames``: the bag with tf (add_frames) and the truth's message counts for it."""
+    from dec_launch.bag import read_info
+    if src.resolve() == out.resolve():
+        print("--add-frames needs another folder than --out (it is replaced)", file=sys.stderr)
+        return 1
+    counts = add_frames(src, out)
+    truth = yaml.safe_load(truth_file.read_text())
+    truth["topics"] = {t.name: t.count for t in read_info(out).topics}
+    truth_file.write_text(yaml.safe_dump(truth, sort_keys=False, width=110))
+    print(f"wrote {out} ({bag_size_mb(out):.2f} MB), added {counts}")
+    return 0
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(DATA / "robot_sim_bag"), help="bag folder (replaced)")
@@ -99,76 +176,47 @@ def main() -> int:
     parser.add_argument("--seconds", type=float, default=17.0, help="recording length after the first frame")
     parser.add_argument("--fps", type=float, default=5.0, help="camera frame rate")
     parser.add_argument("-v", "--log", action="store_true", help="print the end of the bridge's log")
+    parser.add_argument("--add-frames", metavar="BAG", default=None,
+                        help="record nothing: write --out from BAG (a recording without tf) with the bridge's "
+                             "frames added from its odometry and joint states, and update the truth's topics")
     args = parser.parse_args()
+    if args.add_frames:
+        return add_frames_to_recording(Path(args.add_frames), Path(args.out), Path(args.truth))
 
-    import numpy as np
     from geometry_msgs.msg import Twist
-    from sensor_msgs.msg import CompressedImage, Image
 
-    from dec_common.images import encode_compressed_depth
-    from dec_common.lifecycle_client import LifecycleClient
-    from dec_common.qos import SENSOR_QOS
-    from dec_common.testing import NodeProcess, RosHarness, wait_for
-    from dec_launch.bag import BagRecorder
     from pepper_sim.scenario import load_scenario
 
-    scenario_file = ROOT / "config" / "sim" / f"{SCENARIO}.yaml"
-    scenario = load_scenario(scenario_file)
+    scenario = load_scenario(ROOT / "config" / "sim" / f"{SCENARIO}.yaml")
     out = Path(args.out)
-    if out.exists():
-        shutil.rmtree(out)
-    bridge = NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=[
-        "-p", "backend:=sim", "-p", f"scenario:={SCENARIO}", "-p", f"camera_fps:={args.fps}",
-        "-p", "publish_compressed:=true", "-p", "jpeg_quality:=75", "-p", "laser_rate:=10.0",
-        "-p", "joint_states_rate:=10.0", "-p", "odom_rate:=15.0", "-p", "imu_rate:=0.0",
-        "-p", "odom_scale_error:=0.03", "-p", "odom_yaw_drift:=0.03", "-p", "odom_noise:=0.01"])
-    with bridge, RosHarness() as harness:
-        node = harness.make_node("robot_bag_recorder")
-        depth_pub = node.create_publisher(CompressedImage, DEPTH + "/compressedDepth", SENSOR_QOS)
-        cmd = node.create_publisher(Twist, "/cmd_vel", 10)
-        frames = []
+    bridge_params = ["laser_rate:=10.0", "joint_states_rate:=10.0", "odom_rate:=15.0", "imu_rate:=0.0",
+                     "odom_scale_error:=0.03", "odom_yaw_drift:=0.03", "odom_noise:=0.01"]
+    try:
+        with SimRecording(out, SENSORS + TRUTH, SCENARIO, args.fps, jpeg_quality=75, bridge_params=bridge_params,
+                          node_name="robot_bag_recorder", compress=True) as recording:
+            cmd = recording.node.create_publisher(Twist, "/cmd_vel", 10)
+            started = time.time()
+            stop = threading.Event()
 
-        def republish(msg: Image) -> None:
-            mm = np.frombuffer(bytes(msg.data), "<u2").reshape(msg.height, msg.width)[::2, ::2]
-            depth_pub.publish(CompressedImage(header=msg.header, format="16UC1; compressedDepth png",
-                                              data=encode_compressed_depth(mm, level=9)))
+            def drive() -> None:
+                while not stop.wait(0.1):
+                    t = time.time() - started
+                    vx, wz = next(((v, w) for a, b, v, w in DRIVE if a <= t < b), (0.0, 0.0))
+                    msg = Twist()
+                    msg.linear.x, msg.angular.z = vx, wz
+                    cmd.publish(msg)
 
-        node.create_subscription(Image, DEPTH, republish, SENSOR_QOS)
-        node.create_subscription(CompressedImage, COLOR + "/compressed", frames.append, SENSOR_QOS)
-        client = LifecycleClient(node, "/naoqi_bridge")
-        if not client.wait_for_services(30.0) or not client.change_state("configure", timeout=30.0):
-            print(f"the bridge did not configure:\n{bridge.output()[-2000:]}", file=sys.stderr)
-            return 1
-        recorder = BagRecorder(node, out, SENSORS + OPTIONAL + TRUTH)
-        if not client.change_state("activate", timeout=30.0):
-            recorder.close()
-            print(f"the bridge did not activate:\n{bridge.output()[-2000:]}", file=sys.stderr)
-            return 1
-        activated = time.time()           # the simulator's scenario clock starts here (within ~0.1 s)
-        needed = set(SENSORS + TRUTH)
-        if not wait_for(lambda: bool(frames) and not needed & set(recorder.missing()), 30.0):
-            recorder.close()
-            print(f"topics missing: {sorted(needed & set(recorder.missing()))}", file=sys.stderr)
-            return 1
-        started = time.time()
-        stop = threading.Event()
-
-        def drive() -> None:
-            while not stop.wait(0.1):
-                t = time.time() - started
-                vx, wz = next(((v, w) for a, b, v, w in DRIVE if a <= t < b), (0.0, 0.0))
-                msg = Twist()
-                msg.linear.x, msg.angular.z = vx, wz
-                cmd.publish(msg)
-
-        driver = threading.Thread(target=drive, daemon=True)
-        driver.start()
-        time.sleep(args.seconds)
-        stop.set()
-        driver.join(1.0)
-        counts = recorder.close()
-        client.change_state("deactivate", timeout=10.0)
-        log = bridge.output()
+            driver = threading.Thread(target=drive, daemon=True)
+            driver.start()
+            time.sleep(args.seconds)
+            stop.set()
+            driver.join(1.0)
+            counts = recording.stop()
+            activated = recording.activated
+            log = recording.bridge_log(3000)
+    except RecordingError as exc:
+        print(exc, file=sys.stderr)
+        return 1
     from rosbags.rosbag2 import Reader
     with Reader(out) as reader:
         bag_start = reader.start_time / 1e9
@@ -192,14 +240,10 @@ def main() -> int:
     Path(args.truth).write_text(yaml.safe_dump(truth, sort_keys=False, width=110))
     dec_counts = write_dec_bag(out, Path(args.dec_out), args.dec_seconds)
     for folder in (out, Path(args.dec_out)):
-        size = sum(f.stat().st_size for f in folder.rglob("*") if f.is_file())
-        print(f"wrote {folder} ({size / 1e6:.2f} MB)")
+        print(f"wrote {folder} ({bag_size_mb(folder):.2f} MB)")
     print(", ".join(f"{t} {n}" for t, n in sorted(counts.items())) + f"; DEC format: {dec_counts}")
-    if "--log" in sys.argv[1:] or "-v" in sys.argv[1:]:
-        print(log[-3000:])
-    missing_tf = [t for t in OPTIONAL if not counts.get(t)]
-    if missing_tf:
-        print(f"not published by the bridge, so not recorded: {', '.join(missing_tf)}")
+    if args.log:
+        print(log)
     if any(math.isnan(x) for p in truth["robot_path"] for x in p):
         return 1
     return 0

@@ -13,17 +13,16 @@ and records a few seconds of JPEG colour, compressedDepth, camera_info and the s
 from __future__ import annotations
 
 import argparse
-import shutil
 import sys
 import time
 from pathlib import Path
 
+from sim_recording import COLOR, COLOR_INFO, DEPTH, RecordingError, SimRecording, bag_size_mb
+
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_OUT = ROOT / "person_detection" / "test" / "data" / "sim_visitors_bag"
-COLOR = "/naoqi_driver/camera/front/image_raw"
-DEPTH = "/naoqi_driver/camera/depth/image_raw"
-TOPICS = [COLOR + "/compressed", DEPTH + "/compressedDepth", "/naoqi_driver/camera/front/camera_info",
-          "/sim/visitors", "/sim/robot_pose", "/joint_states"]
+TOPICS = [COLOR + "/compressed", DEPTH + "/compressedDepth", COLOR_INFO, "/sim/visitors", "/sim/robot_pose",
+          "/joint_states"]
 
 
 def main() -> int:
@@ -35,51 +34,17 @@ def main() -> int:
     args = parser.parse_args()
 
     import cv2  # noqa: F401  (fail early without OpenCV)
-    import numpy as np
-    from sensor_msgs.msg import CompressedImage, Image
-
-    from dec_common.images import encode_compressed_depth
-    from dec_common.lifecycle_client import LifecycleClient
-    from dec_common.qos import SENSOR_QOS
-    from dec_common.testing import NodeProcess, RosHarness, wait_for
-    from dec_launch.bag import BagRecorder
 
     out = Path(args.out)
-    if out.exists():
-        shutil.rmtree(out)
-    bridge = NodeProcess.module("naoqi_bridge.naoqi_bridge_node", ros_args=[
-        "-p", "backend:=sim", "-p", f"scenario:={args.scenario}", "-p", f"camera_fps:={args.fps}",
-        "-p", "publish_compressed:=true", "-p", "jpeg_quality:=80", "-p", "laser_rate:=0.0"])
-    with bridge, RosHarness() as harness:
-        node = harness.make_node("sim_bag_recorder")
-        depth_pub = node.create_publisher(CompressedImage, DEPTH + "/compressedDepth", SENSOR_QOS)
-        frames = []
-
-        def republish(msg: Image) -> None:
-            mm = np.frombuffer(bytes(msg.data), "<u2").reshape(msg.height, msg.width)[::2, ::2]
-            depth_pub.publish(CompressedImage(header=msg.header, format="16UC1; compressedDepth png",
-                                              data=encode_compressed_depth(mm, level=9)))
-
-        node.create_subscription(Image, DEPTH, republish, SENSOR_QOS)
-        node.create_subscription(CompressedImage, COLOR + "/compressed", frames.append, SENSOR_QOS)
-        client = LifecycleClient(node, "/naoqi_bridge")
-        if not client.wait_for_services(30.0) or not client.change_state("configure", timeout=30.0):
-            print(f"the bridge did not configure:\n{bridge.output()[-2000:]}", file=sys.stderr)
-            return 1
-        recorder = BagRecorder(node, out, TOPICS)
-        if not client.change_state("activate", timeout=30.0):
-            recorder.close()
-            print(f"the bridge did not activate:\n{bridge.output()[-2000:]}", file=sys.stderr)
-            return 1
-        if not wait_for(lambda: bool(frames) and not recorder.missing(), 30.0):
-            recorder.close()
-            print(f"topics missing: {recorder.missing()}", file=sys.stderr)
-            return 1
-        time.sleep(args.seconds)
-        counts = recorder.close()
-        client.change_state("deactivate", timeout=10.0)
-    size = sum(f.stat().st_size for f in out.rglob("*") if f.is_file())
-    print(f"wrote {out} ({size / 1e6:.2f} MB): " + ", ".join(f"{t} {n}" for t, n in sorted(counts.items())))
+    try:
+        with SimRecording(out, TOPICS, args.scenario, args.fps, jpeg_quality=80,
+                          bridge_params=["laser_rate:=0.0"]) as recording:
+            time.sleep(args.seconds)
+            counts = recording.stop()
+    except RecordingError as exc:
+        print(exc, file=sys.stderr)
+        return 1
+    print(f"wrote {out} ({bag_size_mb(out):.2f} MB): " + ", ".join(f"{t} {n}" for t, n in sorted(counts.items())))
     return 0
 
 
