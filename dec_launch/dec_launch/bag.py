@@ -313,6 +313,7 @@ class BagPlayer:
             raise BagError(f"cannot remap {', '.join(unknown)}: not in the bag (topics: "
                            f"{', '.join(sorted({c.topic for c in self.reader.connections}))})")
         self.publishers = {}
+        self.profiles: dict[str, QoSProfile] = {}        # bag topic -> the QoS it is played with
         self.latched = {c.topic for c in self.connections if latched(c)}
         for conn in self.connections:
             if conn.topic in self.publishers:
@@ -322,8 +323,9 @@ class BagPlayer:
             except Exception as exc:
                 raise BagError(f"cannot play {conn.topic}: type {conn.msgtype} unknown here ({exc})") from None
             name = self.remap.get(conn.topic, conn.topic)
+            self.profiles[conn.topic] = self._qos(conn)
             try:
-                self.publishers[conn.topic] = node.create_publisher(cls, name, self._qos(conn))
+                self.publishers[conn.topic] = node.create_publisher(cls, name, self.profiles[conn.topic])
             except Exception as exc:       # an invalid target name
                 raise BagError(f"cannot publish {conn.topic} as {name}: {exc}") from None
         self._clock_pub = None
@@ -554,13 +556,18 @@ def replay_and_collect(path: str | Path, collect: dict[str, Any], rate: float = 
     try:
         node = harness.make_node("bag_replay_collector")
         got: dict[str, list] = {t: [] for t in collect}
+        player = BagPlayer(node, path, rate=rate, remap=remap)
+        # a topic recorded best effort is played best effort: a reliable subscription would not match it
+        best_effort = {player.remap.get(t, t) for t, qos in player.profiles.items()
+                       if qos.reliability == ReliabilityPolicy.BEST_EFFORT}
         for topic, cls in collect.items():
+            qos = QoSProfile(depth=1000)
+            if topic in best_effort:
+                qos.reliability = ReliabilityPolicy.BEST_EFFORT
             # the middleware's reception time: a callback thread that stalls on a loaded machine would
             # otherwise reorder messages of different topics
             node.create_subscription(cls, topic,
-                                     lambda m, info, t=topic: got[t].append((_received_ns(info) / 1e9, m)),
-                                     QoSProfile(depth=1000))
-        player = BagPlayer(node, path, rate=rate, remap=remap)
+                                     lambda m, info, t=topic: got[t].append((_received_ns(info) / 1e9, m)), qos)
         player.wait_for_subscribers(5.0, settle=settle)
         stats = player.play()
         player.wait_for_acknowledgements()

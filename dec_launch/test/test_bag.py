@@ -9,7 +9,7 @@ from sensor_msgs.msg import Image
 from std_msgs.msg import String
 
 from dec_common.messages import message_to_dict
-from dec_common.qos import LATCHED_QOS
+from dec_common.qos import LATCHED_QOS, SENSOR_QOS
 from dec_common.testing import NodeProcess, RosHarness, wait_for
 from dec_interfaces.msg import Face, FaceDetection
 from dec_launch.bag import (
@@ -180,6 +180,25 @@ def test_a_latched_topic_is_recorded_and_played_latched(tmp_path):
         stats = player.play()
         player.close()
         assert stats.published["/bag_test/static"] == 1 and 0 < stats.published["/bag_test/text"] < 10
+
+
+def test_a_best_effort_topic_is_recorded_and_replayed_best_effort(tmp_path):
+    """A sensor stream (best effort) keeps its QoS in the bag; replay_and_collect matches it."""
+    path = tmp_path / "sensor"
+    with RosHarness() as harness:
+        pub = harness.make_node("sensor_publisher").create_publisher(String, "/bag_test/sensor", SENSOR_QOS)
+        recorder = BagRecorder(harness.make_node("sensor_recorder"), path, ["/bag_test/sensor"], discovery_period=0.05)
+        assert wait_for(lambda: not recorder.missing() and pub.get_subscription_count(), 10.0)
+        for i in range(8):
+            pub.publish(String(data=f"reading {i}"))
+            time.sleep(0.05)
+        assert wait_for(lambda: recorder.counts.get("/bag_test/sensor") == 8, 5.0), recorder.counts
+        recorder.close()
+    reader = open_reader(path)
+    assert reader.connections[0].ext.offered_qos_profiles[0].reliability.name == "BEST_EFFORT"
+    reader.close()
+    got, _ = replay_and_collect(path, {"/bag_test/sensor": String})
+    assert [m.data for _, m in got["/bag_test/sensor"]] == [f"reading {i}" for i in range(8)]
 
 
 @pytest.mark.process
