@@ -1,9 +1,11 @@
 """Rosbag replay: the committed robot-like simulator bag (tools/record_robot_bag.py: JPEG colour,
-compressedDepth, 48 kHz x 4 microphones, joint states, odometry with drift, laser, and the simulator's
-ground truth) played by ``dec bag play`` into person_detection, face_detection, speech_event and
-localization (with map_server); their outputs against the ground truth. And a bag in DEC's format (sqlite3,
-CompressedImage on /camera/color/image_raw/compressed) played into person_detection with its topics
-remapped at play time.
+compressedDepth, 48 kHz x 4 microphones, joint states, odometry with drift, laser, tf and the latched
+tf_static, and the simulator's ground truth) played by ``dec bag play`` into person_detection,
+face_detection, speech_event and localization (with map_server); their outputs against the ground truth.
+The robot's pose is read as a tf consumer reads it: localization's map -> odom chained with the bag's
+odom -> base_footprint; tf_static reaches localization and a listener that subscribes in the middle of the
+play (latched). And a bag in DEC's format (sqlite3, CompressedImage on /camera/color/image_raw/compressed)
+played into person_detection with its topics remapped at play time.
 
 Gaze: the front-facing visitor (amina) looks at the robot and must be seen in mutual gaze; the simulator
 draws the turned face (grace, view "side") as the frontal photo squeezed sideways, which a head-pose model
@@ -12,6 +14,7 @@ reads as frontal, so her gaze is printed and not held to the ground truth (her f
 import math
 import subprocess
 import sys
+import threading
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -26,8 +29,10 @@ from sensor_msgs.msg import CameraInfo, CompressedImage, JointState
 from std_msgs.msg import String
 
 from dec_common.geometry import yaw_of
+from dec_common.qos import LATCHED_QOS
 from dec_common.speech_recognition import words
 from dec_common.testing import NodeProcess, RosHarness, bring_up, wait_for
+from dec_common.transforms import TransformBuffer, TransformError, add_tf_message, stamp_seconds
 from dec_interfaces.msg import FaceDetection, PersonDetection
 from dec_launch.bag import read_info
 from face_detection.face_detection_node import FaceDetectionNode
@@ -36,6 +41,7 @@ from pepper_navmap.localization_node import LocalizationNode
 from pepper_navmap.map_server_node import MapServerNode
 from pepper_sim.projection import visitors_in_view
 from person_detection.person_detection_node import PersonDetectionNode
+from tf2_msgs.msg import TFMessage
 
 pytestmark = pytest.mark.process
 
@@ -57,7 +63,10 @@ KEY_WORDS = {"amina": {"money"}, "grace": {"wonderful"}}
 COLLECT = {"/person_detection/data": PersonDetection, "/face_detection/data": FaceDetection,
            "/speech_event/text": String, "/localization": Odometry, "/sim/visitors": PersonDetection,
            "/sim/robot_pose": Odometry, "/sim/face_detection/data": FaceDetection, "/joint_states": JointState,
-           INFO: CameraInfo, COLOR: CompressedImage}
+           INFO: CameraInfo, COLOR: CompressedImage, "/tf": TFMessage, "/tf_static": TFMessage}
+RELIABLE_TOPICS = {"/tf", "/tf_static"}
+#: bag time (s, at the bag's pace) after which a listener subscribes to /tf_static, long after it was played
+LATE_SUBSCRIBER_AT = 4.0
 
 
 def _t(stamp) -> float:
@@ -84,12 +93,15 @@ def lifecycle_up(harness: RosHarness, node):
 
 def collector(harness: RosHarness, topics: dict) -> dict[str, list]:
     """{topic: [messages]} as they arrive (best effort matches every publisher; nothing is dropped on
-    localhost at these rates with a deep queue)."""
+    localhost at these rates with a deep queue). tf, whose publishers are all reliable (the player as
+    recorded, localization), is taken reliably: a lookup needs every edge."""
     node = harness.make_node("bag_replay_probe")
     qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT)
+    reliable = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE)
     got: dict[str, list] = {t: [] for t in topics}
     for topic, cls in topics.items():
-        node.create_subscription(cls, topic, lambda m, t=topic: got[t].append(m), qos)
+        node.create_subscription(cls, topic, lambda m, t=topic: got[t].append(m),
+                                 reliable if topic in RELIABLE_TOPICS else qos)
     return got
 
 
@@ -104,7 +116,7 @@ def replay():
             RosHarness() as harness:
         got = collector(harness, COLLECT)
         lifecycle_up(harness, MapServerNode(context=harness.context))
-        lifecycle_up(harness, LocalizationNode(context=harness.context, parameter_overrides=[
+        localization = lifecycle_up(harness, LocalizationNode(context=harness.context, parameter_overrides=[
             Parameter("seed", value=5), Parameter("initial_pose_x", value=float(x)),
             Parameter("initial_pose_y", value=float(y)), Parameter("initial_pose_theta", value=float(theta))]))
         lifecycle_up(harness, PersonDetectionNode(context=harness.context, parameter_overrides=[
@@ -113,16 +125,29 @@ def replay():
         lifecycle_up(harness, FaceDetectionNode(context=harness.context, parameter_overrides=[
             Parameter("use_compressed", value=True), Parameter("require_person_detection", value=False)]))
         bring_up(harness.make_node("bag_replay_lifecycle"), "/speech_event", timeout=120.0)
+        late: list = []
+
+        def subscribe_late() -> None:
+            harness.make_node("late_tf_static_listener").create_subscription(TFMessage, "/tf_static", late.append,
+                                                                             LATCHED_QOS)
+        # the player waits for the subscribers (up to 10 s) before it plays: the listener comes within the play
+        late_timer = threading.Timer(LATE_SUBSCRIBER_AT / RATE, subscribe_late)
         t0 = time.monotonic()
+        late_timer.start()
         result = play(BAG)
         played = time.monotonic() - t0
+        late_timer.cancel()
         assert result.returncode == 0, result.stdout + result.stderr
         # the last utterance is transcribed after its trailing silence
         wait_for(lambda: len(got["/speech_event/text"]) >= len(truth["visitors"]), 30.0)
+        # tf (the bag's, the fastest stream, and localization's map -> odom) comes reliably: a loaded
+        # machine may still be taking it from the queue
+        wait_for(lambda: len(got["/tf"]) >= truth["topics"]["/tf"] + len(got["/localization"]), 30.0)
         time.sleep(1.0)
         log = speech.output()
     print(f"played in {played:.1f} s: " + ", ".join(f"{t} {len(m)}" for t, m in got.items()))
-    return {"got": got, "truth": truth, "speech_log": log, "player": result.stdout}
+    return {"got": got, "truth": truth, "speech_log": log, "player": result.stdout, "late_tf_static": late,
+            "localization_frames": localization.buffer}
 
 
 def test_person_detection_tracks_each_visitor_with_one_id_and_true_depth(replay):
@@ -231,14 +256,76 @@ def test_speech_event_transcribes_what_each_visitor_said(replay):
     assert len(texts) == sum(len(v["says"]) for v in replay["truth"]["visitors"]), texts
 
 
+def tf_tree(got) -> TransformBuffer:
+    """Every transform played and published: the bag's tf (odom -> base_footprint, base_link, Head), its
+    tf_static (the camera mounts) and localization's map -> odom."""
+    tree = TransformBuffer(cache_time=1e6, tolerance=0.1)
+    for msg in got["/tf_static"]:
+        add_tf_message(tree, msg.transforms, static=True)
+    for msg in sorted(got["/tf"], key=lambda m: min(stamp_seconds(t.header.stamp) for t in m.transforms)):
+        add_tf_message(tree, msg.transforms)
+    return tree
+
+
+def bag_messages(topic: str, cls) -> list:
+    """A topic's messages as the bag holds them (not replayed)."""
+    from rclpy.serialization import deserialize_message
+    from rosbags.rosbag2 import Reader
+    with Reader(BAG) as reader:
+        conns = [c for c in reader.connections if c.topic == topic]
+        return [deserialize_message(bytes(data), cls) for _, _, data in reader.messages(conns)]
+
+
+def test_the_bags_tf_is_the_odometry():
+    """odom -> base_footprint on the bag's /tf is its odometry, stamp for stamp (as the bridge publishes it)."""
+    odometry = {_t(m.header.stamp): m.pose.pose for m in bag_messages("/naoqi_driver/odom", Odometry)}
+    odom_tf = [t for m in bag_messages("/tf", TFMessage) for t in m.transforms if t.header.frame_id == "odom"]
+    assert {t.child_frame_id for t in odom_tf} == {"base_footprint"} and len(odom_tf) == len(odometry) > 200
+    for t in odom_tf:
+        pose = odometry[_t(t.header.stamp)]
+        assert (t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)) == \
+            pytest.approx((pose.position.x, pose.position.y, yaw_of(pose.orientation)), abs=1e-9)
+
+
+def test_the_replayed_tf_connects_the_map_to_the_camera_and_tf_static_is_latched(replay):
+    got = replay["got"]
+    children = {t.child_frame_id for m in got["/tf"] for t in m.transforms}
+    assert {"base_footprint", "base_link", "Head"} <= children, children
+    # the mounts, once; a listener that subscribed long after they were played got them too (latched)
+    mounts = {t.child_frame_id for m in got["/tf_static"] for t in m.transforms}
+    assert {"CameraTop_frame", "CameraTop_optical_frame", "CameraDepth_optical_frame"} <= mounts, mounts
+    assert len(got["/tf_static"]) == 1, len(got["/tf_static"])
+    assert [{t.child_frame_id for t in m.transforms} for m in replay["late_tf_static"]] == [mounts]
+    # localization, subscribed before the play, has them in its tree
+    assert replay["localization_frames"].can_transform("Head", "CameraTop_optical_frame")
+    # the whole tree: the map to the head camera, with localization's map -> odom
+    tree, t = tf_tree(got), _t(got["/localization"][-1].header.stamp)
+    camera = tree.lookup("map", "CameraTop_optical_frame", t)
+    assert 0.9 < camera.translation[2] < 1.5, camera.translation      # Pepper's head camera, about 1.1 m up
+
+
 def test_localization_follows_the_true_pose(replay):
+    """The estimate as a tf consumer (the navigator) reads it: localization's map -> odom on tf, chained with
+    the bag's odom -> base_footprint at each estimate's time."""
     got = replay["got"]
     track = PoseTrack(keep=100000)
     for m in got["/sim/robot_pose"]:
         p = m.pose.pose
         track.add(_t(m.header.stamp), p.position.x, p.position.y, yaw_of(p.orientation))
-    estimates = [(_t(m.header.stamp), (m.pose.pose.position.x, m.pose.pose.position.y,
-                                       yaw_of(m.pose.pose.orientation))) for m in got["/localization"]]
+    tree = tf_tree(got)
+    estimates, missing = [], []
+    for m in got["/localization"]:
+        t = _t(m.header.stamp)
+        try:
+            estimates.append((t, tree.lookup("map", "base_footprint", t).xy_yaw))
+        except TransformError as exc:
+            missing.append(str(exc))
+    assert len(missing) <= 0.05 * len(got["/localization"]), missing[:5]
+    # the chain and localization's own estimate agree
+    own = {round(_t(m.header.stamp), 6): m.pose.pose for m in got["/localization"]}
+    for t, (x, y, _) in estimates:
+        p = own[round(t, 6)].position
+        assert math.hypot(x - p.x, y - p.y) < 0.02, (t, (x, y), (p.x, p.y))
     errors = [pose_error(pose, track.at(t)) for t, pose in estimates if track.at(t) is not None]
     assert len(errors) >= 50, f"{len(errors)} estimates with ground truth ({len(estimates)} in all)"
     xy = sorted(e[0] for e in errors)

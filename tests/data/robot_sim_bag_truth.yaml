@@ -181,3 +181,5 @@ topics:
   /sim/face_detection/data: 87
   /sim/robot_pose: 174
   /sim/visitors: 173
+  /tf: 436
+  /tf_static: 1

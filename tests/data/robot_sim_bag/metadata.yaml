@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 18204187702
-    message_count: 1520
+    message_count: 1957
     path: robot_sim_bag.mcap
     starting_time:
       nanoseconds_since_epoch: 1797312660242236667
-  message_count: 1520
+  message_count: 1957
   relative_file_paths:
   - robot_sim_bag.mcap
   ros_distro: rosbags
@@ -99,4 +99,50 @@ rosbag2_bagfile_information:
       type: dec_interfaces/msg/PersonDetection
       type_description_hash: 
         RIHS01_f5870762926ba89b5a4e15c347434a36204012c397f4ff4b8ea1aebbb9c8d3d7
+  - message_count: 436
+    topic_metadata:
+      name: /tf
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 10
+        durability: volatile
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: system_default
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
+      serialization_format: cdr
+      type: tf2_msgs/msg/TFMessage
+      type_description_hash: 
+        RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087
+  - message_count: 1
+    topic_metadata:
+      name: /tf_static
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: system_default
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
+      serialization_format: cdr
+      type: tf2_msgs/msg/TFMessage
+      type_description_hash: 
+        RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087
   version: 9
