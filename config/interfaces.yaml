@@ -260,6 +260,14 @@ interfaces:
     providers: [naoqi_bridge]
     users: [animate_behavior, behavior_controller]
     description: Set, fade or blink LED groups
+  led_fade:
+    kind: topic
+    name: naoqi_driver/fade_rgb
+    type: naoqi_bridge_msgs/msg/FadeRGB
+    qos: command
+    providers: [animate_behavior]
+    users: [naoqi_bridge]
+    description: "Fire-and-forget fades (the eye cascade): an LED, a group or a comma-separated list of LEDs to a colour"
   play_audio:
     kind: action
     name: naoqi_driver/play_audio

@@ -5,6 +5,7 @@ import threading
 import time
 from typing import Any, Optional
 
+from builtin_interfaces.msg import Duration
 from geometry_msgs.msg import Twist
 from rclpy.callback_groups import ReentrantCallbackGroup
 from sensor_msgs.msg import JointState
@@ -17,17 +18,18 @@ from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.on_demand import OnDemandSubscription
 from dec_common.parameters import ParamSpec
 from dec_common.paths import package_data_file
+from dec_common.pepper import LED_GROUPS, led_target
 from dec_common.periodic import PeriodicThread
 from dec_interfaces.action import AnimateBehavior
 from naoqi_bridge_msgs.action import RunLed
-from naoqi_bridge_msgs.msg import JointAnglesWithSpeed
+from naoqi_bridge_msgs.msg import FadeRGB, JointAnglesWithSpeed
 
 from .animator import Animator, AnimatorSettings, led_cycle
 from .limbs import MODES, load_limbs
 
 
 class AnimateBehaviorNode(DecLifecycleNode):
-    """/animate_behavior action, /animate_behavior/stop service, LED cascade through /naoqi_driver/run_led."""
+    """/animate_behavior action, /animate_behavior/stop service, LED cascade through /naoqi_driver/fade_rgb."""
 
     PARAMETERS = (
         ParamSpec("led_enabled", True, "Run the eye LED cascade while animating."),
@@ -60,7 +62,7 @@ class AnimateBehaviorNode(DecLifecycleNode):
 
     def __init__(self, **kwargs: Any):
         super().__init__("animate_behavior", **kwargs)
-        self.joint_pub = self.cmd_pub = self.server = self.stop_srv = self.led_client = None
+        self.joint_pub = self.cmd_pub = self.led_pub = self.server = self.stop_srv = self.led_client = None
         self.joint_sub = None
         self.loop: Optional[PeriodicThread] = None
         self.animator: Optional[Animator] = None
@@ -87,6 +89,8 @@ class AnimateBehaviorNode(DecLifecycleNode):
         self.stop_srv = self.create_service(Trigger, self.interface("animate_stop"), self._on_stop,
                                             callback_group=group)
         self.led_client = DecActionClient(self, RunLed, self.interface("run_led"), callback_group=group)
+        self.led_pub = self.create_lifecycle_publisher(FadeRGB, self.interface("led_fade"),
+                                                       self.interface_qos("led_fade"))
         self.settings = AnimatorSettings(
             update_rate=params["gesture_update_rate"], smoothing=params["gesture_smoothing_factor"],
             interval_min=params["gesture_interval_min"], interval_max=params["gesture_interval_max"],
@@ -122,10 +126,10 @@ class AnimateBehaviorNode(DecLifecycleNode):
             self.destroy_service(self.stop_srv)
         if self.led_client is not None:
             self.led_client.destroy()
-        for pub in (self.joint_pub, self.cmd_pub):
+        for pub in (self.joint_pub, self.cmd_pub, self.led_pub):
             if pub is not None:
                 self.destroy_lifecycle_publisher(pub)
-        self.joint_pub = self.cmd_pub = self.server = self.stop_srv = self.led_client = None
+        self.joint_pub = self.cmd_pub = self.led_pub = self.server = self.stop_srv = self.led_client = None
 
     # ------------------------------------------------------------------ inputs
     def _on_joints(self, msg: JointState) -> None:
@@ -235,42 +239,52 @@ class AnimateBehaviorNode(DecLifecycleNode):
             self._led_thread.join(timeout=2.0)
         self._led_thread = None
         time.sleep(self.params["led_fade_duration"])   # the last fades sent end before the eyes go dark
-        calls = self._send_leds(("FaceLeds",), 0.0, 0.0)
+        call = self._send_leds(LED_GROUPS["FaceLeds"], 0.0, 0.0)
         end = time.monotonic() + 1.0
-        while calls and time.monotonic() < end and not all(c.poll().done for c in calls):
+        while call is not None and time.monotonic() < end and not call.poll().done:
             time.sleep(0.01)
 
-    def _send_leds(self, leds, intensity: float, fade: float) -> list:
-        """Send one RunLed goal per LED (the bridge runs them side by side); returns the calls."""
+    def _send_leds(self, leds, intensity: float, fade: float) -> Optional[ActionCall]:
+        """One RunLed goal for a set of LEDs (a group name or their names joined by commas), for the final
+        darkening that is waited for; the call, None when the server is not there."""
         if self.led_client is None or not self.led_client.server_is_ready():
-            return []
-        calls = []
-        for led in leds:
-            goal = RunLed.Goal(target=led, mode=RunLed.Goal.MODE_RGB_FADE if fade > 0 else RunLed.Goal.MODE_RGB,
-                               color=ColorRGBA(r=intensity, g=intensity, b=intensity, a=1.0), duration=float(fade))
-            call = ActionCall(self.led_client, goal, server_timeout=0.5)
-            call.poll()   # sent now; the cascade does not wait for it
-            calls.append(call)
-        return calls
+            return None
+        goal = RunLed.Goal(target=led_target(leds),
+                           mode=RunLed.Goal.MODE_RGB_FADE if fade > 0 else RunLed.Goal.MODE_RGB,
+                           color=ColorRGBA(r=intensity, g=intensity, b=intensity, a=1.0), duration=float(fade))
+        call = ActionCall(self.led_client, goal, server_timeout=0.5)
+        call.poll()   # sent now
+        return call
+
+    def _fade_leds(self, leds, intensity: float, fade: float) -> None:
+        """One cascade step: a single fade message for all its LEDs, nothing waited for (a goal per step
+        would cost the node and the bridge the goal, its status updates and result traffic)."""
+        pub = self.led_pub
+        if pub is None or not pub.is_activated:
+            return
+        seconds = int(fade)
+        duration = Duration(sec=seconds, nanosec=min(999_999_999, int(round((fade - seconds) * 1e9))))
+        pub.publish(FadeRGB(led_name=led_target(leds), color=ColorRGBA(r=intensity, g=intensity, b=intensity, a=1.0),
+                            fade_duration=duration))
 
     def _led_loop(self) -> None:
         p = self.params
         steps, length = led_cycle(self.data.led_layers, p["led_white_step"], p["led_dark_step"],
                                   p["led_fade_duration"], p["led_white_hold"], p["led_dark_pause"])
         told = False
-        while not self.led_client.wait_for_server(timeout_sec=1.0):
+        while self.led_pub.get_subscription_count() == 0:
             if not told:
-                self.get_logger().warning(f"LED server {self.interface('run_led')} not available yet: "
-                                          f"the LED cascade starts when it appears")
+                self.get_logger().warning(f"nobody subscribes to {self.interface('led_fade')} yet (the bridge): "
+                                          f"the LED cascade starts when it does")
                 told = True
-            if self._led_stop.is_set():
+            if self._led_stop.wait(1.0):
                 return
         while not self._led_stop.is_set():
             t0 = time.monotonic()
             for step in steps:
                 if self._led_stop.wait(max(0.0, t0 + step.at - time.monotonic())):
                     return
-                self._send_leds(step.leds, step.intensity, step.fade)
+                self._fade_leds(step.leds, step.intensity, step.fade)
             self._led_stop.wait(max(0.0, t0 + length - time.monotonic()))
 
 

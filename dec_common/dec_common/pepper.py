@@ -146,20 +146,39 @@ LED_GROUPS = {
     "EarLeds": EARS, "ChestLeds": CHEST, "AllLeds": FACE_RIGHT + FACE_LEFT + EARS + CHEST,
 }
 ALL_LEDS = LED_GROUPS["AllLeds"]
+#: the groups under their ALLeds names (FaceLedsRight and FaceLedsLeft are older spellings)
+ALLEDS_GROUPS = ("FaceLeds", "RightFaceLeds", "LeftFaceLeds", "EarLeds", "ChestLeds", "AllLeds")
 
 
 class LedError(ValueError):
     """An LED or group name NAOqi does not know."""
 
 
+LED_LIST_SEPARATOR = ","
+
+
 def resolve_leds(target: str) -> tuple[str, ...]:
-    """LED names of a group or single LED name; LedError for an unknown name."""
+    """LED names of a group, a single LED name, or several of them separated by commas (the LEDs of each, in
+    order, each once); LedError for an unknown name."""
     if target in LED_GROUPS:
         return LED_GROUPS[target]
     if target in ALL_LEDS:
         return (target,)
+    parts = [part.strip() for part in target.split(LED_LIST_SEPARATOR)]
+    if len(parts) > 1 and all(parts):
+        return tuple(dict.fromkeys(led for part in parts for led in resolve_leds(part)))
     raise LedError(f"unknown LED or group '{target}' (groups: {', '.join(LED_GROUPS)}; or a single LED "
-                   f"such as FaceLedRight1)")
+                   f"such as FaceLedRight1; or several separated by commas)")
+
+
+def led_target(leds: Sequence[str]) -> str:
+    """The one RunLed target for a set of LEDs: the group name when they are exactly a group, else the names
+    joined by commas (one goal for all of them instead of one per LED)."""
+    wanted = set(leds)
+    for group in ALLEDS_GROUPS:
+        if set(LED_GROUPS[group]) == wanted and len(LED_GROUPS[group]) == len(leds):
+            return group
+    return LED_LIST_SEPARATOR.join(leds)
 
 
 # ---------------------------------------------------------------------- cameras and laser

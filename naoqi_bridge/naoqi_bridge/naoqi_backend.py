@@ -6,7 +6,8 @@ What the real API requires, and this backend does (each checked against pepper_s
 - the session listens (``listen``) so ALAudioDevice can call back ``processRemote`` on the microphone client;
 - Bezier keys are ``[angle, [type, dTime, dAngle], [type, dTime, dAngle]]``; trajectory refusals are reported;
 - LED fades block for their duration, so their wait is the duration plus ``call_timeout``; LED names are
-  checked against the robot's ALLeds groups and LEDs (older names are translated);
+  checked against the robot's ALLeds groups and LEDs (older names are translated); ALLeds takes one name
+  per call, so a comma-separated list of LEDs is one call per name, sent together;
 - the depth camera (ASUS Xtion heads only, colour space 17) is its own sensor: 320x240, its own optical frame
   and field of view, not registered to the top camera;
 - every topic is stamped with the host's reception time (as naoqi_driver2), not the robot's clock;
@@ -35,7 +36,7 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 from dec_common.audio import resample, to_int16
-from dec_common.pepper import PEPPER_FRONT_FOV, CameraModel, LaserGeometry
+from dec_common.pepper import LED_LIST_SEPARATOR, PEPPER_FRONT_FOV, CameraModel, LaserGeometry
 from dec_common.robot_backend import BackendError, CameraFrame, ImuReading, Log, Odometry, RobotBackend
 
 AUDIO_RATE = 48000
@@ -643,27 +644,37 @@ class NaoqiBackend(RobotBackend):
             raise BackendError(f"'{target}' is not an LED or LED group of this robot (groups: {', '.join(groups)})")
         return name
 
+    def led_targets(self, target: str) -> list[str]:
+        """The ALLeds names of a target: one LED or group, or each of a comma-separated list (each once)."""
+        return list(dict.fromkeys(self.led_name(part.strip()) for part in target.split(LED_LIST_SEPARATOR)))
+
     def led(self, target, mode, rgb, intensity, duration) -> None:
+        """One ALLeds call per name; a list's calls go out together and the command ends with the slowest."""
         from naoqi_bridge_msgs.action import RunLed
         goal = RunLed.Goal
         r, g, b = (float(c) for c in rgb)
-        target = self.led_name(target)
+        names = self.led_targets(target)
         self._command_link("LED command")
         fade_wait = float(duration) + self.call_timeout   # ALLeds returns when the fade is over
-        if mode == goal.MODE_SET_INTENSITY:
-            self._call("ALLeds", "setIntensity", target, float(intensity))
-        elif mode == goal.MODE_FADE_INTENSITY:
-            self._call("ALLeds", "fade", target, float(intensity), float(duration), timeout=fade_wait)
-        elif mode == goal.MODE_RGB:
-            self._call("ALLeds", "fadeRGB", target, r, g, b, 0.0)
-        elif mode == goal.MODE_RGB_FADE:
-            self._call("ALLeds", "fadeRGB", target, r, g, b, float(duration), timeout=fade_wait)
-        elif mode == goal.MODE_ON:
-            self._call("ALLeds", "on", target)
-        elif mode == goal.MODE_OFF:
-            self._call("ALLeds", "off", target)
-        else:
+        calls = {goal.MODE_SET_INTENSITY: ("setIntensity", (float(intensity),), None),
+                 goal.MODE_FADE_INTENSITY: ("fade", (float(intensity), float(duration)), fade_wait),
+                 goal.MODE_RGB: ("fadeRGB", (r, g, b, 0.0), None),
+                 goal.MODE_RGB_FADE: ("fadeRGB", (r, g, b, float(duration)), fade_wait),
+                 goal.MODE_ON: ("on", (), None), goal.MODE_OFF: ("off", (), None)}
+        if mode not in calls:
             raise BackendError(f"unknown LED mode {mode}")
+        method, args, timeout = calls[mode]
+        if len(names) == 1:
+            self._call("ALLeds", method, names[0], *args, timeout=timeout)
+            return
+        futures = [(name, self._call("ALLeds", method, name, *args, _async=True)) for name in names]
+        end = time.monotonic() + (timeout or self.call_timeout)
+        for name, future in futures:
+            try:
+                future.value(max(1, int(1000 * (end - time.monotonic()))))
+            except RuntimeError as exc:
+                raise BackendError(f"ALLeds.{method} of {name} failed: {exc}") from exc
+        self._last_reply = time.monotonic()
 
     def play(self, samples, rate, label, should_stop, on_progress=None):
         """Loaded files are streamed through ALAudioDevice (no file transfer to the robot needed)."""

@@ -20,7 +20,7 @@ from dec_common.periodic import PeriodicThread
 from dec_common.robot_backend import RobotBackend
 from dec_interfaces.msg import FaceDetection, PersonDetection, TourEvent
 from naoqi_bridge_msgs.action import PlayAudio, RunLed, SpeechWithFeedback
-from naoqi_bridge_msgs.msg import AudioBuffer, JointAnglesTrajectory, JointAnglesWithSpeed
+from naoqi_bridge_msgs.msg import AudioBuffer, FadeRGB, JointAnglesTrajectory, JointAnglesWithSpeed
 from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer, UnloadAudioFile
 
 from .audio_files import AudioFiles, stream_frames
@@ -117,7 +117,8 @@ class NaoqiBridgeNode(DecLifecycleNode):
         p, gate, group = self.params, self._gate.wrap, ReentrantCallbackGroup()
         subscriptions = [(JointAnglesWithSpeed, "joint_angles", self._on_joint_angles),
                          (JointAnglesTrajectory, "joint_angles_trajectory", self._on_trajectory),
-                         (Twist, "cmd_vel", self._on_cmd_vel), (String, "speech", self._on_speech)]
+                         (Twist, "cmd_vel", self._on_cmd_vel), (String, "speech", self._on_speech),
+                         (FadeRGB, "led_fade", self._on_led_fade)]
         if p["hear_robot_speech"]:
             subscriptions.append((TourEvent, "tour_events", self._on_tour_event))
         self._subs = [self.create_subscription(kind, self.interface(logical), gate(callback),
@@ -213,6 +214,18 @@ class NaoqiBridgeNode(DecLifecycleNode):
         if self._base.expired(self.params["cmd_vel_timeout"]):
             self.get_logger().warning(f"no cmd_vel for {self.params['cmd_vel_timeout']:.1f} s: stopping the base")
             self._calls.safe(lambda: self.backend.move(0.0, 0.0, 0.0), "stop the base")
+
+    def _on_led_fade(self, msg: FadeRGB) -> None:
+        """A fade nobody waits for (the eye cascade: one message per step, no goal); a refused one is logged."""
+        duration = msg.fade_duration.sec + msg.fade_duration.nanosec * 1e-9
+        mode = RunLed.Goal.MODE_RGB_FADE if duration > 0 else RunLed.Goal.MODE_RGB
+        goal = RunLed.Goal(target=msg.led_name, mode=mode, color=msg.color, duration=float(duration))
+        reason = led_goal_error(goal)
+        if reason is not None:
+            self.get_logger().warning(f"led_fade refused: {reason}", throttle_duration_sec=5.0)
+            return
+        rgb = (msg.color.r, msg.color.g, msg.color.b)
+        self._calls.safe(lambda: self.backend.led(goal.target, goal.mode, rgb, 1.0, goal.duration), "led_fade")
 
     def _on_speech(self, msg: String) -> None:
         self._speech.put(msg.data)

@@ -152,6 +152,25 @@ def test_led_fades_wait_for_their_duration_and_names_are_checked(fake_port):
         backend.stop()
 
 
+def test_a_list_of_leds_is_one_call_per_name_sent_together(fake_port):
+    from naoqi_bridge_msgs.action import RunLed
+    backend = connect(fake_port, call_timeout=0.5)
+    client = FakeClient(fake_port)
+    try:
+        before = len(client.calls("fadeRGB"))
+        t0 = time.monotonic()
+        backend.led("FaceLedRight1,FaceLedLeft1,FaceLedsRight", RunLed.Goal.MODE_RGB_FADE, (1.0, 1.0, 1.0), 1.0, 0.6)
+        elapsed = time.monotonic() - t0
+        names = [call[3][0] for call in client.calls("fadeRGB")[before:]]
+        assert sorted(names) == ["FaceLedLeft1", "FaceLedRight1", "RightFaceLeds"]   # old names translated
+        assert 0.5 <= elapsed < 1.6, f"the three 0.6 s fades took {elapsed:.2f} s: not sent together"
+        with pytest.raises(BackendError, match="not an LED or LED group"):
+            backend.led("FaceLedRight1,Nose", RunLed.Goal.MODE_ON, (0.0, 0.0, 0.0), 1.0, 0.0)
+    finally:
+        client.close()
+        backend.stop()
+
+
 def test_depth_is_its_own_camera_and_frames_carry_host_time(robot):
     backend = robot[0]
     frame = backend.camera("front")

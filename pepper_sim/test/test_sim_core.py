@@ -8,7 +8,17 @@ import pytest
 from dec_common.audio import espeak, read_wav, rms, wav_bytes
 from dec_common.occupancy_map import FREE, OCCUPIED, UNKNOWN, MapError, OccupancyMap, load_map, save_map
 from dec_common.paths import config_dir
-from dec_common.pepper import JOINTS, PEPPER_FRONT_FOV, CameraModel, LedError, resolve_leds
+from dec_common.pepper import (
+    CHEST,
+    FACE_LEFT,
+    FACE_RIGHT,
+    JOINTS,
+    PEPPER_FRONT_FOV,
+    CameraModel,
+    LedError,
+    led_target,
+    resolve_leds,
+)
 from pepper_sim.base import BaseSim
 from pepper_sim.camera import Billboard, Renderer, camera_pose, laser_scan
 from pepper_sim.joints import JointSim
@@ -194,6 +204,21 @@ def test_leds():
         resolve_leds("Nose")
     leds.fade("FaceLedRight1", (1.0, 0.5, 0.0), 0.0)
     assert leds.snapshot()["FaceLedRight1"] == (1.0, 0.5, 0.0)
+
+
+def test_a_list_of_leds_is_one_command():
+    assert resolve_leds("FaceLedRight1,FaceLedLeft1") == ("FaceLedRight1", "FaceLedLeft1")
+    assert resolve_leds("LeftFaceLeds, FaceLedLeft2,ChestLeds") == FACE_LEFT + CHEST   # each LED once
+    for bad in ("FaceLedRight1,Nose", "FaceLedRight1,,FaceLedLeft1", "FaceLedRight1,"):
+        with pytest.raises(LedError):
+            resolve_leds(bad)
+    assert led_target(FACE_LEFT + FACE_RIGHT) == "FaceLeds"          # a whole group goes by its ALLeds name
+    assert led_target(FACE_RIGHT) == "RightFaceLeds"
+    assert led_target(("FaceLedRight1", "FaceLedLeft1")) == "FaceLedRight1,FaceLedLeft1"
+    leds = LedState()
+    leds.fade(led_target(("FaceLedRight0", "FaceLedLeft7")), (1.0, 1.0, 1.0), 0.0)
+    lit = {name for name, rgb in leds.snapshot().items() if any(rgb)}
+    assert lit == {"FaceLedRight0", "FaceLedLeft7"}
 
 
 def test_wav_round_trip_and_espeak():
