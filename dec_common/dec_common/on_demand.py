@@ -39,6 +39,11 @@ class OnDemandSubscription:
     def subscribed(self) -> bool:
         return self._sub is not None
 
+    @property
+    def received(self) -> bool:
+        """Whether a message has arrived since the subscription was made."""
+        return self._sub is not None and self._received.is_set()
+
     def acquire(self) -> None:
         """One more hold; subscribes when it is the first."""
         with self._lock:

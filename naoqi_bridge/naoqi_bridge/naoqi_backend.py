@@ -649,7 +649,7 @@ class NaoqiBackend(RobotBackend):
         return list(dict.fromkeys(self.led_name(part.strip()) for part in target.split(LED_LIST_SEPARATOR)))
 
     def led(self, target, mode, rgb, intensity, duration) -> None:
-        """One ALLeds call per name; a list's calls go out together and the command ends with the slowest."""
+        """One ALLeds call per name; a list's calls go out together and the command ends with the last."""
         from naoqi_bridge_msgs.action import RunLed
         goal = RunLed.Goal
         r, g, b = (float(c) for c in rgb)
@@ -668,10 +668,9 @@ class NaoqiBackend(RobotBackend):
             self._call("ALLeds", method, names[0], *args, timeout=timeout)
             return
         futures = [(name, self._call("ALLeds", method, name, *args, _async=True)) for name in names]
-        end = time.monotonic() + (timeout or self.call_timeout)
-        for name, future in futures:
+        for name, future in futures:   # each waited for as long as one call (the robot may run them in turn)
             try:
-                future.value(max(1, int(1000 * (end - time.monotonic()))))
+                future.value(int(1000 * (timeout or self.call_timeout)))
             except RuntimeError as exc:
                 raise BackendError(f"ALLeds.{method} of {name} failed: {exc}") from exc
         self._last_reply = time.monotonic()

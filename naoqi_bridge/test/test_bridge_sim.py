@@ -18,7 +18,7 @@ from dec_common.qos import SENSOR_QOS
 from dec_common.testing import LifecycleClient, NodeProcess, RosHarness, wait_for
 from dec_common.time_stamps import stamp_seconds
 from naoqi_bridge_msgs.action import PlayAudio, RunLed, SpeechWithFeedback
-from naoqi_bridge_msgs.msg import AudioBuffer, JointAnglesTrajectory, JointAnglesWithSpeed
+from naoqi_bridge_msgs.msg import AudioBuffer, FadeRGB, JointAnglesTrajectory, JointAnglesWithSpeed
 from naoqi_bridge_msgs.srv import LoadAudioFile, SendAudioBuffer
 
 SCENARIO = str(Path(__file__).with_name("scenario_front_visitor.yaml"))
@@ -201,6 +201,17 @@ def test_07_led_action(bridge):
     bad = ActionCall(client, RunLed.Goal(target="Nose", mode=RunLed.Goal.MODE_ON), server_timeout=10.0,
                      result_timeout=20.0)
     assert bad.wait() is CallState.FAILED and "unknown LED or group 'Nose'" in bad.error
+    # a list of LEDs as one fire-and-forget fade message (the eye cascade's steps)
+    fades = probe.node.create_publisher(FadeRGB, "/naoqi_driver/fade_rgb", 10)
+    fade = FadeRGB(led_name="FaceLedRight0,FaceLedLeft0", color=ColorRGBA(r=0.0, g=1.0, b=0.0))
+    fade.fade_duration.nanosec = 100_000_000
+
+    def green() -> set:
+        return {kv.key for kv in probe.leds.values if kv.value == "0.000 1.000 0.000"}
+
+    assert wait_for(lambda: fades.get_subscription_count() > 0, 10.0)
+    fades.publish(fade)
+    assert wait_for(lambda: green() == {"FaceLedRight0", "FaceLedLeft0"}, 10.0), green()
 
 
 def test_08_audio_file_stream_and_speech(bridge):

@@ -35,6 +35,12 @@ from .location import LocationTurn, location_angles, location_error
 from .seeking import Seeking
 
 MODES = ("social", "scanning", "seeking", "location", "disabled")
+#: the inputs each mode reads; the others are not subscribed to while it runs (the joint states alone, at
+#: 50 Hz, cost more than the controller's own work), so disabled attention reads nothing
+MODE_INPUTS = {"scanning": ("faces", "saliency_peaks", "joint_states"), "social": ("faces", "joint_states",
+               "speech_direction"), "seeking": ("faces", "joint_states"), "location": ("joint_states",),
+               "disabled": ()}
+INPUT_WARMUP = 0.5    # s a mode waits for the first message of an input it just subscribed to
 INFO_REFRESH = 30.0   # s between camera_info refreshes (each one a new subscription, discovered by every process)
 
 
@@ -94,7 +100,8 @@ class OvertAttentionNode(DecLifecycleNode):
         self.turn: Optional[LocationTurn] = None
         self.legs: dict[str, float] = {}
         self.srvs: list = []
-        self.subs: list = []
+        self.inputs: dict[str, OnDemandSubscription] = {}
+        self._input_since: dict[str, float] = {}
         self.loop: Optional[PeriodicThread] = None
         self._lock = threading.Lock()
         self.faces: Optional[FaceDetection] = None
@@ -132,12 +139,15 @@ class OvertAttentionNode(DecLifecycleNode):
                                yaw_range=params["seeking_yaw_range"], dwell=params["seeking_scan_dwell"])
 
     def start(self) -> None:
-        self.subs = [
-            self._subscribe(FaceDetection, "faces", self._on_faces),
-            self._subscribe(SaliencyPeaks, "saliency_peaks", lambda m: setattr(self, "peaks", m)),
-            self._subscribe(JointState, "joint_states", self._on_joints),
-            self._subscribe(Vector3Stamped, "speech_direction", self._on_sound),
-        ]
+        # each input only while a mode that reads it runs (_hold_inputs)
+        self.inputs = {logical: OnDemandSubscription(self, kind, self.interface(logical), callback,
+                                                     self.interface_qos(logical))
+                       for kind, logical, callback in (
+                           (FaceDetection, "faces", self._on_faces),
+                           (SaliencyPeaks, "saliency_peaks", lambda m: setattr(self, "peaks", m)),
+                           (JointState, "joint_states", self._on_joints),
+                           (Vector3Stamped, "speech_direction", self._on_sound))}
+        self._input_since = {}
         # only location mode needs the robot's pose: the subscription is held while that mode is on
         self.pose = None
         self.pose_sub = OnDemandSubscription(self, Odometry, self.interface("localization"),
@@ -152,21 +162,17 @@ class OvertAttentionNode(DecLifecycleNode):
         self.loop = PeriodicThread(self.params["control_rate"], self._tick, "overt_attention",
                                    on_error=lambda e: self.get_logger().error(f"attention tick: {e}")).start()
 
-    def _subscribe(self, kind, logical: str, callback):
-        return self.create_subscription(kind, self.interface(logical), callback, self.interface_qos(logical))
-
     def stop(self) -> None:
         if self.loop is not None:
             self.loop.stop()
             self.loop = None
         self._base(self.turn.stop())
-        for sub in self.subs:
-            self.destroy_subscription(sub)
-        self.subs = []
-        for on_demand in (self.info_sub, self.pose_sub):
+        for on_demand in (self.info_sub, self.pose_sub, *self.inputs.values()):
             if on_demand is not None:
                 on_demand.close()
         self.info_sub = self.pose_sub = None
+        self.inputs = {}
+        self._forget("faces", "saliency_peaks", "joint_states", "speech_direction")
 
     def release(self) -> None:
         for srv in self.srvs:
@@ -201,6 +207,35 @@ class OvertAttentionNode(DecLifecycleNode):
         else:
             sub.release()
             self.pose = None
+
+    def _hold_inputs(self, mode: str, now: float) -> bool:
+        """Subscribe to the inputs this mode reads and let the others go (forgetting what they said);
+        True while one just subscribed to has a publisher but no first message yet (for INPUT_WARMUP s)."""
+        wanted = MODE_INPUTS[mode]
+        warming = False
+        for logical, sub in list(self.inputs.items()):
+            if logical in wanted:
+                if not sub.subscribed:
+                    sub.acquire()
+                    self._input_since[logical] = now
+                if not sub.received and now - self._input_since.get(logical, now) < INPUT_WARMUP and \
+                        self.count_publishers(sub.topic) > 0:
+                    warming = True
+            elif sub.subscribed:
+                sub.release()
+                self._forget(logical)
+        return warming
+
+    def _forget(self, *logicals: str) -> None:
+        """Drop what an input said (its subscription is gone: it would only go stale)."""
+        if "faces" in logicals:
+            self.faces, self.faces_t = None, -math.inf
+        if "saliency_peaks" in logicals:
+            self.peaks = None
+        if "joint_states" in logicals:
+            self.head_history, self.legs = HeadHistory(), {}
+        if "speech_direction" in logicals:
+            self.sound, self.sound_t = None, -math.inf
 
     def _on_faces(self, msg: FaceDetection) -> None:
         self.faces, self.faces_t = msg, time.monotonic()
@@ -252,6 +287,7 @@ class OvertAttentionNode(DecLifecycleNode):
         with self._lock:
             mode = self.mode
         self._hold_pose(mode == "location")
+        warming = self._hold_inputs(mode, now)
         state = AttentionState(mode=mode, target_kind="none")
         state.header.stamp = self.get_clock().now().to_msg()
         if mode != "location":
@@ -262,7 +298,7 @@ class OvertAttentionNode(DecLifecycleNode):
                 self._base(self.turn.update(target[0]))
                 self._send(self.controller.head_command(target, "face"), 1.0)
                 state.target_kind, state.target_id = "location", "location"
-        elif mode != "disabled":
+        elif mode != "disabled" and not warming:    # not before the mode's inputs have spoken
             chosen = self.controller.select(self.candidates(now), now, faces_only=mode in ("social", "seeking"),
                                             explore=mode == "scanning")
             if chosen is not None:
