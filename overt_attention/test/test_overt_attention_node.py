@@ -48,6 +48,13 @@ def test_face_tracking_modes_and_services():
         assert head[0].joint_angles[0] < 0 and abs(head[0].joint_angles[0]) < abs(expected) + 1e-3
         assert wait_for(lambda: (feed(), states and states[-1].target_kind == "face")[1], 5.0)
         assert states[-1].target_id == "7" and states[-1].mode == "social"
+        inputs = ("/joint_states", "/face_detection/data", "/speech_event/direction", "/overt_attention/saliency_peak")
+
+        def subscribed() -> set:
+            return {t for t in inputs if probe.count_subscribers(t) > 0}
+
+        # social mode reads joints, faces and the voice direction, not the saliency peaks
+        assert wait_for(lambda: subscribed() == set(inputs[:3]), 5.0), subscribed()
 
         mode = probe.create_client(SetAttentionMode, "/overt_attention/set_mode")
         bad = ServiceCall(mode, SetAttentionMode.Request(mode="dreaming"), server_timeout=5.0)
@@ -63,5 +70,6 @@ def test_face_tracking_modes_and_services():
         assert wait_for(lambda: any(abs(c.joint_angles[0]) < 1e-6 and abs(c.joint_angles[1] + 0.2) < 1e-6
                                 for c in commands), 5.0)   # head home
         assert wait_for(lambda: states[-1].mode == "disabled", 5.0)
+        assert wait_for(lambda: not subscribed(), 5.0), subscribed()    # disabled attention reads nothing
         node.trigger_deactivate()
         node.trigger_cleanup()
