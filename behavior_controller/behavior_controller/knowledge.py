@@ -2,22 +2,15 @@
 tour waypoints (theta converted to radians), gesture targets, exhibit speech and phrases (no ROS)."""
 from __future__ import annotations
 
-import logging
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Optional
 
-import yaml
+from dec_common.environment_kb import KnowledgeError, load_environment_kb, load_yaml_mapping
+from dec_common.environment_kb import Location as _Location
 
-log = logging.getLogger(__name__)
-DEFAULT_POINTING_HEIGHT = 1.0      # m, replaces an implausible gesture_target.z
 LANGUAGES = {"en": "english", "sw": "swahili", "rw": "kinyarwanda", "fr": "french", "zu": "isizulu",
              "am": "amharic", "ar": "arabic"}
-
-
-class KnowledgeError(ValueError):
-    """A knowledge base that cannot be used; the message names the file and the location or key."""
 
 
 def language_name(language: str) -> str:
@@ -29,36 +22,11 @@ def language_name(language: str) -> str:
 
 
 @dataclass
-class Location:
-    id: int
-    description: str
-    x: float
-    y: float
-    theta: float                      # radians (the file has degrees)
-    target: tuple[float, float, float]
-    messages: dict[str, str] = field(default_factory=dict)     # language name -> text
-    cultural_knowledge: list[str] = field(default_factory=list)
+class Location(_Location):
+    """A location of the environment knowledge base (dec_common.environment_kb), with its speech."""
 
     def message(self, language: str = "english") -> str:
         return self.messages.get(language_name(language)) or self.messages.get("english", "")
-
-
-def _load_yaml(path: Path, what: str) -> dict:
-    try:
-        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise KnowledgeError(f"{path}: cannot read the {what}: {exc}") from None
-    except yaml.YAMLError as exc:
-        raise KnowledgeError(f"{path}: the {what} is not valid YAML: {exc}") from None
-    if not isinstance(data, dict):
-        raise KnowledgeError(f"{path}: the {what} must be a mapping")
-    return data
-
-
-def _number(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise KnowledgeError(f"{where} must be a finite number, got {value!r}")
-    return float(value)
 
 
 class KnowledgeManager:
@@ -73,64 +41,11 @@ class KnowledgeManager:
 
     @classmethod
     def load(cls, environment: str | Path, culture: str | Path) -> "KnowledgeManager":
-        env_path, culture_path = Path(environment), Path(culture)
-        data = _load_yaml(env_path, "environment knowledge base")
-        warnings: list[str] = []
-        raw_locations = data.get("locations")
-        if not isinstance(raw_locations, dict) or not raw_locations:
-            raise KnowledgeError(f"{env_path}: 'locations' must map location ids to their entries")
-        locations = {}
-        for raw_id, entry in raw_locations.items():
-            where = f"{env_path}: location {raw_id}"
-            try:
-                loc_id = int(raw_id)
-            except (TypeError, ValueError):
-                raise KnowledgeError(f"{where}: the id must be an integer") from None
-            if not isinstance(entry, dict):
-                raise KnowledgeError(f"{where}: must be a mapping")
-            for key in ("robot_location_description", "robot_location_pose", "gesture_target",
-                        "gesture_message_english"):
-                if key not in entry:
-                    raise KnowledgeError(f"{where}: missing '{key}'")
-            pose, target = entry["robot_location_pose"], entry["gesture_target"]
-            if not isinstance(pose, dict) or not isinstance(target, dict):
-                raise KnowledgeError(f"{where}: robot_location_pose and gesture_target must be mappings")
-            for key in ("x", "y", "theta"):
-                if key not in pose:
-                    raise KnowledgeError(f"{where}: robot_location_pose has no '{key}'")
-            for key in ("x", "y", "z"):
-                if key not in target:
-                    raise KnowledgeError(f"{where}: gesture_target has no '{key}'")
-            theta = _number(pose["theta"], f"{where}: robot_location_pose.theta")
-            if not 0.0 <= theta <= 360.0:
-                raise KnowledgeError(f"{where}: robot_location_pose.theta {theta} is outside [0, 360] degrees")
-            z = _number(target["z"], f"{where}: gesture_target.z")
-            if z > 3.0 or z < 0.0:
-                warnings.append(f"{where}: gesture_target.z {z} is not a plausible height (an angle?); "
-                                f"using {DEFAULT_POINTING_HEIGHT} m")
-                log.warning(warnings[-1])
-                z = DEFAULT_POINTING_HEIGHT
-            messages = {k[len("gesture_message_"):]: str(v) for k, v in entry.items()
-                        if k.startswith("gesture_message_") and v is not None}
-            if not messages.get("english", "").strip():
-                raise KnowledgeError(f"{where}: gesture_message_english is empty")
-            cultural = entry.get("cultural_knowledge") or []
-            if not isinstance(cultural, list):
-                raise KnowledgeError(f"{where}: cultural_knowledge must be a list")
-            locations[loc_id] = Location(
-                loc_id, str(entry["robot_location_description"]),
-                _number(pose["x"], f"{where}: robot_location_pose.x"),
-                _number(pose["y"], f"{where}: robot_location_pose.y"), math.radians(theta),
-                (_number(target["x"], f"{where}: gesture_target.x"),
-                 _number(target["y"], f"{where}: gesture_target.y"), z), messages, [str(c) for c in cultural])
-        tour = data.get("tour_specification")
-        if not isinstance(tour, list) or not tour:
-            raise KnowledgeError(f"{env_path}: 'tour_specification' must be a non-empty list of location ids")
-        for item in tour:
-            if not isinstance(item, int) or item not in locations:
-                raise KnowledgeError(f"{env_path}: tour_specification names location {item!r}, which is not in "
-                                     f"'locations' (ids: {', '.join(str(i) for i in sorted(locations))})")
-        culture_data = _load_yaml(culture_path, "culture knowledge base")
+        culture_path = Path(culture)
+        kb = load_environment_kb(environment)
+        locations = {i: Location(**vars(loc)) for i, loc in kb.locations.items()}
+        tour, warnings = kb.tour_ids, kb.warnings
+        culture_data = load_yaml_mapping(culture_path, "culture knowledge base")
         phrases = culture_data.get("utility_phrases", {})
         if phrases is not None and not isinstance(phrases, dict):
             raise KnowledgeError(f"{culture_path}: utility_phrases must map languages to numbered phrases")

@@ -91,3 +91,37 @@ nodes:
     params_files: [behavior_controller_configuration.yaml]
     parameters: {scenario_specification: first_tour, exit_when_done: true}
     ends_launch: true
+# Run on your own site: `dec launch tour_sim --set map=PATH --set environment=PATH [--set mission=PATH]`
+# points every node at the same files (`dec launch tour_sim --arguments` lists them; README "Running on your
+# own map"). An argument not given leaves the nodes' own defaults (the project's exhibition).
+arguments:
+  map:
+    description: >
+      Nav2 map YAML (a path, relative to the current folder or to config/): the navigation stack's map and the simulated room
+      (walls where it is occupied). Set environment with it.
+    sets:
+      map_server.yaml_filename: "{map}"
+      naoqi_bridge.map_yaml: "{map}"
+  environment:
+    description: >
+      DEC environment knowledge base (a path, relative to the current folder or to config/): the tour's stops and speech, the
+      start pose of localization and of the simulated robot, the simulated exhibits at the gesture targets,
+      and conversation_manager's knowledge of the exhibits.
+    sets:
+      naoqi_bridge.environment_knowledge_base: "{environment}"
+      localization.start_pose_knowledge_base: "{environment}"
+      behavior_controller.environment_knowledge_base: "{environment}"
+      conversation_manager.knowledge_files: ["knowledge/dec_exhibition.json", "{environment}"]
+  culture:
+    description: DEC culture knowledge base (a path, or a name under config/tour/) of behavior_controller.
+    sets:
+      behavior_controller.culture_knowledge_base: "{culture}"
+  mission:
+    description: The mission (BehaviorTree.CPP XML; a path, or a name under config/tour/) behavior_controller runs.
+    sets:
+      behavior_controller.scenario_specification: "{mission}"
+  scenario:
+    description: The simulated visitors (a path, or a name under config/sim/); on your own map use one whose
+      positions are relative to the start or the first exhibit (e.g. any_map_visitor).
+    sets:
+      naoqi_bridge.scenario: "{scenario}"

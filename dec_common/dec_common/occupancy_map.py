@@ -142,6 +142,15 @@ def read_map_yaml(path: str | Path) -> dict:
             "negate": _flag(meta.get("negate", 0), "negate", path)}
 
 
+def resolve_map_yaml(value: str) -> Path:
+    """A map YAML named by a parameter: a path, or a name under config/ (``maps/x``) or config/maps/ (``x``)."""
+    from .paths import resolve_config_path
+    try:
+        return resolve_config_path(value, "", (".yaml",))
+    except FileNotFoundError:
+        return resolve_config_path(value, "maps", (".yaml",))
+
+
 def load_map(path: str | Path) -> OccupancyMap:
     """Load a Nav2 map YAML and its image (PGM, PNG, ...); MapError names what is wrong."""
     import cv2

@@ -24,6 +24,19 @@ A profile::
         ends_launch: false              # its exit 0 ends the whole launch (e.g. the tour is over); implies exit_ok
         startup_timeout: 20.0           # seconds to wait for the lifecycle services
     overrides: {heartbeat.rate_hz: 5}  # parameter overrides for nodes of included profiles
+    arguments:                          # profile arguments: `dec launch P --set map=PATH` sets each target
+      map:
+        description: text
+        sets:                           # node.param: value, where "{map}" is the argument's value
+          map_server.yaml_filename: "{map}"
+          conversation_manager.knowledge_files: ["knowledge/extra.json", "{map}"]
+
+An argument given on the command line (``--set NAME=VALUE``, NAME without a dot) sets every target of its
+``sets`` before the ``--set node.param=value`` overrides (the more specific wins); an argument not given
+changes nothing (the nodes keep their own defaults). A value that names an existing file relative to the
+current folder or to config/ (``maps/x.yaml``) becomes an absolute path: the nodes do not run in that
+folder, and each resolves bare names under its own config/ subfolder. Arguments of included
+profiles are arguments of the including one (a later definition of a name replaces an earlier one).
 """
 from __future__ import annotations
 
@@ -44,7 +57,8 @@ class ProfileError(ValueError):
 _NODE_KEYS = {"name", "package", "executable", "namespace", "params_files", "parameters", "remappings",
               "env", "arguments", "managed", "respawn", "max_respawns", "respawn_delay", "order",
               "exit_ok", "ends_launch", "startup_timeout"}
-_PROFILE_KEYS = {"description", "include", "environment", "nodes", "overrides"}
+_PROFILE_KEYS = {"description", "include", "environment", "nodes", "overrides", "arguments"}
+_ARGUMENT_KEYS = {"description", "sets"}
 
 
 @dataclass
@@ -77,12 +91,22 @@ class NodeSpec:
 
 
 @dataclass
+class ProfileArgument:
+    """A named profile argument and the node parameters it sets."""
+    name: str
+    description: str
+    sets: dict[str, Any]
+    source: str = ""
+
+
+@dataclass
 class Profile:
     """A resolved profile: nodes in start order."""
     name: str
     path: Path
     description: str
     nodes: list[NodeSpec]
+    arguments: dict[str, ProfileArgument] = field(default_factory=dict)
 
     def node(self, name: str) -> NodeSpec:
         for spec in self.nodes:
@@ -100,13 +124,76 @@ def _parse_value(text: str) -> Any:
 
 
 def parse_set(items: list[str]) -> dict[str, Any]:
-    """``--set node.param=value`` strings -> {"node.param": value} (values parsed as YAML)."""
+    """``--set node.param=value`` and ``--set argument=value`` strings -> {"node.param": value, "argument":
+    value} (values parsed as YAML; an argument name has no dot)."""
     out = {}
     for item in items:
         key, sep, value = item.partition("=")
-        if not sep or "." not in key or not key.split(".", 1)[0] or not key.split(".", 1)[1]:
-            raise ProfileError(f"--set '{item}' must look like node.parameter=value")
-        out[key.strip()] = _parse_value(value.strip())
+        key = key.strip()
+        node, dot, param = key.partition(".")
+        if not sep or not key or (dot and (not node or not param)) or (not dot and not key.isidentifier()):
+            raise ProfileError(f"--set '{item}' must look like node.parameter=value or argument=value")
+        out[key] = _parse_value(value.strip())
+    return out
+
+
+def _arguments_from(data: Any, source: str) -> dict[str, ProfileArgument]:
+    if not isinstance(data, dict):
+        raise ProfileError(f"{source}: 'arguments' must map argument names to their description and sets")
+    out = {}
+    for name, entry in data.items():
+        where = f"{source}: argument '{name}'"
+        if not isinstance(name, str) or not name.isidentifier():
+            raise ProfileError(f"{where}: a name must be a word without dots")
+        if not isinstance(entry, dict) or set(entry) - _ARGUMENT_KEYS:
+            raise ProfileError(f"{where}: needs a mapping with only {', '.join(sorted(_ARGUMENT_KEYS))}")
+        sets = entry.get("sets")
+        if not isinstance(sets, dict) or not sets:
+            raise ProfileError(f"{where}: 'sets' must map node.parameter to a value (\"{{{name}}}\" for the argument)")
+        for key in sets:
+            node, _, param = str(key).partition(".")
+            if not node or not param:
+                raise ProfileError(f"{where}: target '{key}' must look like node.parameter")
+        out[name] = ProfileArgument(name, " ".join(str(entry.get("description", "")).split()),
+                                    copy.deepcopy(sets), source)
+    return out
+
+
+def _substitute(template: Any, name: str, value: Any) -> Any:
+    """The template with "{name}" replaced by the value (a whole-string placeholder keeps the value's type)."""
+    placeholder = "{" + name + "}"
+    if isinstance(template, str):
+        if template == placeholder:
+            return value
+        return template.replace(placeholder, str(value))
+    if isinstance(template, list):
+        return [_substitute(item, name, value) for item in template]
+    if isinstance(template, dict):
+        return {k: _substitute(v, name, value) for k, v in template.items()}
+    return template
+
+
+def _absolute_if_file(value: Any) -> Any:
+    """A value naming an existing file relative to the current folder or to config/, as an absolute path."""
+    if not isinstance(value, str) or not value or Path(value).is_absolute():
+        return value
+    for base in (Path.cwd(), config_dir()):
+        if (base / value).is_file():
+            return str((base / value).resolve())
+    return value
+
+
+def argument_overrides(arguments: dict[str, ProfileArgument], given: dict[str, Any],
+                       profile: str = "profile") -> dict[str, Any]:
+    """The node.param overrides of the given profile arguments; an unknown argument is an error."""
+    out: dict[str, Any] = {}
+    for name, value in given.items():
+        if name not in arguments:
+            raise ProfileError(f"--set {name}=...: {profile} has no argument '{name}' (arguments: "
+                               f"{', '.join(sorted(arguments)) or 'none'}; a node parameter is node.parameter=value)")
+        value = _absolute_if_file(value)
+        for key, template in arguments[name].sets.items():
+            out[key] = _substitute(copy.deepcopy(template), name, value)
     return out
 
 
@@ -143,7 +230,8 @@ def _node_from(data: Any, source: str, index: int, environment: dict) -> NodeSpe
     return spec
 
 
-def _load_file(path: Path, stack: tuple[Path, ...]) -> list[NodeSpec]:
+def _load_file(path: Path, stack: tuple[Path, ...],
+               arguments: Optional[dict[str, ProfileArgument]] = None) -> list[NodeSpec]:
     if path in stack:
         raise ProfileError(f"include cycle: {' -> '.join(str(p) for p in stack + (path,))}")
     try:
@@ -164,7 +252,7 @@ def _load_file(path: Path, stack: tuple[Path, ...]) -> list[NodeSpec]:
             inc_path = _find(inc, path.parent)
         except FileNotFoundError as exc:
             raise ProfileError(f"{path}: include '{inc}': {exc}") from exc
-        nodes.extend(_load_file(inc_path, stack + (path,)))
+        nodes.extend(_load_file(inc_path, stack + (path,), arguments))
     environment = data.get("environment") or {}
     if not isinstance(environment, dict):
         raise ProfileError(f"{path}: 'environment' must be a mapping")
@@ -184,6 +272,8 @@ def _load_file(path: Path, stack: tuple[Path, ...]) -> list[NodeSpec]:
     if not isinstance(overrides, dict):
         raise ProfileError(f"{path}: 'overrides' must be a mapping of node.parameter: value")
     apply_overrides(nodes, overrides, str(path))
+    if arguments is not None and data.get("arguments") is not None:
+        arguments.update(_arguments_from(data["arguments"], str(path)))
     return nodes
 
 
@@ -214,13 +304,22 @@ def load_profile(name: str, overrides: Optional[dict[str, Any]] = None) -> Profi
     except FileNotFoundError as exc:
         available = sorted(p.stem for p in (config_dir() / "launch").glob("*.yaml"))
         raise ProfileError(f"no launch profile '{name}' ({exc}); available: {', '.join(available)}") from exc
-    nodes = _load_file(path.resolve(), ())
+    arguments: dict[str, ProfileArgument] = {}
+    nodes = _load_file(path.resolve(), (), arguments)
+    names = {n.name for n in nodes}
+    for argument in arguments.values():
+        for key in argument.sets:
+            if str(key).partition(".")[0] not in names:
+                raise ProfileError(f"{argument.source}: argument '{argument.name}' sets '{key}', which names no "
+                                   f"node of this profile")
     if overrides:
-        apply_overrides(nodes, overrides)
+        given = {k: v for k, v in overrides.items() if "." not in str(k)}
+        apply_overrides(nodes, argument_overrides(arguments, given, f"profile '{path.stem}'"), "argument")
+        apply_overrides(nodes, {k: v for k, v in overrides.items() if "." in str(k)})
     names = [n.fqn for n in nodes]
     dupes = {n for n in names if names.count(n) > 1}
     if dupes:
         raise ProfileError(f"{path}: node names used twice: {sorted(dupes)}")
     nodes.sort(key=lambda n: n.order)
     description = (yaml.safe_load(path.read_text()) or {}).get("description", "")
-    return Profile(name=path.stem, path=path, description=description, nodes=nodes)
+    return Profile(name=path.stem, path=path, description=description, nodes=nodes, arguments=arguments)

@@ -2,7 +2,9 @@
 
 A scenario file in config/sim/ may carry a ``test:`` section: the tour specification the test runs (a few
 exhibits of the environment knowledge base, so it stays short), what the run needs (``requires:
-[navigation]``) and the outcome the TourEvents must show (``expect:``):
+[navigation]``), the tour_sim profile arguments it runs with (``arguments: {map: ..., environment: ...}``:
+another site; the tour specification then applies to that environment knowledge base) and the outcome the
+TourEvents must show (``expect:``):
 
   status: SUCCESS                 mission_finished's status
   intents: [AFFIRMATIVE]          the visitor_intent messages, in order
@@ -25,7 +27,8 @@ from typing import Any, Optional
 
 import yaml
 
-from dec_common.paths import config_dir
+from dec_common.occupancy_map import resolve_map_yaml
+from dec_common.paths import config_dir, resolve_config_path
 
 EXPECT_KEYS = {"status", "intents", "presented", "events", "absent", "robot_says", "errors"}
 
@@ -42,6 +45,7 @@ class ScenarioTest:
     tour: list[int]
     expect: dict[str, Any]
     requires: list[str] = field(default_factory=list)
+    arguments: dict[str, Any] = field(default_factory=dict)
 
 
 def scenario_path(name: str) -> Path:
@@ -64,8 +68,12 @@ def load_scenario_test(name: str) -> ScenarioTest:
     tour = test.get("tour") or []
     if not tour or not all(isinstance(i, int) for i in tour):
         raise ScenarioSpecError(f"{path}: test.tour must be a list of location ids")
+    arguments = test.get("arguments") or {}
+    if not isinstance(arguments, dict) or not all(isinstance(k, str) and "." not in k for k in arguments):
+        raise ScenarioSpecError(f"{path}: test.arguments must map profile argument names to values")
     return ScenarioTest(name=path.stem, path=path, description=" ".join(str(data.get("description", "")).split()),
-                        tour=list(tour), expect=dict(expect), requires=list(test.get("requires") or []))
+                        tour=list(tour), expect=dict(expect), requires=list(test.get("requires") or []),
+                        arguments=dict(arguments))
 
 
 def scenario_tests() -> list[str]:
@@ -139,9 +147,9 @@ def profile_has_navigation(profile: str = "tour_sim") -> bool:
                for spec in load_profile(profile).nodes)
 
 
-def short_knowledge_base(tour: list[int], out: Path) -> Path:
-    """The project's environment knowledge base with another tour specification."""
-    env = yaml.safe_load((config_dir() / "tour" / "dec_environment.yaml").read_text())
+def short_knowledge_base(tour: list[int], out: Path, source: Optional[Path] = None) -> Path:
+    """An environment knowledge base (default: the project's) with another tour specification."""
+    env = yaml.safe_load(Path(source or config_dir() / "tour" / "dec_environment.yaml").read_text())
     env["tour_specification"] = list(tour)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(yaml.safe_dump(env, sort_keys=False))
@@ -162,12 +170,24 @@ def run_scenario(test: ScenarioTest, run_dir: Path, duration: float = 300.0, env
                  extra_sets: tuple[str, ...] = ()) -> ScenarioRun:
     """Run the tour_sim profile with the scenario's visitors and tour until the mission ends the launch."""
     run_dir = Path(run_dir)
-    kb = short_knowledge_base(test.tour, run_dir.parent / f"{test.name}_environment.yaml")
+    arguments = dict(test.arguments)
+    source = None
+    if "environment" in arguments:
+        source = resolve_config_path(str(arguments["environment"]), "tour", (".yaml",))
+    kb = short_knowledge_base(test.tour, run_dir.parent / f"{test.name}_environment.yaml", source)
+    if "map" in arguments:         # another site: its knowledge base reaches every node through the argument
+        arguments["map"] = str(resolve_map_yaml(str(arguments["map"])))
+        arguments["environment"] = str(kb)
+        sets = [f"{name}={value}" for name, value in arguments.items()]
+    else:
+        sets = [f"{name}={value}" for name, value in arguments.items() if name != "environment"]
+        sets.append(f"behavior_controller.environment_knowledge_base={kb}")
     command = [sys.executable, "-m", "dec_launch.cli", "launch", "tour_sim", "--quiet", "--run-dir", str(run_dir),
                "--set", f"naoqi_bridge.scenario={test.path}",
-               "--set", f"behavior_controller.environment_knowledge_base={kb}",
                "--set", "naoqi_bridge.camera_fps=10.0", "--duration", str(duration),
                "--transition-timeout", "60"]     # a loaded machine: speech_event's models take a while to load
+    for item in sets:
+        command += ["--set", item]
     for item in extra_sets:
         command += ["--set", item]
     started = time.monotonic()

@@ -1,6 +1,7 @@
 """Launch profiles: fields, includes, overrides and the errors a broken profile gives (no ROS)."""
 import pytest
 
+from dec_common.paths import config_dir
 from dec_launch.executables import NotFoundError, find_executable, resolve_params_file
 from dec_launch.launcher import node_command
 from dec_launch.profile import ProfileError, load_profile, parse_set
@@ -57,8 +58,56 @@ def test_errors_name_file_and_node(tmp_path):
         load_profile(str(bad))
     with pytest.raises(ProfileError, match="no launch profile 'nope'.*available: .*heartbeat_trio"):
         load_profile("nope")
+    with pytest.raises(ProfileError, match="must look like node.parameter=value or argument=value"):
+        parse_set(["rate-hz=3"])
     with pytest.raises(ProfileError, match="must look like node.parameter=value"):
-        parse_set(["rate=3"])
+        parse_set([".rate=3"])
+    with pytest.raises(ProfileError, match="heartbeat_trio' has no argument 'rate' \\(arguments: none"):
+        load_profile("heartbeat_trio", parse_set(["rate=3"]))
+
+
+def test_profile_arguments_set_their_targets(tmp_path, monkeypatch):
+    write(tmp_path, "base", """
+nodes:
+  - {name: one, package: dec_common, executable: heartbeat, parameters: {message: own}}
+  - {name: two, package: dec_common, executable: heartbeat}
+arguments:
+  site:
+    description: the site file
+    sets: {one.file: "{site}", two.files: ["fixed.json", "{site}"], two.label: "site {site}"}
+""")
+    top = write(tmp_path, "top", """
+include: [base]
+arguments:
+  rate: {description: how fast, sets: {one.rate_hz: "{rate}", two.rate_hz: "{rate}"}}
+""")
+    profile = load_profile(str(top))
+    assert set(profile.arguments) == {"site", "rate"} and profile.arguments["site"].description == "the site file"
+    assert profile.node("one").parameters == {"message": "own"} and profile.node("two").parameters == {}
+    (tmp_path / "gallery.yaml").write_text("x: 1\n")
+    monkeypatch.chdir(tmp_path)          # an existing relative file becomes absolute; a name stays as it is
+    profile = load_profile(str(top), parse_set(["site=gallery.yaml", "rate=2.5", "two.rate_hz=9.0"]))
+    site = str(tmp_path / "gallery.yaml")
+    assert profile.node("one").parameters == {"message": "own", "file": site, "rate_hz": 2.5}   # the value's type kept
+    assert profile.node("two").parameters == {"files": ["fixed.json", site], "label": f"site {site}",
+                                              "rate_hz": 9.0}       # node.param beats the argument
+    assert load_profile(str(top), parse_set(["site=hall"])).node("one").parameters["file"] == "hall"
+    one = load_profile(str(top), parse_set(["site=maps/dec_exhibition.yaml"])).node("one")
+    assert one.parameters["file"] == str((config_dir() / "maps" / "dec_exhibition.yaml").resolve())   # under config/
+    with pytest.raises(ProfileError, match="has no argument 'size' \\(arguments: rate, site"):
+        load_profile(str(top), parse_set(["size=3"]))
+    bad = write(tmp_path, "bad", """
+nodes: [{name: one, package: dec_common, executable: heartbeat}]
+arguments: {site: {sets: {ghost.file: "{site}"}}}
+""")
+    with pytest.raises(ProfileError, match="argument 'site' sets 'ghost.file', which names no node"):
+        load_profile(str(bad))
+    bad.write_text("nodes: []\narguments: {site: {sets: {}}}\n")
+    with pytest.raises(ProfileError, match="argument 'site': 'sets' must map node.parameter"):
+        load_profile(str(bad))
+    bad.write_text("nodes: []\narguments: {site: {sets: {one: 1}, default: 2}}\n")
+    with pytest.raises(ProfileError, match="argument 'site': needs a mapping with only description, sets"):
+        load_profile(str(bad))
 
 
 def test_command_line_and_lookup(tmp_path):

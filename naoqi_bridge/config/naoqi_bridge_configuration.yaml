@@ -28,6 +28,8 @@ naoqi_bridge:
     cmd_vel_timeout: 1.0
     max_audio_file_bytes: 50000000
     scenario: "tour_default"        # config/sim/<name>.yaml
+    map_yaml: ""                    # with environment_knowledge_base: the world from a Nav2 map + DEC KB
+    environment_knowledge_base: ""  # (empty: the scenario's scene file)
     seed: -1
     physics_rate: 100.0
     odom_scale_error: 0.0

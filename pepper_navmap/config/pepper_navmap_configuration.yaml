@@ -13,6 +13,7 @@ localization:
   ros__parameters:
     use_laser: true
     set_initial_pose: true
+    start_pose_knowledge_base: ""   # an environment knowledge base: its start replaces initial_pose_*
     initial_pose_x: 1.5
     initial_pose_y: 4.5
     initial_pose_theta: 0.0

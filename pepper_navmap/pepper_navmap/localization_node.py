@@ -2,7 +2,8 @@
 
 Publishes ``localization`` (nav_msgs/Odometry, map -> base_footprint, with the filter's covariance) on
 every odometry message, and ``map`` -> ``odom`` on ``tf``. The pose is set from ``initialpose``, the
-``localization/set_pose`` service (theta in radians) or, at activation, the configured start pose.
+``localization/set_pose`` service (theta in radians) or, at activation, the configured start pose (or the
+start of an environment knowledge base: ``start_pose_knowledge_base``).
 ``use_laser: false`` is DEC's odometry anchor: map -> odom is fixed when the pose is set and the pose
 follows the odometry.
 """
@@ -18,8 +19,10 @@ from nav_msgs.msg import OccupancyGrid, Odometry
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from sensor_msgs.msg import LaserScan
 
+from dec_common.environment_kb import load_environment_kb
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
 from dec_common.parameters import ParamSpec
+from dec_common.paths import resolve_config_path
 from dec_common.transforms import Transform, TransformBuffer, TransformError, add_tf_message, stamp_seconds
 from dec_interfaces.srv import SetPose
 
@@ -35,7 +38,11 @@ except ImportError:   # the workspace's tf2_msgs package not built: no tf, the t
 class LocalizationNode(DecLifecycleNode):
     PARAMETERS = [
         ParamSpec("use_laser", True, "Particle filter on the laser; false: odometry anchor (no laser)."),
-        ParamSpec("set_initial_pose", True, "Start from initial_pose_x/y/theta at activation."),
+        ParamSpec("set_initial_pose", True, "Start from initial_pose_x/y/theta (or the knowledge base's start) at "
+                  "activation."),
+        ParamSpec("start_pose_knowledge_base", "", "A DEC environment knowledge base (a path, or a name under "
+                  "config/tour/) whose start pose (its first tour location) replaces initial_pose_x/y/theta "
+                  "(empty: those)."),
         ParamSpec("initial_pose_x", 1.5, "Start pose x in the map (m).", minimum=-1e4, maximum=1e4),
         ParamSpec("initial_pose_y", 4.5, "Start pose y in the map (m).", minimum=-1e4, maximum=1e4),
         ParamSpec("initial_pose_theta", 0.0, "Start heading in the map (rad).", minimum=-7.0, maximum=7.0),
@@ -91,6 +98,13 @@ class LocalizationNode(DecLifecycleNode):
     def acquire(self, params: dict[str, Any]) -> None:
         if params["min_particles"] > params["max_particles"]:
             raise ValueError("min_particles must not exceed max_particles")
+        self.start_pose = (params["initial_pose_x"], params["initial_pose_y"], params["initial_pose_theta"])
+        self.start_source = "the configured start pose"
+        if params["start_pose_knowledge_base"]:
+            path = resolve_config_path(params["start_pose_knowledge_base"], "tour", (".yaml",))
+            start = load_environment_kb(path).start()
+            self.start_pose = (start.x, start.y, start.theta)
+            self.start_source = f"the start of {path} ({start.description})"
         self.filter_params = FilterParams(
             min_particles=params["min_particles"], max_particles=params["max_particles"],
             alpha1=params["alpha1"], alpha2=params["alpha2"], alpha3=params["alpha3"], alpha4=params["alpha4"],
@@ -126,8 +140,7 @@ class LocalizationNode(DecLifecycleNode):
                 self.subs_.append(sub(TFMessage, self.interface("tf_static"), self._on_tf_static,
                                       self.interface_qos("tf_static"), callback_group=group))
         if self.params["set_initial_pose"]:
-            self._set_pose(self.params["initial_pose_x"], self.params["initial_pose_y"],
-                           self.params["initial_pose_theta"], "the configured start pose")
+            self._set_pose(*self.start_pose, self.start_source)
 
     def stop(self) -> None:
         for s in self.subs_:

@@ -14,9 +14,9 @@ from nav_msgs.msg import OccupancyGrid
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
-from dec_common.occupancy_map import MapError, OccupancyMap, load_map
+from dec_common.occupancy_map import MapError, OccupancyMap, load_map, resolve_map_yaml
 from dec_common.parameters import ParamSpec
-from dec_common.paths import config_dir, resolve_config_path
+from dec_common.paths import config_dir
 from dec_interfaces.srv import LoadMap
 
 from .ros_convert import grid_to_msg
@@ -26,10 +26,7 @@ DEFAULT_MAP = "maps/dec_exhibition.yaml"
 
 def resolve_map(value: str) -> Path:
     """A map YAML named by a parameter or request: a path, or a name under config/ (maps/...)."""
-    try:
-        return resolve_config_path(value, "", (".yaml",))
-    except FileNotFoundError:
-        return resolve_config_path(value, "maps", (".yaml",))
+    return resolve_map_yaml(value)
 
 
 class MapServerNode(DecLifecycleNode):

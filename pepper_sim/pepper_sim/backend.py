@@ -12,6 +12,7 @@ import numpy as np
 
 from dec_common.audio import espeak
 from dec_common.mic_array import render_in_room
+from dec_common.occupancy_map import resolve_map_yaml
 from dec_common.paths import resolve_config_path, workspace_root
 from dec_common.pepper import PEPPER_LASER, REST_POSE, CameraModel, LaserGeometry, colour_camera
 from dec_common.robot_backend import (
@@ -33,8 +34,8 @@ from .camera import Billboard, FaceTruth, Renderer, camera_pose, laser_scan, pro
 from .joints import JointSim
 from .leds import LedState
 from .run_record import SimRecord
-from .scenario import Scenario, ScenarioRunner, load_scenario, with_obstacles
-from .scene import Scene, face_in_texture, load_scene, view_head_angles, visitor_texture
+from .scenario import Scenario, ScenarioRunner, load_scenario, place_scenario, with_obstacles
+from .scene import Scene, face_in_texture, load_scene, scene_from_environment, view_head_angles, visitor_texture
 
 WHEEL_RADIUS = 0.07
 #: seconds to wait for the robot's audio to start before a visitor takes an utterance as said
@@ -96,8 +97,20 @@ class SimBackend(RobotBackend):
         scenario = load_scenario(resolve_config_path(params["scenario"], "sim", (".yaml",)))
         if params["seed"] >= 0:
             scenario.seed = params["seed"]
-        scene = load_scene(resolve_config_path(scenario.scene, "sim", (".yaml",))
-                           if not Path(scenario.scene).is_absolute() else Path(scenario.scene))
+        if bool(params["map_yaml"]) != bool(params["environment_knowledge_base"]):
+            raise ValueError("the simulated world from a map needs both map_yaml and environment_knowledge_base "
+                             f"(got map_yaml '{params['map_yaml']}', environment_knowledge_base "
+                             f"'{params['environment_knowledge_base']}'; the tour profiles' --set map=... "
+                             "--set environment=... set both)")
+        if params["map_yaml"]:
+            scene = scene_from_environment(
+                resolve_map_yaml(params["map_yaml"]),
+                resolve_config_path(params["environment_knowledge_base"], "tour", (".yaml",)))
+            scenario.scene = f"{scene.room.source} + {scene.environment}"
+        else:
+            scene = load_scene(resolve_config_path(scenario.scene, "sim", (".yaml",))
+                               if not Path(scenario.scene).is_absolute() else Path(scenario.scene))
+        place_scenario(scenario, scene)
         out = params["output_dir"] or os.environ.get("DEC_RUN_DIR")
         if not out:
             out = str(workspace_root() / "runs" / (time.strftime("%Y%m%d-%H%M%S") + "-naoqi_bridge"))

@@ -3,6 +3,11 @@ from dec_common.parameters import ParamSpec
 
 SIM_PARAMETERS = (
     ParamSpec("scenario", "tour_default", "Simulated visitors: a file, or a name under config/sim/."),
+    ParamSpec("map_yaml", "", "Simulated room: a Nav2 map YAML (a path, or a name under config/ or config/maps/); "
+              "with environment_knowledge_base the world is built from the two instead of the scenario's scene "
+              "(empty: the scenario's scene file)."),
+    ParamSpec("environment_knowledge_base", "", "Simulated exhibits and start pose: a DEC environment knowledge "
+              "base (a path, or a name under config/tour/); set together with map_yaml."),
     ParamSpec("seed", -1, "Random seed of the simulation (-1: the scenario's).", minimum=-1),
     ParamSpec("physics_rate", 100.0, "Simulation step rate (Hz).", minimum=20.0, maximum=500.0),
     ParamSpec("odom_scale_error", 0.0, "Simulated odometry: relative error of measured distance.",

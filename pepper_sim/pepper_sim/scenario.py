@@ -1,5 +1,12 @@
 """Scripted visitors: when they arrive and where, how they face the robot, what they say and answer,
-when they follow, turn away or leave (no rclpy). Scenario files live in config/sim/."""
+when they follow, turn away or leave (no rclpy). Scenario files live in config/sim/.
+
+A scenario's coordinates (visitor positions, ``moves`` positions and ``walk_to`` points, ``exit``, obstacle
+boxes) are in the frame named by ``relative_to``: ``map`` (the default: map coordinates), ``start`` (the
+robot's start pose: x ahead of the robot, y to its left) or ``first_exhibit`` (the first exhibit panel: x
+out of its front, y to the left seen from the front), so one scenario serves any map. ``place_scenario``
+puts a scenario into a scene's map and refuses, naming the visitor, a point in a wall, on unknown cells or
+outside the map."""
 from __future__ import annotations
 
 import math
@@ -9,11 +16,12 @@ from typing import Optional
 
 import yaml
 
-from dec_common.occupancy_map import OCCUPIED
+from dec_common.occupancy_map import OCCUPIED, UNKNOWN
 
 from .scene import PHOTOS, Scene
 
 VIEWS = ("front", "side", "back")
+FRAMES = ("map", "start", "first_exhibit")
 #: what a scripted move may say: when (time ``at``, robot within ``robot_within`` m) and what changes
 MOVE_KEYS = {"at", "robot_within", "view", "position", "walk_to", "follow"}
 
@@ -71,6 +79,8 @@ class Scenario:
     visitors: list[Visitor]
     # boxes the simulator adds to the room (x_min, y_min, x_max, y_max in m): not on the robot's map
     obstacles: list[tuple[float, float, float, float]] = field(default_factory=list)
+    relative_to: str = "map"          # the frame of the file's coordinates (FRAMES)
+    source: str = ""                  # the file it came from
 
 
 def _num(data: dict, key: str, where: str, default=None) -> float:
@@ -166,9 +176,87 @@ def load_scenario(path: str | Path) -> Scenario:
         if x1 <= x0 or y1 <= y0:
             raise ScenarioError(f"{where}: x_max and y_max must exceed x_min and y_min")
         obstacles.append((x0, y0, x1, y1))
+    relative_to = data.get("relative_to", "map")
+    if relative_to not in FRAMES:
+        raise ScenarioError(f"{path}: relative_to must be one of {', '.join(FRAMES)}, got {relative_to!r}")
     return Scenario(name=path.stem, scene=str(data.get("scene", "dec_exhibition_scene.yaml")),
                     robot_start=robot_start, seed=int(data.get("seed", 0)),
-                    room_noise=_num(data, "room_noise", str(path), 0.003), visitors=visitors, obstacles=obstacles)
+                    room_noise=_num(data, "room_noise", str(path), 0.003), visitors=visitors, obstacles=obstacles,
+                    relative_to=relative_to, source=str(path))
+
+
+def _frame(scenario: Scenario, scene: Scene, robot_start: tuple[float, float, float]) -> tuple[float, float, float]:
+    if scenario.relative_to == "start":
+        return robot_start
+    if scenario.relative_to == "first_exhibit":
+        if not scene.quads:
+            raise ScenarioError(f"{scenario.source}: relative_to: first_exhibit, but the scene has no exhibits")
+        first = scene.quads[0]
+        return first.x, first.y, first.yaw
+    return 0.0, 0.0, 0.0
+
+
+def _where_not_free(room, x: float, y: float) -> str:
+    """'' on a free cell, else what is there (a wall, unknown cells, outside the map)."""
+    row, col = room.world_to_cell(x, y)
+    if not (0 <= row < room.grid.shape[0] and 0 <= col < room.grid.shape[1]):
+        return "outside the map"
+    value = int(room.grid[row, col])
+    if value == OCCUPIED:
+        return "inside a wall"
+    if value == UNKNOWN:
+        return "on an unknown cell"
+    return ""
+
+
+def place_scenario(scenario: Scenario, scene: Scene) -> Scenario:
+    """The scenario in the scene's map frame (changed in place and returned): the robot starts at the
+    scene's start pose where it has one (an environment knowledge base: the pose every other node uses),
+    else at the file's ``robot_start`` (map coordinates); the file's coordinates are moved from its
+    ``relative_to`` frame into the map, and every visitor's position, move target and exit is checked to be
+    on a free cell of the scene's room (ScenarioError names the visitor otherwise)."""
+    if scene.robot_start is not None:
+        scenario.robot_start = tuple(float(v) for v in scene.robot_start)
+    fx, fy, fth = _frame(scenario, scene, scenario.robot_start)
+    c, s = math.cos(fth), math.sin(fth)
+
+    def to_map(x: float, y: float) -> tuple[float, float]:
+        return fx + c * x - s * y, fy + s * x + c * y
+
+    if scenario.relative_to != "map":
+        for v in scenario.visitors:
+            v.x, v.y = to_map(v.x, v.y)
+            v.exit = to_map(*v.exit)
+            for move in v.moves:
+                for key in ("position", "walk_to"):
+                    if key in move:
+                        mx, my = to_map(float(move[key]["x"]), float(move[key]["y"]))
+                        move[key] = {"x": mx, "y": my}
+        boxes = []
+        for x0, y0, x1, y1 in scenario.obstacles:
+            corners = [to_map(x, y) for x in (x0, x1) for y in (y0, y1)]
+            xs, ys = [p[0] for p in corners], [p[1] for p in corners]
+            boxes.append((min(xs), min(ys), max(xs), max(ys)))
+        scenario.obstacles = boxes
+    room = scene.room
+    rx, ry, _ = scenario.robot_start
+    problem = _where_not_free(room, rx, ry)
+    if problem:
+        raise ScenarioError(f"{scenario.source}: the robot's start ({rx:.2f}, {ry:.2f}) lies {problem} of "
+                            f"{room.source or 'the room'}")
+    for v in scenario.visitors:
+        points = [("position", (v.x, v.y)), ("exit", v.exit)]
+        for j, move in enumerate(v.moves):
+            for key in ("position", "walk_to"):
+                if key in move:
+                    points.append((f"moves[{j}] {key}", (float(move[key]["x"]), float(move[key]["y"]))))
+        for what, (x, y) in points:
+            problem = _where_not_free(room, x, y)
+            if problem:
+                frame = "" if scenario.relative_to == "map" else f" (relative_to: {scenario.relative_to})"
+                raise ScenarioError(f"{scenario.source}: visitor '{v.id}': {what} ({x:.2f}, {y:.2f}) in the map"
+                                    f"{frame} lies {problem} of {room.source or 'the room'}")
+    return scenario
 
 
 def with_obstacles(scene: Scene, obstacles: list[tuple[float, float, float, float]]) -> Scene:

@@ -1,5 +1,11 @@
 """The simulated exhibition: room (occupancy map), exhibits, and visitor appearances (no rclpy).
 
+A scene comes from a scene file (``load_scene``: a map reference, colours and an explicit ``exhibits:``
+list, or an ``environment:`` knowledge base) or straight from a Nav2 map YAML and a DEC environment
+knowledge base (``scene_from_environment``): walls are the map's occupied cells, one exhibit panel stands
+at each exhibit's gesture target facing the robot's goal pose there, and the robot starts at the
+knowledge base's start pose (its first tour location).
+
 Visitors are drawn as upright cut-outs made from real photographs that ship in PyPI packages
 (scikit-image's astronaut, matplotlib's Grace Hopper), so face and person detectors have real faces to find.
 """
@@ -10,11 +16,13 @@ import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
+from typing import Optional
 
 import numpy as np
 import yaml
 
-from dec_common.occupancy_map import OccupancyMap, load_map
+from dec_common.environment_kb import KnowledgeError, load_environment_kb
+from dec_common.occupancy_map import MapError, OccupancyMap, load_map
 
 
 class SceneError(ValueError):
@@ -43,6 +51,9 @@ class Scene:
     ceiling_color: np.ndarray
     quads: list[Quad] = field(default_factory=list)
     exhibits: list[dict] = field(default_factory=list)
+    #: the robot's start pose (x, y, theta in rad) from an environment knowledge base; None: the scenario's
+    robot_start: Optional[tuple[float, float, float]] = None
+    environment: str = ""          # the environment knowledge base the exhibits come from ("" : none)
 
 
 def _color(value, where: str) -> np.ndarray:
@@ -66,8 +77,92 @@ def poster_texture(color: np.ndarray, seed: int, size: tuple[int, int] = (96, 12
     return tex
 
 
+#: distinct panel colours for exhibits made from a knowledge base (cycled)
+EXHIBIT_COLORS = ((40, 150, 60), (220, 170, 20), (30, 90, 200), (200, 50, 50), (150, 60, 170),
+                  (20, 160, 170), (230, 110, 30), (110, 70, 40), (240, 90, 160), (90, 170, 240))
+PANEL_WIDTH = 1.0          # m, an exhibit panel made from a knowledge base
+PANEL_HALF_HEIGHT = 0.55   # m above and below the gesture target (not below the floor)
+WALL_GAP = 0.03            # m between a wall and a panel hung on it
+DEFAULT_LOOKS = {"wall_height": 2.5, "wall_color": [205, 200, 190], "floor_color": [125, 110, 95],
+                 "floor_color_2": [105, 92, 80], "ceiling_color": [235, 235, 232]}
+
+
+def _empty_scene(room: OccupancyMap, looks: dict, where: str) -> Scene:
+    looks = {**DEFAULT_LOOKS, **{k: v for k, v in looks.items() if k in DEFAULT_LOOKS}}
+    return Scene(room=room, wall_height=float(looks["wall_height"]),
+                 wall_color=_color(looks["wall_color"], f"{where}: wall_color"),
+                 floor_colors=(_color(looks["floor_color"], f"{where}: floor_color"),
+                               _color(looks["floor_color_2"], f"{where}: floor_color_2")),
+                 ceiling_color=_color(looks["ceiling_color"], f"{where}: ceiling_color"))
+
+
+def _add_exhibit(scene: Scene, ex: dict) -> None:
+    index = len(scene.quads)
+    scene.quads.append(Quad(name=str(ex["name"]), x=float(ex["x"]), y=float(ex["y"]), yaw=float(ex["yaw"]),
+                            width=float(ex["width"]), z_min=float(ex["z_min"]), z_max=float(ex["z_max"]),
+                            texture=poster_texture(np.array(ex["color"], dtype=np.float32), index)))
+    scene.exhibits.append(dict(ex))
+
+
+def panel_position(room: OccupancyMap, target: tuple[float, float], toward: tuple[float, float]) -> tuple[float, float]:
+    """Where a panel for a gesture target stands: the target itself on a free cell; a target inside a wall
+    (or in unknown space behind it) moves toward the robot to the wall's face, ``WALL_GAP`` in front of it."""
+    tx, ty = target
+    dx, dy = toward[0] - tx, toward[1] - ty
+    dist = math.hypot(dx, dy)
+    if not bool(room.occupied(tx, ty)) or dist < 1e-6:
+        return tx, ty
+    step = room.resolution / 4.0
+    for i in range(1, int(dist / step) + 1):
+        x, y = tx + dx / dist * step * i, ty + dy / dist * step * i
+        if not bool(room.occupied(x, y)):
+            return x + dx / dist * WALL_GAP, y + dy / dist * WALL_GAP
+    return tx, ty
+
+
+def exhibits_from_environment(room: OccupancyMap, environment: str | Path) -> tuple[list[dict], tuple]:
+    """The exhibit panels (scene file ``exhibits:`` entries, with ``location``, ``target`` and ``robot_pose``
+    added) of an environment knowledge base's exhibits, and its start pose (x, y, theta in rad)."""
+    try:
+        kb = load_environment_kb(environment)
+    except KnowledgeError as exc:
+        raise SceneError(str(exc)) from None
+    exhibits = []
+    for i, loc in enumerate(kb.exhibits()):
+        tx, ty, tz = loc.target
+        x, y = panel_position(room, (tx, ty), (loc.x, loc.y))
+        if math.hypot(loc.x - tx, loc.y - ty) < 1e-6:
+            yaw = loc.theta + math.pi      # the robot stands on the target: the panel faces along its heading back
+        else:
+            yaw = math.atan2(loc.y - ty, loc.x - tx)
+        z_min = max(0.0, tz - PANEL_HALF_HEIGHT)
+        exhibits.append({"name": loc.description, "x": x, "y": y, "yaw": yaw, "width": PANEL_WIDTH,
+                         "z_min": z_min, "z_max": max(z_min + 0.3, tz + PANEL_HALF_HEIGHT),
+                         "color": list(EXHIBIT_COLORS[i % len(EXHIBIT_COLORS)]), "location": loc.id,
+                         "target": [tx, ty, tz], "robot_pose": [loc.x, loc.y, loc.theta]})
+    start = kb.start()
+    return exhibits, (start.x, start.y, start.theta)
+
+
+def scene_from_environment(map_yaml: str | Path, environment: str | Path, looks: Optional[dict] = None) -> Scene:
+    """The world of a Nav2 map and a DEC environment knowledge base: walls where the map is occupied, a panel
+    per exhibit at its gesture target, the robot's start pose from the knowledge base (``looks``: the
+    scene file colour keys)."""
+    try:
+        room = load_map(map_yaml)
+    except MapError as exc:
+        raise SceneError(f"cannot build the simulated room: {exc}") from None
+    scene = _empty_scene(room, looks or {}, str(map_yaml))
+    exhibits, scene.robot_start = exhibits_from_environment(room, environment)
+    for ex in exhibits:
+        _add_exhibit(scene, ex)
+    scene.environment = str(environment)
+    return scene
+
+
 def load_scene(path: str | Path) -> Scene:
-    """Load a scene YAML (map reference, colours, exhibits)."""
+    """Load a scene YAML: a map reference, colours, and an explicit ``exhibits:`` list and/or an
+    ``environment:`` knowledge base (its exhibits and start pose); paths are relative to the file."""
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text()) or {}
@@ -76,21 +171,25 @@ def load_scene(path: str | Path) -> Scene:
     if "map" not in data:
         raise SceneError(f"{path}: missing key 'map'")
     map_path = Path(data["map"]) if Path(data["map"]).is_absolute() else path.parent / data["map"]
-    room = load_map(map_path)
-    scene = Scene(room=room, wall_height=float(data.get("wall_height", 2.5)),
-                  wall_color=_color(data.get("wall_color", [205, 200, 190]), f"{path}: wall_color"),
-                  floor_colors=(_color(data.get("floor_color", [125, 110, 95]), f"{path}: floor_color"),
-                                _color(data.get("floor_color_2", [105, 92, 80]), f"{path}: floor_color_2")),
-                  ceiling_color=_color(data.get("ceiling_color", [235, 235, 232]), f"{path}: ceiling_color"))
+    try:
+        room = load_map(map_path)
+    except MapError as exc:
+        raise SceneError(f"{path}: {exc}") from None
+    scene = _empty_scene(room, data, str(path))
     for i, ex in enumerate(data.get("exhibits") or []):
         where = f"{path}: exhibits[{i}]"
         for key in ("name", "x", "y", "yaw", "width", "z_min", "z_max", "color"):
             if key not in ex:
                 raise SceneError(f"{where} ({ex.get('name', '?')}): missing key '{key}'")
-        scene.quads.append(Quad(name=str(ex["name"]), x=float(ex["x"]), y=float(ex["y"]), yaw=float(ex["yaw"]),
-                                width=float(ex["width"]), z_min=float(ex["z_min"]), z_max=float(ex["z_max"]),
-                                texture=poster_texture(_color(ex["color"], where), i)))
-        scene.exhibits.append(dict(ex))
+        _color(ex["color"], where)
+        _add_exhibit(scene, ex)
+    if data.get("environment"):
+        env = Path(data["environment"])
+        env = env if env.is_absolute() else path.parent / env
+        exhibits, scene.robot_start = exhibits_from_environment(room, env)
+        for ex in exhibits:
+            _add_exhibit(scene, ex)
+        scene.environment = str(env)
     return scene
 
 

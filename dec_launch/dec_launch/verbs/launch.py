@@ -7,13 +7,16 @@ from pathlib import Path
 from ._common import CliError
 
 HELP = "start a launch profile (config/launch/<PROFILE>.yaml)"
-USAGE = "dec launch PROFILE [--set node.param=value]"
+USAGE = "dec launch PROFILE [--set node.param=value] [--set argument=value] [--arguments]"
 OWN_SIGNALS = True  # the launcher turns Ctrl-C and SIGTERM into an orderly shutdown of its nodes
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("profile")
-    parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE")
+    parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                        help="a node parameter, or a profile argument (ARGUMENT=VALUE: see --arguments)")
+    parser.add_argument("--arguments", action="store_true",
+                        help="list the profile's arguments and the node parameters each sets, and exit")
     parser.add_argument("--run-dir", default=None, help="folder for logs and outputs (default runs/<time>-<profile>)")
     parser.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
     parser.add_argument("--quiet", action="store_true", help="do not echo node output (it is still logged)")
@@ -32,6 +35,9 @@ def main(args: argparse.Namespace) -> int:
         profile = load_profile(args.profile, parse_set(args.set))
     except (ProfileError, FileNotFoundError) as exc:
         raise CliError(str(exc)) from None
+    if args.arguments:
+        print(describe_arguments(profile))
+        return 0
     if args.transition_timeout <= 0:
         raise CliError(f"--transition-timeout must be positive, got {args.transition_timeout}")
     launcher = Launcher(profile, run_dir=args.run_dir, echo=not args.quiet, allow_duplicates=args.allow_duplicates,
@@ -40,6 +46,17 @@ def main(args: argparse.Namespace) -> int:
     if not args.no_report:
         tour_report(launcher.run_dir)
     return code
+
+
+def describe_arguments(profile) -> str:
+    """The profile's arguments, one paragraph each: name, description, the parameters it sets."""
+    if not profile.arguments:
+        return f"profile '{profile.name}' has no arguments"
+    lines = [f"arguments of profile '{profile.name}' (dec launch {profile.name} --set NAME=VALUE):"]
+    for argument in profile.arguments.values():
+        lines.append(f"  {argument.name}: {argument.description}")
+        lines += [f"      {key}: {value}" for key, value in argument.sets.items()]
+    return "\n".join(lines)
 
 
 def tour_report(run_dir: Path) -> None:

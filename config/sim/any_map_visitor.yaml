@@ -1,0 +1,34 @@
+# One visitor for a tour on any map: the positions are relative to the robot's start pose (x ahead of the
+# robot, y to its left), which comes with the environment knowledge base, so the scenario needs no map
+# coordinates. The simulator refuses it, naming the visitor, where a point falls in a wall.
+description: One visitor, 1.6 m in front of the robot at the start, accepts the tour, follows it and asks a question.
+relative_to: start
+seed: 5
+visitors:
+  - id: amina
+    photo: astronaut
+    height: 1.68
+    voice: en-us+f3
+    arrive_at: 2.0
+    position: {x: 1.6, y: -0.1}
+    view: front
+    follow: true
+    follow_distance: 1.3
+    answers:
+      - {when: "tour", text: "Oh, yes please, I would love a tour", delay: 1.0}
+      - {when: "question", text: "Well, how does the talking drum change its pitch?", delay: 1.2}
+    leave_at: never
+    exit: {x: -0.5, y: 0.8}
+# the tour on the L-shaped gallery (tests/test_scenarios.py, make scenarios): its map and knowledge base
+# reach every node through the tour_sim profile's arguments
+test:
+  tour: [1, 2, 3]
+  arguments:
+    map: maps/gallery_l.yaml
+    environment: tour/gallery_environment.yaml
+  requires: [navigation]
+  expect:
+    status: SUCCESS
+    intents: [AFFIRMATIVE]
+    presented: ["Kente loom", "Solar lantern"]
+    events: [visitor_discovered, tour_finished]
