@@ -173,7 +173,9 @@ def run_scenario(test: ScenarioTest, run_dir: Path, duration: float = 300.0, env
     arguments = dict(test.arguments)
     source = None
     if "environment" in arguments:
-        source = resolve_config_path(str(arguments["environment"]), "tour", (".yaml",))
+        name = str(arguments["environment"])       # a path, under config/ or a name under config/tour/
+        source = config_dir() / name if (config_dir() / name).is_file() else resolve_config_path(name, "tour",
+                                                                                                     (".yaml",))
     kb = short_knowledge_base(test.tour, run_dir.parent / f"{test.name}_environment.yaml", source)
     if "map" in arguments:         # another site: its knowledge base reaches every node through the argument
         arguments["map"] = str(resolve_map_yaml(str(arguments["map"])))
