@@ -22,7 +22,7 @@ def test_the_simulator_builds_its_world_from_a_map_and_a_knowledge_base(tmp_path
         truth = backend.base.true
         assert (truth.x, truth.y, truth.theta) == pytest.approx((1.0, 1.5, 0.0))
         [amina] = backend.scenario.visitors
-        assert (amina.x, amina.y) == pytest.approx((2.6, 1.4))
+        assert (amina.x, amina.y) == pytest.approx((2.8, 2.1))
     finally:
         backend.stop()
 

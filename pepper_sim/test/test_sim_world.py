@@ -43,7 +43,7 @@ def test_walls_are_the_maps_occupied_cells(gallery):
     assert room.source == str(MAP)
     assert (room.grid == load_map(MAP).grid).all()
     assert room.grid[room.world_to_cell(3.0, 0.05)] == OCCUPIED       # the hall's south wall
-    assert room.grid[room.world_to_cell(5.2, 5.4)] == OCCUPIED        # the pedestal
+    assert room.grid[room.world_to_cell(6.5, 3.8)] == OCCUPIED        # the pedestal
     assert room.grid[room.world_to_cell(2.0, 5.0)] == UNKNOWN         # outside the L
     assert room.grid[room.world_to_cell(1.0, 1.5)] == FREE            # the start
     # the laser sees the walls: from the start facing west, the wall's face is 0.85 m away
@@ -113,7 +113,7 @@ def test_a_scenario_relative_to_the_start_fits_any_map(gallery):
     scenario = place_scenario(load_scenario(SIM / "any_map_visitor.yaml"), gallery)
     assert scenario.robot_start == pytest.approx((1.0, 1.5, 0.0))       # the knowledge base's start
     [amina] = scenario.visitors
-    assert (amina.x, amina.y) == pytest.approx((2.6, 1.4))            # 1.6 m ahead, 0.1 m to the right
+    assert (amina.x, amina.y) == pytest.approx((2.8, 2.1))            # 1.8 m ahead, 0.6 m to the left
     assert amina.exit == pytest.approx((0.5, 2.3))
 
 
@@ -125,7 +125,7 @@ def test_a_start_turned_by_the_knowledge_base_turns_the_scenario(tmp_path):
     scene = scene_from_environment(MAP, path)
     assert scene.robot_start == pytest.approx((5.5, 3.0, math.pi / 2))
     [amina] = place_scenario(load_scenario(SIM / "any_map_visitor.yaml"), scene).visitors
-    assert (amina.x, amina.y) == pytest.approx((5.6, 4.6))            # ahead is +y now, right is +x
+    assert (amina.x, amina.y) == pytest.approx((4.9, 4.8))            # ahead is +y now, left is -x
 
 
 def test_relative_frames_rotate_and_first_exhibit(gallery, tmp_path):
