@@ -31,7 +31,7 @@ def gallery_grid() -> np.ndarray:
         grid[cells(*box)] = OCCUPIED
     for x0, y0, x1, y1 in (hall, (wing[0], hall[1], wing[2], wing[3])):   # the floor inside it
         grid[cells(x0 + WALL, y0 + WALL, x1 - WALL, y1 - WALL)] = FREE
-    grid[cells(6.3, 3.6, 6.7, 4.0)] = OCCUPIED            # the pedestal of the talking drum
+    grid[cells(4.3, 3.8, 4.7, 4.2)] = OCCUPIED            # the pedestal of the talking drum
     return grid
 
 

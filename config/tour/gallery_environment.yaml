@@ -13,19 +13,19 @@ locations:
     cultural_knowledge: []
   2:
     robot_location_description: "Kente loom"
-    robot_location_pose: {x: 3.0, y: 1.3, theta: 270.0}
-    gesture_target: {x: 3.0, y: 0.05, z: 1.3}
+    robot_location_pose: {x: 5.7, y: 1.0, theta: 0.0}
+    gesture_target: {x: 6.95, y: 1.0, z: 1.3}
     gesture_message_english: "On this wall hangs a kente loom. Weavers pass the shuttle by hand and build the cloth's bright patterns strip by strip."
     cultural_knowledge: ["DeicticShape"]
   3:
     robot_location_description: "Solar lantern"
-    robot_location_pose: {x: 6.0, y: 5.2, theta: 90.0}
-    gesture_target: {x: 6.0, y: 6.45, z: 1.2}
+    robot_location_pose: {x: 5.5, y: 5.2, theta: 90.0}
+    gesture_target: {x: 5.5, y: 6.45, z: 1.2}
     gesture_message_english: "This solar lantern charges in the sun by day and lights a family's evening, with no kerosene and no smoke."
     cultural_knowledge: ["DeicticShape"]
   4:
     robot_location_description: "Talking drum"
-    robot_location_pose: {x: 5.3, y: 3.8, theta: 0.0}
-    gesture_target: {x: 6.5, y: 3.8, z: 0.9}
+    robot_location_pose: {x: 5.7, y: 4.0, theta: 180.0}
+    gesture_target: {x: 4.5, y: 4.0, z: 0.9}
     gesture_message_english: "On the pedestal stands a talking drum. Squeezing its cords changes the pitch, so a drummer can imitate the tones of speech."
     cultural_knowledge: ["DeicticShape"]

@@ -43,7 +43,7 @@ def test_walls_are_the_maps_occupied_cells(gallery):
     assert room.source == str(MAP)
     assert (room.grid == load_map(MAP).grid).all()
     assert room.grid[room.world_to_cell(3.0, 0.05)] == OCCUPIED       # the hall's south wall
-    assert room.grid[room.world_to_cell(6.5, 3.8)] == OCCUPIED        # the pedestal
+    assert room.grid[room.world_to_cell(4.5, 4.0)] == OCCUPIED        # the pedestal
     assert room.grid[room.world_to_cell(2.0, 5.0)] == UNKNOWN         # outside the L
     assert room.grid[room.world_to_cell(1.0, 1.5)] == FREE            # the start
     # the laser sees the walls: from the start facing west, the wall's face is 0.85 m away
@@ -135,13 +135,14 @@ def test_relative_frames_rotate_and_first_exhibit(gallery, tmp_path):
                     "     moves: [{at: 5, walk_to: {x: 1.5, y: 0.0}}]}\n"
                     "obstacles: [{x_min: 0.5, y_min: -0.2, x_max: 0.7, y_max: 0.2}]\n")
     scenario = place_scenario(load_scenario(path), gallery)
-    loom = gallery.quads[0]                                            # on the south wall, facing north
+    loom = gallery.quads[0]                                            # on the east wall, facing west
+    assert loom.yaw == pytest.approx(math.pi)
     [kofi] = scenario.visitors
-    assert (kofi.x, kofi.y) == pytest.approx((loom.x, loom.y + 1.0), abs=1e-6)
-    assert kofi.exit == pytest.approx((loom.x - 0.5, loom.y + 1.0), abs=1e-6)
-    assert kofi.moves[0]["walk_to"]["y"] == pytest.approx(loom.y + 1.5)
+    assert (kofi.x, kofi.y) == pytest.approx((loom.x - 1.0, loom.y), abs=1e-6)
+    assert kofi.exit == pytest.approx((loom.x - 1.0, loom.y - 0.5), abs=1e-6)   # its left is the map's -y
+    assert kofi.moves[0]["walk_to"]["x"] == pytest.approx(loom.x - 1.5)
     [box] = scenario.obstacles
-    assert box == pytest.approx((loom.x - 0.2, loom.y + 0.5, loom.x + 0.2, loom.y + 0.7), abs=1e-6)
+    assert box == pytest.approx((loom.x - 0.7, loom.y - 0.2, loom.x - 0.5, loom.y + 0.2), abs=1e-6)
 
 
 def test_a_visitor_in_a_wall_is_refused_by_name(gallery, tmp_path):
