@@ -7,7 +7,7 @@ from pathlib import Path
 from ._common import CliError
 
 HELP = "start a launch profile (config/launch/<PROFILE>.yaml)"
-USAGE = "dec launch PROFILE [--set node.param=value] [--set argument=value] [--arguments]"
+USAGE = "dec launch PROFILE [--set node.param=value]"
 OWN_SIGNALS = True  # the launcher turns Ctrl-C and SIGTERM into an orderly shutdown of its nodes
 
 
