@@ -1,5 +1,7 @@
 """The tour's launch profiles (no ROS): they run the navigation stack, and no module of the tour is
 pointed at the simulator's ground truth (sim/ topics are for tests and the report only)."""
+import math
+
 import pytest
 
 from dec_common.interfaces import InterfaceRegistry
@@ -76,7 +78,8 @@ def test_the_site_arguments_reach_every_node(name, monkeypatch):
     start = load_environment_kb(nodes["localization"]["start_pose_knowledge_base"]).start()
     scene = scene_from_environment(resolve_map_yaml(nodes["naoqi_bridge"]["map_yaml"]),
                                    nodes["naoqi_bridge"]["environment_knowledge_base"])
-    assert scene.robot_start == pytest.approx((start.x, start.y, start.theta)) == (1.0, 1.5, 0.0)
+    assert scene.robot_start == pytest.approx((start.x, start.y, start.theta))
+    assert (start.x, start.y, start.theta) == pytest.approx((1.0, 1.0, math.pi / 2))
 
 
 def test_without_arguments_the_nodes_keep_their_defaults():

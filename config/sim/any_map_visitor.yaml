@@ -1,7 +1,7 @@
 # One visitor for a tour on any map: the positions are relative to the robot's start pose (x ahead of the
 # robot, y to its left), which comes with the environment knowledge base, so the scenario needs no map
 # coordinates. The simulator refuses it, naming the visitor, where a point falls in a wall.
-description: One visitor, 1.9 m ahead and a little to the left of the robot at the start, accepts the tour, follows it and asks a question.
+description: One visitor, 1.6 m in front of the robot at the start, accepts the tour, follows it and asks a question.
 relative_to: start
 seed: 5
 visitors:
@@ -10,7 +10,7 @@ visitors:
     height: 1.68
     voice: en-us+f3
     arrive_at: 2.0
-    position: {x: 1.8, y: 0.6}
+    position: {x: 1.6, y: 0.0}
     view: front
     follow: true
     follow_distance: 1.3
@@ -18,7 +18,7 @@ visitors:
       - {when: "tour", text: "Yes please, show me around", delay: 1.0}
       - {when: "question", text: "Well, how does the talking drum change its pitch?", delay: 1.2}
     leave_at: never
-    exit: {x: -0.5, y: 0.8}
+    exit: {x: -0.5, y: -0.4}
 # the tour on the L-shaped gallery (tests/test_scenarios.py, make scenarios): its map and knowledge base
 # reach every node through the tour_sim profile's arguments
 test:

@@ -7,8 +7,8 @@ tour_specification: [1, 2, 3, 4]
 locations:
   1:
     robot_location_description: "Gallery entrance"
-    robot_location_pose: {x: 1.0, y: 1.5, theta: 0.0}
-    gesture_target: {x: 2.5, y: 1.5, z: 1.2}
+    robot_location_pose: {x: 1.0, y: 1.0, theta: 90.0}
+    gesture_target: {x: 1.0, y: 2.5, z: 1.2}
     gesture_message_english: "Welcome to the gallery. Our tour starts and ends here at the entrance."
     cultural_knowledge: []
   2:

@@ -1,6 +1,8 @@
 """The bridge's simulator built from its parameters map_yaml and environment_knowledge_base (no ROS): the
 gallery's room and exhibits, the robot at the knowledge base's start, the scenario placed relative to it,
 and the refusals of a half-given pair or a visitor in a wall."""
+import math
+
 import pytest
 
 from dec_common.paths import config_dir
@@ -20,9 +22,9 @@ def test_the_simulator_builds_its_world_from_a_map_and_a_knowledge_base(tmp_path
         assert backend.scene.room.source == str(config_dir() / "maps" / "gallery_l.yaml")
         assert [q.name for q in backend.scene.quads] == ["Kente loom", "Solar lantern", "Talking drum"]
         truth = backend.base.true
-        assert (truth.x, truth.y, truth.theta) == pytest.approx((1.0, 1.5, 0.0))
+        assert (truth.x, truth.y, truth.theta) == pytest.approx((1.0, 1.0, math.pi / 2))
         [amina] = backend.scenario.visitors
-        assert (amina.x, amina.y) == pytest.approx((2.8, 2.1))
+        assert (amina.x, amina.y) == pytest.approx((1.0, 2.6))
     finally:
         backend.stop()
 

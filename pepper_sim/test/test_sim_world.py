@@ -45,9 +45,9 @@ def test_walls_are_the_maps_occupied_cells(gallery):
     assert room.grid[room.world_to_cell(3.0, 0.05)] == OCCUPIED       # the hall's south wall
     assert room.grid[room.world_to_cell(4.5, 4.0)] == OCCUPIED        # the pedestal
     assert room.grid[room.world_to_cell(2.0, 5.0)] == UNKNOWN         # outside the L
-    assert room.grid[room.world_to_cell(1.0, 1.5)] == FREE            # the start
+    assert room.grid[room.world_to_cell(1.0, 1.0)] == FREE            # the start
     # the laser sees the walls: from the start facing west, the wall's face is 0.85 m away
-    ranges = laser_scan(room, 1.0, 1.5, math.pi, np.array([0.0]), [])
+    ranges = laser_scan(room, 1.0, 1.0, math.pi, np.array([0.0]), [])
     assert ranges[0] == pytest.approx(0.85, abs=0.06)
 
 
@@ -69,7 +69,7 @@ def test_one_panel_per_exhibit_at_its_gesture_target_facing_the_robots_stop(gall
         assert (facing[0] * to_robot[0] + facing[1] * to_robot[1]) / norm > 0.99, quad.name
         assert quad.z_min < tz < quad.z_max and quad.z_min >= 0.0 and 0.5 <= quad.width <= 1.5, quad.name
         assert record["location"] == loc.id and record["target"] == [tx, ty, tz]
-    assert gallery.robot_start == pytest.approx((1.0, 1.5, 0.0))
+    assert gallery.robot_start == pytest.approx((1.0, 1.0, math.pi / 2))
     assert gallery.environment == str(ENV)
 
 
@@ -95,7 +95,7 @@ def test_a_scene_file_may_take_its_exhibits_from_a_knowledge_base(tmp_path):
     path.write_text(f"map: {MAP}\nenvironment: {ENV}\nwall_height: 3.0\n")
     scene = load_scene(path)
     assert [q.name for q in scene.quads] == ["Kente loom", "Solar lantern", "Talking drum"]
-    assert scene.wall_height == 3.0 and scene.robot_start == pytest.approx((1.0, 1.5, 0.0))
+    assert scene.wall_height == 3.0 and scene.robot_start == pytest.approx((1.0, 1.0, math.pi / 2))
     path.write_text(f"map: {MAP}\nenvironment: {tmp_path / 'none.yaml'}\n")
     with pytest.raises(SceneError, match="none.yaml: cannot read the environment knowledge base"):
         load_scene(path)
@@ -111,10 +111,10 @@ def test_every_project_scenario_fits_its_scene():
 
 def test_a_scenario_relative_to_the_start_fits_any_map(gallery):
     scenario = place_scenario(load_scenario(SIM / "any_map_visitor.yaml"), gallery)
-    assert scenario.robot_start == pytest.approx((1.0, 1.5, 0.0))       # the knowledge base's start
+    assert scenario.robot_start == pytest.approx((1.0, 1.0, math.pi / 2))   # the knowledge base's start
     [amina] = scenario.visitors
-    assert (amina.x, amina.y) == pytest.approx((2.8, 2.1))            # 1.8 m ahead, 0.6 m to the left
-    assert amina.exit == pytest.approx((0.5, 2.3))
+    assert (amina.x, amina.y) == pytest.approx((1.0, 2.6))            # 1.6 m ahead of a robot facing +y
+    assert amina.exit == pytest.approx((1.4, 0.5))                    # 0.5 m behind, 0.4 m to its right
 
 
 def test_a_start_turned_by_the_knowledge_base_turns_the_scenario(tmp_path):
@@ -125,7 +125,7 @@ def test_a_start_turned_by_the_knowledge_base_turns_the_scenario(tmp_path):
     scene = scene_from_environment(MAP, path)
     assert scene.robot_start == pytest.approx((5.5, 3.0, math.pi / 2))
     [amina] = place_scenario(load_scenario(SIM / "any_map_visitor.yaml"), scene).visitors
-    assert (amina.x, amina.y) == pytest.approx((4.9, 4.8))            # ahead is +y now, left is -x
+    assert (amina.x, amina.y) == pytest.approx((5.5, 4.6))            # ahead is +y, 1.6 m
 
 
 def test_relative_frames_rotate_and_first_exhibit(gallery, tmp_path):
@@ -151,7 +151,7 @@ def test_a_visitor_in_a_wall_is_refused_by_name(gallery, tmp_path):
         place_scenario(load_scenario(SIM / "tour_default.yaml"), gallery)     # the other hall's coordinates
     path = tmp_path / "s.yaml"
     path.write_text("relative_to: start\nvisitors:\n  - {id: esi, position: {x: -0.9, y: 0.0}}\n")
-    with pytest.raises(ScenarioError, match="visitor 'esi': position \\(0.10, 1.50\\) in the map "
+    with pytest.raises(ScenarioError, match="visitor 'esi': position \\(1.00, 0.10\\) in the map "
                                             "\\(relative_to: start\\) lies inside a wall"):
         place_scenario(load_scenario(path), gallery)
     path.write_text("visitors:\n  - {id: ama, position: {x: 2.0, y: 1.0}, moves: [{at: 1, walk_to: {x: 30, y: 1}}]}\n")
