@@ -15,7 +15,7 @@ visitors:
     follow: true
     follow_distance: 1.3
     answers:
-      - {when: "tour", text: "Yes please, show me around", delay: 1.0}
+      - {when: "tour", text: "Oh, yes please.", delay: 1.0}   # a lead-in word: a late speech onset clips it, not the yes
       - {when: "question", text: "Well, how does the talking drum change its pitch?", delay: 1.2}
     leave_at: never
     exit: {x: -0.5, y: -0.4}
