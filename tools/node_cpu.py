@@ -21,6 +21,8 @@ from typing import Optional
 
 import yaml
 
+from dec_common.process_stats import node_pids
+
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 KEYS = ("name", "package", "executable", "namespace", "params_files", "parameters", "remappings", "env",
         "arguments", "managed", "respawn", "max_respawns", "respawn_delay", "order", "exit_ok", "startup_timeout")
@@ -34,24 +36,6 @@ def cpu_seconds(pid: int) -> Optional[float]:
         return None
     return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
 
-
-def node_pids(parent: int) -> dict[str, int]:
-    """Node name (from ``__node:=``) -> pid, for the launcher's child processes."""
-    out = {}
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            ppid = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
-            if ppid != parent:
-                continue
-            args = (entry / "cmdline").read_bytes().split(b"\0")
-        except (OSError, ValueError, IndexError):
-            continue
-        for arg in args:
-            if arg.startswith(b"__node:="):
-                out[arg.split(b"=", 1)[1].decode()] = int(entry.name)
-    return out
 
 
 def cut_profile(profile: str, keep: list[str], folder: Path) -> Path:

@@ -42,6 +42,7 @@ import yaml
 
 from dec_common.floor_node import floor_command, node_subscriptions
 from dec_common.paths import config_dir
+from dec_common.process_stats import node_pids
 
 BENCH_TIMEOUT_S = 1200   # an idle window, then the tour, each with its start-up (and one retry)
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
@@ -96,25 +97,6 @@ def pss_mb(pid: int) -> Optional[float]:
         pass
     return None
 
-
-def children_by_node(parent: int) -> dict[str, int]:
-    """Node name (from ``__node:=``) -> pid, for the launcher's child processes."""
-    out = {}
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            stat = (entry / "stat").read_text()
-            ppid = int(stat.rsplit(")", 1)[1].split()[1])
-            if ppid != parent:
-                continue
-            args = (entry / "cmdline").read_bytes().split(b"\0")
-        except (OSError, ValueError):
-            continue
-        for arg in args:
-            if arg.startswith(b"__node:="):
-                out[arg.decode()[len("__node:="):]] = int(entry.name)
-    return out
 
 
 @dataclass
@@ -216,7 +198,7 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
                     raise NotUp(f"{profile} did not come up: " + "".join(failed or output[-20:])[-2000:])
             time.sleep(settle)     # start-up work (caches, compiled kernels, indexes) is not idle time
             t_open = time.monotonic()
-            for name, pid in children_by_node(launcher.pid).items():
+            for name, pid in node_pids(launcher.pid).items():
                 nodes.setdefault(name, Tracked()).sample(pid, window_open=True)
             floor_subs = graph_subscriptions(sorted(nodes))
             for name, subs in floor_subs.items():
@@ -227,7 +209,7 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
             t_floor = time.monotonic()
             while True:
                 closing = launcher.poll() is not None or ending.is_set()
-                for name, pid in children_by_node(launcher.pid).items():
+                for name, pid in node_pids(launcher.pid).items():
                     nodes.setdefault(name, Tracked()).sample(pid, window_open=True)
                 for name, proc in floor_procs.items():
                     floors[name].sample(proc.pid, window_open=True)
