@@ -20,6 +20,7 @@ from nav_msgs.msg import Odometry
 
 from dec_common.geometry import yaw_of
 from dec_common.paths import config_dir
+from dec_common.process_stats import end_process
 from dec_common.qos import RELIABLE_SENSOR_QOS
 from dec_common.testing import RosHarness, ros_env
 from dec_interfaces.msg import TourEvent
@@ -96,13 +97,7 @@ def test_the_tour_runs_to_the_end(tmp_path):
         proc.wait(timeout=540)
     finally:
         harness.close()
-        if proc.poll() is None:   # the launcher shuts its nodes down on SIGTERM
-            proc.terminate()
-            try:
-                proc.wait(60)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait(10)
+        end_process(proc)
     reader.join(10)
     out = "".join(lines)
     assert graph.returncode == 0, graph.stdout[-3000:] + graph.stderr[-1000:]

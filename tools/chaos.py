@@ -115,13 +115,8 @@ def run_tour(kills: list[Kill], run_dir: Path, timeout: float = 720.0, exhibits=
                     pending.remove(kill)
             time.sleep(0.1)
     finally:
-        if proc.poll() is None:
-            proc.terminate()
-            try:
-                proc.wait(60)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait(10)
+        from dec_common.process_stats import end_process
+        end_process(proc)
         reader.join(10)
     end = time.monotonic()
     output = "".join(lines)

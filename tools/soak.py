@@ -22,16 +22,6 @@ from chaos import read_events, short_environment  # noqa: E402  (tools/ is not a
 RSS_GROWTH_LIMIT = 0.05
 
 
-def node_pids(run_dir: Path) -> dict[str, int]:
-    """Node -> newest pid, from the launcher's log."""
-    pids = {}
-    log = run_dir / "launch.log"
-    for line in (log.read_text().splitlines() if log.is_file() else []):
-        if line.startswith("[launch] started "):
-            pids[line.split()[2]] = int(line.split("(pid ")[1].split(")")[0])
-    return pids
-
-
 def sample(pid: int) -> Optional[dict]:
     try:
         status = Path(f"/proc/{pid}/status").read_text()
@@ -51,6 +41,8 @@ def soak(tours: int, timeout_per_tour: float = 240.0, progress: Optional[Path] =
     """``progress``: a JSON file rewritten after each tour with the snapshots so far (a long soak that is
     stopped early still leaves its figures). ``extra``: more launch arguments (``--set`` ...)."""
     import subprocess
+
+    from dec_common.process_stats import end_process, node_pids
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "run"
         kb = short_environment(Path(tmp), exhibits=(1, 2))
@@ -68,7 +60,7 @@ def soak(tours: int, timeout_per_tour: float = 240.0, progress: Optional[Path] =
             while len(snapshots) < tours and proc.poll() is None and time.monotonic() < deadline:
                 done = sum(e["event"] == "mission_finished" for e in read_events(run_dir))
                 if done > len(snapshots):
-                    pids = node_pids(run_dir)
+                    pids = node_pids(proc.pid)
                     snapshots.append({"tour": done, "shm_segments": shm_segments(),
                                       "nodes": {n: sample(p) for n, p in pids.items()}, "pids": pids})
                     print(f"[soak] tour {done}: {sum(s['rss_mb'] for s in snapshots[-1]['nodes'].values() if s):.0f} "
@@ -77,11 +69,7 @@ def soak(tours: int, timeout_per_tour: float = 240.0, progress: Optional[Path] =
                         progress.write_text(json.dumps({"snapshots": snapshots}, indent=2))
                 time.sleep(1.0)
         finally:
-            proc.terminate()
-            try:
-                proc.wait(90)
-            except subprocess.TimeoutExpired:
-                proc.kill()
+            end_process(proc, grace=90.0)
         return {"snapshots": snapshots}
 
 

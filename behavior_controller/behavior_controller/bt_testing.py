@@ -1,8 +1,9 @@
 """Test doubles for missions, after the ones BehaviorTree.CPP's own tests use (ROS-free): counting
 leaves (``register_test_tick``: TestA, TestB, ... like BT.CPP's RegisterTestTick), a condition and a
 synchronous action with a settable result, an asynchronous action that runs for a time on the tree's
-clock, an action that keeps running, a fake clock, an observer that counts statuses per node (BT.CPP's
-TreeObserver), and ``load_text`` (BT.CPP's createTreeFromText)."""
+clock, an action that keeps running, an action that says its message (BT.CPP's SaySomething), a fake
+clock, an observer that counts statuses per node (BT.CPP's TreeObserver), and ``load_text`` (BT.CPP's
+createTreeFromText)."""
 from __future__ import annotations
 
 from collections import defaultdict
@@ -10,7 +11,7 @@ from typing import Optional
 
 from py_trees.common import Status
 
-from .bt_node import IDLE, BtNode, StatefulAction, TreeContext
+from .bt_node import IDLE, BtNode, StatefulAction, TreeContext, in_port
 from .library import DEC_LIBRARY
 from .mission_loader import Mission, MissionLoader, Registry
 
@@ -114,6 +115,16 @@ class KeepRunning(StatefulAction):
         self.halt_count += 1
 
 
+class SaySomething(BtNode):
+    """Appends its ``message`` input to ``SaySomething.said`` (reset it before a test) and succeeds."""
+    PORTS = {"message": in_port(str, None)}
+    said: list = []
+
+    def update(self) -> Status:
+        SaySomething.said.append(self.get_input("message"))
+        return S
+
+
 def register_test_tick(registry: Registry, prefix: str = "Test", count: int = 6,
                        counters: Optional[list[int]] = None) -> list[int]:
     """``{prefix}A``, ``{prefix}B``, ... synchronous actions that count their ticks in the returned list
@@ -126,6 +137,12 @@ def register_test_tick(registry: Registry, prefix: str = "Test", count: int = 6,
         cls = type(f"{prefix}{chr(ord('A') + i)}", (BtNode,), {"update": update, "PORTS": {}})
         registry.register(cls.__name__, cls)
     return counters
+
+
+def counting_registry(count: int = 6, prefix: str = "Test") -> tuple[Registry, list[int]]:
+    """The DEC library plus ``register_test_tick``'s counting leaves: (registry, their tick counters)."""
+    registry = Registry(DEC_LIBRARY)
+    return registry, register_test_tick(registry, prefix, count)
 
 
 def register_class(registry: Registry, name: str, cls: type, **fixed) -> None:

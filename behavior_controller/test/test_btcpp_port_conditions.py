@@ -5,16 +5,14 @@ import pytest
 from py_trees.common import Status
 
 from behavior_controller.bt_node import SKIPPED, BtNode, StatefulAction, TreeContext, out_port
-from behavior_controller.bt_testing import FakeClock, KeepRunning, load_text, register_test_tick
-from behavior_controller.library import DEC_LIBRARY
-from behavior_controller.mission_loader import MissionError, Registry
+from behavior_controller.bt_testing import FakeClock, KeepRunning, counting_registry, load_text
+from behavior_controller.mission_loader import MissionError
 
 S, F, R = Status.SUCCESS, Status.FAILURE, Status.RUNNING
 
 
 def registry(n=4):
-    reg = Registry(DEC_LIBRARY)
-    counters = register_test_tick(reg, "Test", n)
+    reg, counters = counting_registry(n)
     reg.register("KeepRunning", KeepRunning)
     return reg, counters
 

@@ -13,8 +13,8 @@ from behavior_controller.bt_testing import (
     KeepRunning,
     Observer,
     SyncActionTest,
+    counting_registry,
     load_text,
-    register_test_tick,
 )
 from behavior_controller.controls import (
     SWITCHES,
@@ -33,18 +33,8 @@ from behavior_controller.mission_loader import MissionError, Registry
 S, F, R = Status.SUCCESS, Status.FAILURE, Status.RUNNING
 
 
-@pytest.fixture
-def ctx():
-    return TreeContext(clock=FakeClock())
-
-
 def sleep(ctx, msec):
     ctx.clock.sleep(msec)
-
-
-def registry_with_counters(n=6):
-    registry = Registry(DEC_LIBRARY)
-    return registry, register_test_tick(registry, "Test", n)
 
 
 # ---------------------------------------------------------------------- gtest_sequence.cpp
@@ -180,7 +170,7 @@ def test_complex_sequence_with_memory_condition1_to_false(ctx):
 
 def test_sequence_with_memory_issue_636():
     # ports gtest_sequence.cpp: SequenceWithMemoryTest.Issue_636
-    registry, counters = registry_with_counters(3)
+    registry, counters = counting_registry(3)
     m = load_text('''<root BTCPP_format="4" main_tree_to_execute="MainTree">
       <BehaviorTree ID="MainTree">
         <SequenceWithMemory>
@@ -319,7 +309,7 @@ def test_complex_fallback_action1_failed(ctx):
 # ---------------------------------------------------------------------- gtest_reactive.cpp
 def test_reactive_running_children():
     # ports gtest_reactive.cpp: Reactive.RunningChildren
-    registry, counters = registry_with_counters(6)
+    registry, counters = counting_registry(6)
     m = load_text('''<root BTCPP_format="4"><BehaviorTree ID="MainTree">
       <ReactiveSequence>
         <Sequence name="first"><TestA/><TestB/><TestC/></Sequence>
@@ -335,7 +325,7 @@ def test_reactive_running_children():
 
 def test_reactive_issue_587():
     # ports gtest_reactive.cpp: Reactive.Issue587
-    registry, counters = registry_with_counters(2)
+    registry, counters = counting_registry(2)
     m = load_text('''<root BTCPP_format="4"><BehaviorTree ID="Example_A">
       <Sequence>
         <Script code="test := false"/>
@@ -355,7 +345,7 @@ def test_reactive_issue_587():
 def test_reactive_logging_counts_one_success_per_tick(ctx):
     # ports gtest_reactive.cpp: Reactive.TestLogging (the issue's "an observer counting SUCCESS per tick
     # sees 1 instead of one per tick")
-    registry, counters = registry_with_counters(1)
+    registry, counters = counting_registry(1)
     observer = Observer()
     context = TreeContext(observer=observer, clock=FakeClock())
     m = load_text('''<root BTCPP_format="4"><BehaviorTree ID="Main">
@@ -372,7 +362,7 @@ def test_reactive_logging_counts_one_success_per_tick(ctx):
 
 def test_reactive_sequence_first_child_fails():
     # ports gtest_reactive.cpp: Reactive.ReactiveSequence_FirstChildFails
-    registry, counters = registry_with_counters(2)
+    registry, counters = counting_registry(2)
     m = load_text('<root BTCPP_format="4"><BehaviorTree><ReactiveSequence><AlwaysFailure/><TestA/>'
                   '</ReactiveSequence></BehaviorTree></root>', registry)
     assert m.tick_while_running() is F and counters[0] == 0
@@ -390,7 +380,7 @@ def test_reactive_sequence_halt_on_condition_change(ctx):
 
 def test_reactive_fallback_first_child_succeeds():
     # ports gtest_reactive.cpp: Reactive.ReactiveFallback_FirstChildSucceeds
-    registry, counters = registry_with_counters(2)
+    registry, counters = counting_registry(2)
     m = load_text('<root BTCPP_format="4"><BehaviorTree><ReactiveFallback><AlwaysSuccess/><TestA/>'
                   '</ReactiveFallback></BehaviorTree></root>', registry)
     assert m.tick_while_running() is S and counters[0] == 0
@@ -405,7 +395,7 @@ def test_reactive_fallback_all_children_fail():
 
 def test_reactive_fallback_second_child_succeeds():
     # ports gtest_reactive.cpp: Reactive.ReactiveFallback_SecondChildSucceeds
-    registry, counters = registry_with_counters(2)
+    registry, counters = counting_registry(2)
     m = load_text('<root BTCPP_format="4"><BehaviorTree><ReactiveFallback><AlwaysFailure/><TestA/>'
                   '</ReactiveFallback></BehaviorTree></root>', registry)
     assert m.tick_while_running() is S and counters[0] == 1
@@ -413,7 +403,7 @@ def test_reactive_fallback_second_child_succeeds():
 
 def test_reactive_sequence_all_children_succeed():
     # ports gtest_reactive.cpp: Reactive.ReactiveSequence_AllChildrenSucceed
-    registry, counters = registry_with_counters(3)
+    registry, counters = counting_registry(3)
     m = load_text('<root BTCPP_format="4"><BehaviorTree><ReactiveSequence><TestA/><TestB/><TestC/>'
                   '</ReactiveSequence></BehaviorTree></root>', registry)
     assert m.tick_while_running() is S and counters == [1, 1, 1]
@@ -421,7 +411,7 @@ def test_reactive_sequence_all_children_succeed():
 
 def test_reactive_sequence_re_evaluates_on_every_tick():
     # ports gtest_reactive.cpp: Reactive.ReactiveSequence_ReEvaluatesOnEveryTick
-    registry, counters = registry_with_counters(1)
+    registry, counters = counting_registry(1)
     context = TreeContext(clock=FakeClock())
     m = load_text('<root BTCPP_format="4"><BehaviorTree><ReactiveSequence><TestA/><Sleep msec="50"/>'
                   '</ReactiveSequence></BehaviorTree></root>', registry, context)
@@ -615,7 +605,7 @@ def test_parallel_all(max_failures, expected):
 
 def test_parallel_issue_593():
     # ports gtest_parallel.cpp: Parallel.Issue593
-    registry, counters = registry_with_counters(1)
+    registry, counters = counting_registry(1)
     context = TreeContext(clock=FakeClock())
     m = load_text('''<root BTCPP_format="4"><BehaviorTree ID="TestTree">
       <Sequence>
@@ -661,7 +651,7 @@ def test_parallel_pause_with_retry():
 def test_parallel_decides_in_child_order():
     # ports parallel_node.cpp (the issue's example): success_count=1 failure_count=1 over AlwaysFailure,
     # AlwaysSuccess is FAILURE, and the later child is never ticked
-    registry, counters = registry_with_counters(1)
+    registry, counters = counting_registry(1)
     m = load_text('<root BTCPP_format="4"><BehaviorTree><Parallel success_count="1" failure_count="1">'
                   '<AlwaysFailure/><TestA/></Parallel></BehaviorTree></root>', registry)
     assert m.tick_once() is F and counters[0] == 0
@@ -749,7 +739,7 @@ def test_switch_action_failure(ctx, switch):
 
 def test_switch_from_xml_with_enums():
     # ports switch_node.h: CheckStringEquality (strings, integers with enum names, reals); Switch3..6 in XML
-    registry, counters = registry_with_counters(4)
+    registry, counters = counting_registry(4)
     registry.register_enum("GREEN", 5)
     m = load_text('''<root BTCPP_format="4"><BehaviorTree>
       <Switch3 variable="{v}" case_1="1" case_2="GREEN" case_3="2.5">
@@ -783,7 +773,7 @@ class Toggle(ConditionTest):
 
 
 def two_branch_tree(control, condition, then="<TestA/>", other="<TestB/>", extra=""):
-    registry, counters = registry_with_counters(4)
+    registry, counters = counting_registry(4)
     registry.register("RunningThenSuccess", RunningThenSuccess)
     registry.register("ToggleCondition", Toggle)
     registry.register("ToggleCondition2", type("Toggle2", (Toggle,), {"FIRST": S}))
@@ -857,7 +847,7 @@ def test_invalid_child_count(control, children):
     # ports gtest_if_then_else.cpp: IfThenElseTest.InvalidChildCount_One / _Four and
     # gtest_while_do_else.cpp: WhileDoElseTest.InvalidChildCount_One / _Four (BT.CPP throws at the first
     # tick; refused at load here)
-    registry, _ = registry_with_counters(4)
+    registry, _ = counting_registry(4)
     with pytest.raises(MissionError, match=f"'{control}' needs 2 to 3 children"):
         load_text(f'<root BTCPP_format="4"><BehaviorTree><{control}>{children}</{control}></BehaviorTree></root>',
                   registry)

@@ -10,24 +10,13 @@ from behavior_controller.bt_testing import (
     FakeClock,
     Observer,
     SyncActionTest,
+    counting_registry,
     load_text,
-    register_test_tick,
 )
 from behavior_controller.decorators import Inverter, Repeat, RetryUntilSuccessful, Timeout
-from behavior_controller.library import DEC_LIBRARY
-from behavior_controller.mission_loader import MissionError, Registry
+from behavior_controller.mission_loader import MissionError
 
 S, F, R = Status.SUCCESS, Status.FAILURE, Status.RUNNING
-
-
-@pytest.fixture
-def ctx():
-    return TreeContext(clock=FakeClock())
-
-
-def counting_registry(n=2):
-    registry = Registry(DEC_LIBRARY)
-    return registry, register_test_tick(registry, "Test", n)
 
 
 def tick_like_btcpp(node, ctx):

@@ -5,20 +5,11 @@ from py_trees.common import Status
 
 from behavior_controller.blackboard import Blackboard
 from behavior_controller.bt_node import BtNode, in_port, out_port
-from behavior_controller.bt_testing import load_text, register_test_tick
+from behavior_controller.bt_testing import SaySomething, load_text, register_test_tick
 from behavior_controller.library import DEC_LIBRARY
 from behavior_controller.mission_loader import MissionError, Registry
 
 S, F, R = Status.SUCCESS, Status.FAILURE, Status.RUNNING
-
-
-class SaySomething(BtNode):
-    PORTS = {"message": in_port(str, None)}
-    said: list = []
-
-    def update(self):
-        SaySomething.said.append(self.get_input("message"))
-        return S
 
 
 class CopyPorts(BtNode):

@@ -7,7 +7,7 @@ from py_trees.common import Status
 
 from behavior_controller.blackboard import Blackboard
 from behavior_controller.bt_node import BtNode, in_port, out_port
-from behavior_controller.bt_testing import load_text, register_test_tick
+from behavior_controller.bt_testing import SaySomething, load_text, register_test_tick
 from behavior_controller.library import DEC_LIBRARY
 from behavior_controller.mission_loader import Registry
 from behavior_controller.scripting import ScriptError, evaluate, parse, parse_literal
@@ -110,15 +110,6 @@ class CheckLevel(BtNode):
     def update(self):
         if self.get_input("deviceType") == 1:                 # BATT
             self.set_output("isLowBattery", self.get_input("percentage") < 25)
-        return S
-
-
-class SaySomething(BtNode):
-    PORTS = {"message": in_port(str, None)}
-    said: list = []
-
-    def update(self):
-        SaySomething.said.append(self.get_input("message"))
         return S
 
 

@@ -48,7 +48,21 @@ def settled(client: Any) -> bool:
     return now - since >= MATCH_SETTLE
 
 
-class ServiceCall:
+class _Call:
+    """A call that is driven by ``poll()`` (from a timer or a loop) and ends in a ``CallState``."""
+    state: CallState
+
+    def poll(self) -> CallState:
+        raise NotImplementedError
+
+    def wait(self, period: float = 0.01) -> CallState:
+        """Block (outside executor callbacks) until the call is done."""
+        while not self.poll().done:
+            time.sleep(period)
+        return self.state
+
+
+class ServiceCall(_Call):
     """One request to a service: waits for the server up to ``server_timeout``, then for the answer."""
 
     def __init__(self, client: Client, request: Any, server_timeout: float = 2.0,
@@ -85,12 +99,6 @@ class ServiceCall:
                 self._future.cancel()
                 self.state = CallState.TIMEOUT
                 self.error = f"service {self.client.srv_name} did not answer within {self.response_timeout:.1f} s"
-        return self.state
-
-    def wait(self, period: float = 0.01) -> CallState:
-        """Block (outside executor callbacks) until the call is done."""
-        while not self.poll().done:
-            time.sleep(period)
         return self.state
 
 
@@ -139,7 +147,7 @@ class DecActionClient(ActionClient):
             return done
 
 
-class ActionCall:
+class ActionCall(_Call):
     """One goal to an action server: send, poll feedback and result, cancel on demand.
 
     It never waits forever. A goal that gets no answer fails after ``accept_timeout``; while it runs, the
@@ -268,9 +276,3 @@ class ActionCall:
             return
         if handle is not None and handle.accepted:
             handle.cancel_goal_async()
-
-    def wait(self, period: float = 0.01) -> CallState:
-        """Block (outside executor callbacks) until the goal is done."""
-        while not self.poll().done:
-            time.sleep(period)
-        return self.state

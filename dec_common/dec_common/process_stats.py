@@ -1,7 +1,9 @@
-"""Processes of a launch read from /proc: which child process runs which node."""
+"""Processes of a launch: which child process runs which node (read from /proc), and ending a launcher."""
 from __future__ import annotations
 
+import subprocess
 from pathlib import Path
+from typing import Optional
 
 
 def node_pids(parent: int) -> dict[str, int]:
@@ -21,3 +23,20 @@ def node_pids(parent: int) -> dict[str, int]:
             if arg.startswith(b"__node:="):
                 out[arg.split(b"=", 1)[1].decode()] = int(entry.name)
     return out
+
+
+def end_process(proc: subprocess.Popen, grace: float = 60.0, kill_wait: float = 10.0) -> Optional[int]:
+    """End a child process that stops cleanly on SIGTERM (``dec launch`` shuts its nodes down on it): SIGTERM,
+    up to ``grace`` s for it to exit, then SIGKILL (a killed launcher's reaper ends its nodes). Returns the
+    exit code (None when it outlived even SIGKILL's ``kill_wait``)."""
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(grace)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            try:
+                proc.wait(kill_wait)
+            except subprocess.TimeoutExpired:
+                pass
+    return proc.returncode

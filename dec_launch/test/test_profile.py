@@ -40,22 +40,23 @@ nodes:
     assert profile.node("three").parameters == {"message": "hi"} and not profile.node("three").managed
 
 
+def refused(path, text, match):
+    """The profile ``text``, written to ``path``, is refused with an error that matches ``match``."""
+    path.write_text(text)
+    with pytest.raises(ProfileError, match=match):
+        load_profile(str(path))
+
+
 def test_errors_name_file_and_node(tmp_path):
-    bad = write(tmp_path, "bad", "nodes:\n  - {name: x, package: p, executable: e, respwan: true}\n")
-    with pytest.raises(ProfileError, match=r"bad.yaml: nodes\[0\] \(x\): unknown keys \['respwan'\]"):
-        load_profile(str(bad))
-    bad.write_text("nodes:\n  - {name: x, package: p}\n")
-    with pytest.raises(ProfileError, match="'executable' is required"):
-        load_profile(str(bad))
-    bad.write_text("nodes:\n  - {name: x, package: p, executable: e, max_respawns: many}\n")
-    with pytest.raises(ProfileError, match="node 'x': 'max_respawns' has the wrong type"):
-        load_profile(str(bad))
-    bad.write_text("include: [bad]\n")
-    with pytest.raises(ProfileError, match="include cycle"):
-        load_profile(str(bad))
-    bad.write_text("nodes:\n  - {name: x, package: p, executable: e}\noverrides: {y.a: 1}\n")
-    with pytest.raises(ProfileError, match="override 'y.a' names no node"):
-        load_profile(str(bad))
+    bad = tmp_path / "bad.yaml"
+    refused(bad, "nodes:\n  - {name: x, package: p, executable: e, respwan: true}\n",
+            r"bad.yaml: nodes\[0\] \(x\): unknown keys \['respwan'\]")
+    refused(bad, "nodes:\n  - {name: x, package: p}\n", "'executable' is required")
+    refused(bad, "nodes:\n  - {name: x, package: p, executable: e, max_respawns: many}\n",
+            "node 'x': 'max_respawns' has the wrong type")
+    refused(bad, "include: [bad]\n", "include cycle")
+    refused(bad, "nodes:\n  - {name: x, package: p, executable: e}\noverrides: {y.a: 1}\n",
+            "override 'y.a' names no node")
     with pytest.raises(ProfileError, match="no launch profile 'nope'.*available: .*heartbeat_trio"):
         load_profile("nope")
     with pytest.raises(ProfileError, match="must look like node.parameter=value or argument=value"):
@@ -96,18 +97,14 @@ arguments:
     assert one.parameters["file"] == str((config_dir() / "maps" / "dec_exhibition.yaml").resolve())   # under config/
     with pytest.raises(ProfileError, match="has no argument 'size' \\(arguments: rate, site"):
         load_profile(str(top), parse_set(["size=3"]))
-    bad = write(tmp_path, "bad", """
+    bad = tmp_path / "bad.yaml"
+    refused(bad, """
 nodes: [{name: one, package: dec_common, executable: heartbeat}]
 arguments: {site: {sets: {ghost.file: "{site}"}}}
-""")
-    with pytest.raises(ProfileError, match="argument 'site' sets 'ghost.file', which names no node"):
-        load_profile(str(bad))
-    bad.write_text("nodes: []\narguments: {site: {sets: {}}}\n")
-    with pytest.raises(ProfileError, match="argument 'site': 'sets' must map node.parameter"):
-        load_profile(str(bad))
-    bad.write_text("nodes: []\narguments: {site: {sets: {one: 1}, default: 2}}\n")
-    with pytest.raises(ProfileError, match="argument 'site': needs a mapping with only description, sets"):
-        load_profile(str(bad))
+""", "argument 'site' sets 'ghost.file', which names no node")
+    refused(bad, "nodes: []\narguments: {site: {sets: {}}}\n", "argument 'site': 'sets' must map node.parameter")
+    refused(bad, "nodes: []\narguments: {site: {sets: {one: 1}, default: 2}}\n",
+            "argument 'site': needs a mapping with only description, sets")
 
 
 def test_command_line_and_lookup(tmp_path):

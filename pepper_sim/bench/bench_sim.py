@@ -29,14 +29,23 @@ def sim_backend(visitors: bool = True) -> SimBackend:
     return backend
 
 
+def wall_ms(pose, call, n: int) -> list[float]:
+    """Wall-clock milliseconds of each of ``n`` calls of ``call()``, ``pose(i)`` setting the scene before each."""
+    times = []
+    for i in range(n):
+        pose(i)
+        t0 = time.perf_counter()
+        call()
+        times.append((time.perf_counter() - t0) * 1000.0)
+    return times
+
+
 def render_time() -> list:
     backend = sim_backend()
-    times = []
-    for i in range(60):
+
+    def turn_head(i):
         backend.joints.angles["HeadYaw"] = 0.6 * np.sin(i / 10.0)
-        t0 = time.perf_counter()
-        backend.camera("front")
-        times.append((time.perf_counter() - t0) * 1000.0)
+    times = wall_ms(turn_head, lambda: backend.camera("front"), 60)
     med, p95 = float(np.median(times[5:])), float(np.percentile(times[5:], 95))
     return [
         {"name": "camera render 640x480 + depth, 2 visitors (median)", "value": med, "unit": "ms",
@@ -49,12 +58,7 @@ def render_time() -> list:
 def laser_time() -> list:
     """One scan of Pepper's laser (exact cell-boundary casting, two visitors) at the exhibition's start."""
     backend = sim_backend()
-    times = []
-    for i in range(200):
-        backend.base.place(1.5 + 0.02 * i, 4.5, 0.03 * i)
-        t0 = time.perf_counter()
-        backend.laser()
-        times.append((time.perf_counter() - t0) * 1000.0)
+    times = wall_ms(lambda i: backend.base.place(1.5 + 0.02 * i, 4.5, 0.03 * i), backend.laser, 200)
     med = float(np.median(times[10:]))
     return [{"name": "laser scan 121 beams, 2 visitors (median)", "value": med, "unit": "ms", "target": "< 5",
              "ok": bool(med < 5)}]
