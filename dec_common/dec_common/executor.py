@@ -13,9 +13,15 @@ subscription in a reentrant group) still goes to the pool, so blocking work keep
 An entity destroyed by another thread while the wait set is being built (an on-demand subscription released
 by a goal's thread) makes rclpy raise InvalidHandle out of spin, which ended the node; here that wait is
 simply built again without it.
+
+The pool's threads all start with the executor. A ThreadPoolExecutor starts them one at a time, the first
+time that many callbacks overlap, so a node's thread count grew with use (overt_attention: one more thread
+the first time two service calls overlapped), which a soak, checking that no node's threads grow from tour
+to tour, reports as growth.
 """
 from __future__ import annotations
 
+import threading
 from typing import Any, Callable, Optional
 
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
@@ -43,6 +49,22 @@ class DecExecutor(MultiThreadedExecutor):
         self.inline_calls = 0
         self.pool_calls = 0
         self.rebuilt_waits = 0     # waits built again because an entity was destroyed meanwhile
+        self._start_pool_threads()
+
+    def _start_pool_threads(self, timeout: float = 30.0) -> None:
+        """Start every pool thread now: as many tasks as threads, each held until all have begun (the pool
+        starts a thread for a task when none is idle)."""
+        count = self._executor._max_workers
+        all_started = threading.Barrier(count + 1, timeout=timeout)
+
+        def wait_for_the_others() -> None:
+            try:
+                all_started.wait()
+            except threading.BrokenBarrierError:   # a stalled machine: the rest start when first needed
+                pass
+        for _ in range(count):
+            self._executor.submit(wait_for_the_others)
+        wait_for_the_others()
 
     def _spin_once_impl(self, timeout_sec: Any = None,
                         wait_condition: Callable[[], bool] = lambda: False) -> None:

@@ -7,7 +7,7 @@ from rclpy.exceptions import InvalidHandle
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from dec_common.calls import ServiceCall
+from dec_common.calls import CallState, ServiceCall
 from dec_common.on_demand import OnDemandSubscription
 from dec_common.testing import RosHarness, wait_for
 
@@ -39,6 +39,31 @@ def test_subscriptions_run_inline_and_blocking_services_do_not_stall_them():
         assert call.response.success
         assert harness.executor.inline_calls >= 3 and harness.executor.pool_calls >= 1
         assert threads == {harness._thread.name}, f"subscription ran in {threads}, not the spinning thread"
+
+
+def test_the_pool_threads_start_with_the_executor():
+    """A node's threads do not grow with use: all pool threads exist before any callback ran, and callbacks
+    that overlap as much as the pool allows start no thread."""
+    with RosHarness(threads=4) as harness:
+        assert len(harness.executor._executor._threads) == 4
+        node = harness.make_node("pool_test")
+        together = threading.Barrier(4, timeout=30.0)
+
+        def overlapping(_req, resp):   # returns only once four calls run at the same time
+            together.wait()
+            resp.success = True
+            return resp
+
+        node.create_service(Trigger, "/pool_test/overlap", overlapping, callback_group=ReentrantCallbackGroup())
+        clients = [node.create_client(Trigger, "/pool_test/overlap") for _ in range(4)]
+        threads = {t.ident for t in threading.enumerate()}
+        calls = [ServiceCall(client, Trigger.Request(), server_timeout=30.0, response_timeout=60.0)
+                 for client in clients]
+        assert wait_for(lambda: all([call.poll().done for call in calls]), 60.0)      # sent together
+        assert all(call.state is CallState.SUCCEEDED and call.response.success for call in calls), \
+            [call.error for call in calls]
+        assert {t.ident for t in threading.enumerate()} == threads
+        assert len(harness.executor._executor._threads) == 4
 
 
 def test_on_demand_subscription_exists_only_while_held():
