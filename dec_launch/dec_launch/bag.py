@@ -264,9 +264,11 @@ def parse_remaps(items: Iterable[str]) -> dict[str, str]:
 
 @dataclass
 class PlayStats:
-    """What a play did: messages per topic, the timing error of each publish (seconds, late > 0, taken
-    when the message is handed to the middleware) and how long each publish call took."""
+    """What a play did: messages per topic, when each message was due (``time.perf_counter`` s: the first
+    one's hand-off plus its recorded offset, scaled by the rate), the timing error of each publish (seconds,
+    late > 0, taken when the message is handed to the middleware) and how long each publish call took."""
     published: dict[str, int] = field(default_factory=dict)
+    due_times: list[float] = field(default_factory=list)
     timing_errors: list[float] = field(default_factory=list)
     publish_durations: list[float] = field(default_factory=list)
     loops: int = 0
@@ -408,6 +410,7 @@ class BagPlayer:
                         break
                     self._bag_now_ns = stamp
                     handed = time.perf_counter()
+                    stats.due_times.append(target)
                     stats.timing_errors.append(handed - target)  # when it is handed to DDS
                     self.publishers[conn.topic].publish(data)
                     stats.publish_durations.append(time.perf_counter() - handed)
@@ -547,9 +550,12 @@ def info_text(path: str | Path) -> str:
 # ---------------------------------------------------------------------- test helpers
 def replay_and_collect(path: str | Path, collect: dict[str, Any], rate: float = 1.0,
                        settle: float = 0.5, linger: float = 0.5, harness=None,
-                       remap: Optional[dict[str, str]] = None) -> tuple[dict, PlayStats]:
+                       remap: Optional[dict[str, str]] = None,
+                       arrival_timeout: float = 15.0) -> tuple[dict, PlayStats]:
     """Replay a bag and return {topic: [(receive time in s, message), ...]} for the topics in ``collect``
-    (topic -> message class), e.g. to feed recorded sensor data into nodes and read their output."""
+    (topic -> message class), e.g. to feed recorded sensor data into nodes and read their output. After
+    the play it waits (up to ``arrival_timeout`` s: a loaded machine runs the callbacks late) until every
+    played topic that is collected has all its messages, then ``linger`` s for the others."""
     from dec_common.testing import RosHarness
     own = harness is None
     harness = harness or RosHarness()
@@ -571,6 +577,10 @@ def replay_and_collect(path: str | Path, collect: dict[str, Any], rate: float = 
         player.wait_for_subscribers(5.0, settle=settle)
         stats = player.play()
         player.wait_for_acknowledgements()
+        played = {player.remap.get(t, t): n for t, n in stats.published.items() if player.remap.get(t, t) in got}
+        end = time.monotonic() + arrival_timeout
+        while time.monotonic() < end and any(len(got[t]) < n for t, n in played.items()):
+            time.sleep(0.02)
         time.sleep(linger)
         player.close()
         return got, stats

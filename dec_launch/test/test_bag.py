@@ -52,13 +52,13 @@ def record(tmp_path, storage):
         rec_node = harness.make_node("bag_test_recorder")
         recorder = BagRecorder(rec_node, path, list(TOPICS), storage=storage, discovery_period=0.05)
         assert wait_for(lambda: not recorder.missing() and all(p.get_subscription_count() for p in pubs.values()),
-                        10.0), recorder.missing()
+                        60.0), recorder.missing()
         sent_times = []
         for delay, topic, msg in messages:
             time.sleep(delay)
             pubs[topic].publish(msg)
             sent_times.append(time.perf_counter())
-        assert wait_for(lambda: sum(recorder.counts.values()) == len(messages), 5.0), recorder.counts
+        assert wait_for(lambda: sum(recorder.counts.values()) == len(messages), 30.0), recorder.counts
         counts = recorder.close()
     return path, messages, sent_times, counts
 
@@ -82,12 +82,21 @@ def test_record_then_replay_gives_same_messages_in_order_with_timing(tmp_path, s
     # same global order and timing: arrival gaps match the recorded gaps
     arrivals = sorted((stamp, topic, message_to_dict(m)) for topic, items in got.items() for stamp, m in items)
     assert [(t, d) for _, t, d in arrivals] == [(t, message_to_dict(m)) for _, t, m in messages]
-    # tolerances are loose on purpose (a loaded 2-core CI machine); the benchmark measures the precision
-    sent_gaps = np.diff(sent_times)
+    # the player's schedule is the recording's (the reception times the recorder stored), and it never
+    # publishes a message before its time; how late a busy machine's threads wake up is the benchmark's
+    # precision (bench_launch_bag), so the end-to-end tolerances below are loose on purpose
+    reader = open_reader(path)
+    recorded = np.array([stamp for _, stamp, _ in reader.messages()]) / 1e9
+    reader.close()
+    assert np.diff(stats.due_times) == pytest.approx(np.diff(recorded), abs=1e-6)
+    assert min(stats.timing_errors) >= 0.0
+    sent_gaps, recorded_gaps = np.diff(sent_times), np.diff(recorded)
     got_gaps = np.diff([a[0] for a in arrivals])
-    assert np.median(np.abs(got_gaps - sent_gaps)) < 0.02, (sent_gaps, got_gaps)
-    assert np.max(np.abs(got_gaps - sent_gaps)) < 0.25, (sent_gaps, got_gaps)
-    assert abs((arrivals[-1][0] - arrivals[0][0]) - (sent_times[-1] - sent_times[0])) < 0.25
+    for gaps, reference, what in ((recorded_gaps, sent_gaps, "recorded vs sent"),
+                                  (got_gaps, recorded_gaps, "replayed vs recorded")):
+        errors = np.abs(gaps - reference)
+        assert np.median(errors) < 0.05 and np.max(errors) < 0.5, (what, reference, gaps)
+        assert abs(np.sum(gaps) - np.sum(reference)) < 0.5, (what, reference, gaps)
 
 
 def test_play_options_rate_topics_offset(tmp_path):
@@ -101,10 +110,15 @@ def test_play_options_rate_topics_offset(tmp_path):
         elapsed = time.perf_counter() - t0
         player.close()
         assert stats.published == {"/bag_test/text": 12}
-        assert elapsed < duration * 0.75
         reader = open_reader(path)
         total = reader.duration / 1e9
+        text = [c for c in reader.connections if c.topic == "/bag_test/text"]
+        recorded = np.array([stamp for _, stamp, _ in reader.messages(text)]) / 1e9
         reader.close()
+        # twice as fast: due at half the recorded offsets, none handed before its time
+        assert np.diff(stats.due_times) == pytest.approx(np.diff(recorded) / 2.0, abs=1e-6)
+        assert min(stats.timing_errors) >= 0.0 and elapsed >= (recorded[-1] - recorded[0]) / 2.0
+        assert stats.due_times[-1] - stats.due_times[0] < duration * 0.75
         player = BagPlayer(node, path, start_offset=total / 2)
         stats = player.play()
         player.close()
@@ -147,11 +161,11 @@ def test_a_latched_topic_is_recorded_and_played_latched(tmp_path):
         recorder = BagRecorder(harness.make_node("latched_recorder"), path, ["/bag_test/static", "/bag_test/text"],
                                discovery_period=0.05, compress=True)
         assert wait_for(lambda: recorder.counts.get("/bag_test/static") == 1 and text.get_subscription_count(),
-                        10.0), recorder.counts
+                        60.0), recorder.counts
         for i in range(10):
             text.publish(String(data=f"line {i}"))
             time.sleep(0.05)
-        assert wait_for(lambda: recorder.counts.get("/bag_test/text") == 10, 5.0), recorder.counts
+        assert wait_for(lambda: recorder.counts.get("/bag_test/text") == 10, 30.0), recorder.counts
         assert recorder.close() == {"/bag_test/static": 1, "/bag_test/text": 10}
     reader = open_reader(path)
     conns = {c.topic: c for c in reader.connections}
@@ -188,11 +202,11 @@ def test_a_best_effort_topic_is_recorded_and_replayed_best_effort(tmp_path):
     with RosHarness() as harness:
         pub = harness.make_node("sensor_publisher").create_publisher(String, "/bag_test/sensor", SENSOR_QOS)
         recorder = BagRecorder(harness.make_node("sensor_recorder"), path, ["/bag_test/sensor"], discovery_period=0.05)
-        assert wait_for(lambda: not recorder.missing() and pub.get_subscription_count(), 10.0)
+        assert wait_for(lambda: not recorder.missing() and pub.get_subscription_count(), 60.0)
         for i in range(8):
             pub.publish(String(data=f"reading {i}"))
             time.sleep(0.05)
-        assert wait_for(lambda: recorder.counts.get("/bag_test/sensor") == 8, 5.0), recorder.counts
+        assert wait_for(lambda: recorder.counts.get("/bag_test/sensor") == 8, 30.0), recorder.counts
         recorder.close()
     reader = open_reader(path)
     assert reader.connections[0].ext.offered_qos_profiles[0].reliability.name == "BEST_EFFORT"
@@ -220,11 +234,11 @@ def test_cli_record_info_play(tmp_path):
         play = subprocess.run([sys.executable, "-m", "dec_launch.cli", "bag", "play", str(out), "--clock", "50",
                                "--wait-for-subscribers", "5"], capture_output=True, text=True, timeout=60)
         assert play.returncode == 0, play.stdout + play.stderr
-        assert wait_for(lambda: len(got) == count, 5.0) and set(got) == {"from cli"}
+        assert wait_for(lambda: len(got) == count, 30.0) and set(got) == {"from cli"}
         renamed = []
         harness.make_node("r").create_subscription(String, "/bag_cli_renamed", lambda m: renamed.append(m.data), 100)
         play = subprocess.run([sys.executable, "-m", "dec_launch.cli", "bag", "play", str(out), "--remap",
                                "/bag_cli:=/bag_cli_renamed", "--wait-for-subscribers", "5"], capture_output=True,
                               text=True, timeout=60)
         assert play.returncode == 0, play.stdout + play.stderr
-        assert wait_for(lambda: len(renamed) == count, 5.0) and len(got) == count
+        assert wait_for(lambda: len(renamed) == count, 30.0) and len(got) == count
