@@ -155,12 +155,11 @@ def test_08_send_goal_ctrl_c_cancels(fixture_node):
 def test_09_run_verb(capsys):
     with NodeProcess([sys.executable, "-m", "dec_launch.cli", "run", "dec_common", "heartbeat", "--ros-args",
                       "-r", "__node:=runner"]) as proc:
-        listed = {}
-
-        def runner_listed() -> bool:   # a loaded machine may take a while to start and announce the node
-            listed["out"] = run(capsys, "lifecycle", "nodes")[1]
-            return "/runner" in listed["out"].split()
-        assert wait_for(runner_listed, 60.0, period=1.0), (listed.get("out"), proc.output())
+        # a loaded machine may take long to start the node and to discover it: one bounded wait for its
+        # lifecycle services (a `lifecycle nodes` begins discovery anew each time and stops as soon as the
+        # graph looks settled, which on a loaded machine can be before the new node's services came)
+        code, out, err = run(capsys, "lifecycle", "get", "/runner", "--timeout", "90")
+        assert code == 0 and out.strip() == "unconfigured", (out, err, proc.output())
     code, _, err = run(capsys, "run", "dec_common", "nope")
     assert code == 1 and "has no executable 'nope'" in err
 

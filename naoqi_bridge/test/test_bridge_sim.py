@@ -1,4 +1,5 @@
 """The sim bridge through ROS: joints, trajectories, base and walls, camera, microphones, LEDs, audio."""
+import json
 import math
 import time
 from pathlib import Path
@@ -57,7 +58,7 @@ class Probe:
 
     def _audio(self, msg):
         data = np.asarray(msg.data, dtype=np.float32) / 32768.0
-        self.audio_rms.append((time.monotonic(), float(np.sqrt(np.mean(data ** 2)))))
+        self.audio_rms.append((time.time(), float(np.sqrt(np.mean(data ** 2)))))   # wall: the sim's index
 
     def angle(self, name):
         return self.joints.position[list(self.joints.name).index(name)]
@@ -90,11 +91,34 @@ def bridge_stays_up(bridge):
     assert proc.alive(), proc.output()[-4000:]
 
 
+def visitor_lines(out: Path) -> list[dict]:
+    """What the scripted visitors said so far (the simulator's index of their audio: wall time, duration)."""
+    index = out / "visitor_audio" / "index.jsonl"
+    return [json.loads(line) for line in index.read_text().splitlines()] if index.is_file() else []
+
+
 def test_01_visitor_speech_arrives_as_audio(bridge):
-    proc, _, probe, _ = bridge
-    assert wait_for(lambda: len(probe.audio_rms) > 5, 10.0)
-    floor = np.median([r for _, r in probe.audio_rms[:5]])
-    assert wait_for(lambda: max(r for _, r in probe.audio_rms) > 5 * floor, 15.0), (floor, probe.audio_rms[-5:])
+    """The room's quiet level once the scenario's opening line is over, then the visitor's answer to the
+    robot's question: well above it on the microphones. (The opening line, 1.5 s after configure, can be
+    over before this test's subscription matched on a loaded machine: the answer comes when asked for.)"""
+    proc, _, probe, out = bridge
+    assert wait_for(lambda: visitor_lines(out), 60.0), proc.output()[-3000:]
+    opening = visitor_lines(out)[0]
+    assert opening["text"] == "Hello robot, good morning"
+    quiet_from = opening["wall"] + opening["duration"] + 2.0
+
+    def quiet():
+        return [r for t, r in probe.audio_rms if t > quiet_from]
+    assert wait_for(lambda: len(quiet()) >= 12, 60.0), (len(probe.audio_rms), proc.output()[-3000:])
+    floor = float(np.percentile(quiet(), 25))    # the room's noise (a chunk delivered late cannot raise it)
+    asked = time.time()
+    question = ActionCall(DecActionClient(probe.node, SpeechWithFeedback, "/naoqi_driver/speech_with_feedback"),
+                          SpeechWithFeedback.Goal(say="Shall we start the tour?"), server_timeout=30.0,
+                          result_timeout=60.0)
+    assert question.wait() is CallState.SUCCEEDED and question.result.success, question.error
+    assert wait_for(lambda: any(t > asked and r > 5 * floor for t, r in probe.audio_rms), 60.0), \
+        (floor, probe.audio_rms[-10:], visitor_lines(out))
+    assert [line["text"] for line in visitor_lines(out)] == ["Hello robot, good morning", "Yes please"]
 
 
 def test_02_joint_command_reaches_target_in_expected_time(bridge):
