@@ -14,7 +14,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Optional
+from typing import Iterable, Optional
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from chaos import read_events, short_environment  # noqa: E402  (tools/ is not a package)
@@ -42,8 +42,20 @@ def sample(pid: int) -> Optional[dict]:
     return {"rss_mb": int(fields["VmRSS"].split()[0]) / 1024.0, "fds": fds, "threads": int(fields["Threads"])}
 
 
-def shm_segments() -> int:
-    return sum(1 for p in Path("/dev/shm").glob("fastrtps_*") if not p.name[len("fastrtps_"):].startswith("port"))
+def shm_segments(pids: Iterable[int]) -> int:
+    """Fast DDS shared-memory segments mapped by these processes (the launched system's own: other systems
+    on the machine, such as parallel test runs, have their own segments in the same /dev/shm)."""
+    segments = set()
+    for pid in pids:
+        try:
+            maps = Path(f"/proc/{pid}/maps").read_text()
+        except OSError:
+            continue
+        for line in maps.splitlines():
+            path = line.split()[-1] if line.count(" ") >= 5 else ""
+            if path.startswith("/dev/shm/fastrtps_") and not path[len("/dev/shm/fastrtps_"):].startswith("port"):
+                segments.add(path)
+    return len(segments)
 
 
 def soak(tours: int, timeout_per_tour: float = 240.0, progress: Optional[Path] = None,
@@ -69,7 +81,7 @@ def soak(tours: int, timeout_per_tour: float = 240.0, progress: Optional[Path] =
                 done = sum(e["event"] == "mission_finished" for e in read_events(run_dir))
                 if done > len(snapshots):
                     pids = node_pids(run_dir)
-                    snapshots.append({"tour": done, "shm_segments": shm_segments(),
+                    snapshots.append({"tour": done, "shm_segments": shm_segments(pids.values()),
                                       "nodes": {n: sample(p) for n, p in pids.items()}, "pids": pids})
                     print(f"[soak] tour {done}: {sum(s['rss_mb'] for s in snapshots[-1]['nodes'].values() if s):.0f} "
                           f"MB in all nodes, {time.strftime('%H:%M:%S')}", flush=True)
@@ -105,7 +117,7 @@ def report(result: dict) -> tuple[str, bool]:
         ok &= growth < RSS_GROWTH_LIMIT and b["fds"] <= a["fds"] and b["threads"] <= a["threads"] and not restarted
         lines.append(f"| {node} | {a['rss_mb']:.0f} | {b['rss_mb']:.0f} | {growth * 100:+.1f} % | {a['fds']} -> "
                      f"{b['fds']} | {a['threads']} -> {b['threads']} | {'yes' if restarted else 'no'} |")
-    lines.append(f"shared-memory segments: {first['shm_segments']} -> {last['shm_segments']}")
+    lines.append(f"shared-memory segments mapped by the nodes: {first['shm_segments']} -> {last['shm_segments']}")
     ok &= last["shm_segments"] <= first["shm_segments"]
     return "\n".join(lines), ok
 
