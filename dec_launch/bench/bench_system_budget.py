@@ -9,13 +9,20 @@ targets for nodes with no active goal (gestures, speech synthesis, animation: un
 there; the attention controller's and the simulator's hold in both windows.
 
 Beside each node runs its floor: an empty rclpy lifecycle node with the same subscriptions (topics, types
-and QoS read from the live graph) and callbacks that do nothing, spun the same way (dec_common.floor_node).
-Its CPU is what the middleware alone costs for that node's inputs on this machine, its RSS what an rclpy
-process costs before any module code. The subscriptions are read from the graph once, when the
-window opens: a node that subscribes only during goals (OnDemandSubscription) gets a floor with them if a
-goal runs at that moment, so its floor can exceed its own average (each floor's topics are in the JSON).
-The table puts each node's floor beside its target; a node over its target but near its floor is bound by
-the middleware, not by its own work.
+and QoS read from the live graph) and callbacks that do nothing, and the same publications (each published
+topic's type and QoS from the graph, one message of it sampled live and published, as a pre-built message,
+at the topic's measured rate), spun the same way (dec_common.floor_node). The twins publish on mirror
+topics (/floor_mirror/...), which the twins of the subscribing nodes read, so a publishing twin has the
+readers its node has and the real nodes neither receive stale samples nor pay for delivering to twins.
+Its CPU is what the middleware alone costs for that node's inputs and outputs on this machine (for the
+simulator: publishing ~1.5 MB of colour, depth and camera info per frame at 15 fps, joint states at 50 Hz,
+laser, odometry, tf and audio), its RSS what an rclpy process costs before any module code. The endpoints
+are read from the graph once, when the window opens: a node that subscribes only during goals
+(OnDemandSubscription) gets a floor with them if a goal runs at that moment, so its floor can exceed its
+own average; a topic published only on events (nothing received in the few seconds sampled) has no twin
+publisher (each floor's topics and publication rates are in the JSON). The table puts each node's floor
+beside its target; a node over its target but near its floor is bound by the middleware, not by its own
+work.
 
 Peak RSS summed over the nodes counts the shared libraries (Python, rclpy, the DDS) once per process; the
 proportional set size (PSS, shared pages split between their users) is reported beside it as the memory the
@@ -40,7 +47,7 @@ from typing import Callable, Optional
 
 import yaml
 
-from dec_common.floor_node import floor_command, node_subscriptions
+from dec_common.floor_node import MIRROR, floor_command, node_subscriptions
 from dec_common.paths import config_dir
 from dec_common.process_stats import node_pids
 
@@ -61,6 +68,7 @@ TOTAL_CORES_TARGET = 0.7          # the actuator system
 TOTAL_RSS_TARGET_MB = 900.0       # the actuator system
 WHOLE_CORES_TARGET = 1.5          # every module of the tour
 WHOLE_RSS_TARGET_MB = 3000.0
+FLOOR = "floor (empty twin: same subscriptions and publications)"
 
 
 # ---------------------------------------------------------------------- /proc sampling
@@ -125,13 +133,61 @@ class Tracked:
 
 
 # ---------------------------------------------------------------------- the floors
-def graph_subscriptions(node_names: list[str], settle: float = 6.0) -> dict[str, list]:
-    """Each node's subscriptions from the live graph: [topic, type, reliable, transient_local, depth]."""
+def twin_publications(pubs: dict[str, list], rates: dict[str, float], publishers: dict[str, int],
+                      samples: dict[str, bytes], folder: Path) -> dict[str, list]:
+    """Each node's publications for its twin, on the mirror topics: [topic, type, reliable, transient_local,
+    depth, rate_hz, sample_file]. A topic's measured rate is split evenly between its publishers (one
+    node each, but /tf); a topic nothing was received on (an event that did not happen while sampling) is
+    left out, and so is a volatile one without a rate."""
+    from dec_common.floor_node import mirrored
+
+    files: dict[str, Path] = {}
+    out: dict[str, list] = {}
+    for name, endpoints in pubs.items():
+        out[name] = []
+        for topic, type_name, reliable, transient, depth in endpoints:
+            rate = rates.get(topic, 0.0) / max(1, publishers.get(topic, 1))
+            if topic not in samples or not (rate > 0 or transient):
+                continue
+            if topic not in files:
+                files[topic] = folder / f"sample_{len(files)}.bin"
+                files[topic].write_bytes(samples[topic])
+            out[name].append([mirrored(topic), type_name, reliable, transient, depth, round(rate, 2),
+                              str(files[topic])])
+    return out
+
+
+def twin_subscriptions(subs: dict[str, list], mirrored_topics: set[str]) -> dict[str, list]:
+    """Each node's subscriptions for its twin: a topic that a twin publishes is read from its mirror."""
+    from dec_common.floor_node import mirrored
+
+    return {name: [[mirrored(s[0]) if s[0] in mirrored_topics else s[0], *s[1:]] for s in endpoints]
+            for name, endpoints in subs.items()}
+
+
+def graph_floors(node_names: list[str], folder: Path, settle: float = 6.0,
+                 sample_s: float = 4.0) -> dict[str, tuple[list, list]]:
+    """Each node's twin endpoints, (subscriptions, publications), from the live graph; the published
+    topics' rates and one message of each are sampled for ``sample_s`` seconds."""
+    from dec_common.floor_node import TopicSampler, node_publications
     from dec_launch.graph import CliNode
 
     with CliNode("budget_probe") as cli:
         cli.settle(settle)
-        return {name: node_subscriptions(cli.node, name) for name in node_names}
+        subs = {name: node_subscriptions(cli.node, name) for name in node_names}
+        pubs = {name: node_publications(cli.node, name) for name in node_names}
+        topics = {p[0]: p for endpoints in pubs.values() for p in endpoints}
+        publishers = {topic: len(cli.node.get_publishers_info_by_topic(topic)) for topic in topics}
+        sampler = TopicSampler(cli.node, list(topics.values()))
+        time.sleep(1.5)        # discovery, and the latched samples
+        sampler.restart()
+        time.sleep(sample_s)
+        rates, samples = sampler.rates(), dict(sampler.samples)
+        sampler.close()
+    twin_pubs = twin_publications(pubs, rates, publishers, samples, folder)
+    mirrored_topics = {p[0][len(MIRROR):] for endpoints in twin_pubs.values() for p in endpoints}
+    twin_subs = twin_subscriptions(subs, mirrored_topics)
+    return {name: (twin_subs[name], twin_pubs[name]) for name in node_names}
 
 
 # ---------------------------------------------------------------------- the phases
@@ -189,7 +245,7 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
         nodes: dict[str, Tracked] = {}
         floors: dict[str, Tracked] = {}
         floor_procs: dict[str, subprocess.Popen] = {}
-        floor_subs: dict[str, list] = {}
+        floor_endpoints: dict[str, tuple[list, list]] = {}
         try:
             deadline = time.monotonic() + 180.0
             while not up.wait(1.0):
@@ -200,10 +256,10 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
             t_open = time.monotonic()
             for name, pid in node_pids(launcher.pid).items():
                 nodes.setdefault(name, Tracked()).sample(pid, window_open=True)
-            floor_subs = graph_subscriptions(sorted(nodes))
-            for name, subs in floor_subs.items():
-                floor_procs[name] = subprocess.Popen(floor_command(f"floor_{name}", subs))
-            time.sleep(2.0)   # floors import and subscribe before their window opens
+            floor_endpoints = graph_floors(sorted(nodes), Path(tmp))
+            for name, (subs, pubs) in floor_endpoints.items():
+                floor_procs[name] = subprocess.Popen(floor_command(f"floor_{name}", subs, pubs))
+            time.sleep(3.0)   # floors import, subscribe and find their readers before their window opens
             for name, proc in floor_procs.items():
                 floors.setdefault(name, Tracked()).sample(proc.pid, window_open=True)
             t_floor = time.monotonic()
@@ -237,7 +293,9 @@ def run_phase(profile: str, duration: float, launch_args: list[str], settle: flo
             "nodes": {n: {"cores": t.cpu() / window, "cpu_s": t.cpu(), "peak_rss_mb": t.peak_mb,
                           "peak_pss_mb": t.peak_pss_mb} for n, t in sorted(nodes.items())},
             "floors": {n: {"cores": t.cpu() / floor_window, "peak_rss_mb": t.peak_mb, "peak_pss_mb": t.peak_pss_mb,
-                           "subscriptions": [sub[0] for sub in floor_subs.get(n, [])]}
+                           "subscriptions": [sub[0] for sub in floor_endpoints.get(n, ([], []))[0]],
+                           "publications": {pub[0][len(MIRROR):]: pub[5]
+                                            for pub in floor_endpoints.get(n, ([], []))[1]}}
                        for n, t in sorted(floors.items())},
         }
 
@@ -306,7 +364,7 @@ def results(budget: dict, idle: Optional[dict] = None) -> list[dict]:
         rows.append({"name": f"system budget: {name} CPU (tour)", "value": node["cores"], "unit": "cores",
                      "target": f"< {target}" if target else "-", "ok": bool(target is None or node["cores"] < target)})
         if floor:
-            rows.append({"name": f"system budget: {name} floor (empty node, same subscriptions) CPU (tour)",
+            rows.append({"name": f"system budget: {name} {FLOOR} CPU (tour)",
                          "value": floor["cores"], "unit": "cores", "target": "-", "ok": True})
         idle_node = (idle or {}).get("nodes", {}).get(name)
         if idle_node:
@@ -316,7 +374,7 @@ def results(budget: dict, idle: Optional[dict] = None) -> list[dict]:
                          "ok": bool(idle_target is None or idle_node["cores"] < idle_target)})
             idle_floor = idle["floors"].get(name)
             if idle_floor:
-                rows.append({"name": f"system budget: {name} floor (empty node, same subscriptions) CPU idle",
+                rows.append({"name": f"system budget: {name} {FLOOR} CPU idle",
                              "value": idle_floor["cores"], "unit": "cores", "target": "-", "ok": True})
         rows.append({"name": f"system budget: {name} peak RSS", "value": node["peak_rss_mb"], "unit": "MB",
                      "target": "-", "ok": True})
@@ -362,7 +420,8 @@ def table(budget: dict, idle: Optional[dict] = None) -> str:
         f"{sum(f.get('peak_pss_mb', 0.0) for f in floors):5.0f}")
     lines.append(f"(whole tour: < {WHOLE_CORES_TARGET} cores, < {WHOLE_RSS_TARGET_MB:.0f} MB summed; the actuator "
                  f"system: < {TOTAL_CORES_TARGET} cores, < {TOTAL_RSS_TARGET_MB:.0f} MB; 'floor'/'twin' = an empty "
-                 "lifecycle node with the same subscriptions: the middleware's share of each figure; 'own' = RSS "
+                 "lifecycle node with the same subscriptions and publications: the middleware's share of each "
+                 "figure; 'own' = RSS "
                  "minus the twin's; 'idle' = the profile up without its mission)")
     return "\n".join(lines)
 

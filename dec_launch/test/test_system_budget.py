@@ -62,3 +62,24 @@ def test_results_put_idle_figures_and_rss_above_the_twin_beside_the_targets():
     line = next(row for row in text.splitlines() if row.startswith("gesture_execution"))
     assert line.split()[1:7] == ["0.050", "0.040", "-", "0.020", "0.010", "<"]
     assert line.split()[8:11] == ["120", "80", "40"]
+
+
+def test_twins_publish_on_mirrors_at_the_measured_rate_and_their_readers_read_the_mirrors(tmp_path):
+    budget = budget_module()
+    image = ["/camera/image_raw", "sensor_msgs/msg/Image", False, False, 2]
+    tf = ["/tf", "tf2_msgs/msg/TFMessage", True, False, 100]
+    latched = ["/tf_static", "tf2_msgs/msg/TFMessage", True, True, 1]
+    event = ["/contacts", "diagnostic_msgs/msg/KeyValue", True, False, 10]
+    pubs = {"naoqi_bridge": [image, tf, latched, event], "localization": [tf], "saliency_node": []}
+    rates = {"/camera/image_raw": 15.2, "/tf": 80.0, "/tf_static": 0.0, "/contacts": 0.0}
+    samples = {"/camera/image_raw": b"image", "/tf": b"tf", "/tf_static": b"static"}
+    twin = budget.twin_publications(pubs, rates, {"/tf": 2}, samples, tmp_path)
+    bridge = {p[0]: p for p in twin["naoqi_bridge"]}
+    # an event that did not happen while sampling has no twin publisher; a latched topic is sent once
+    assert sorted(bridge) == ["/floor_mirror/camera/image_raw", "/floor_mirror/tf", "/floor_mirror/tf_static"]
+    assert bridge["/floor_mirror/camera/image_raw"][5] == 15.2
+    assert bridge["/floor_mirror/tf"][5] == 40.0 == twin["localization"][0][5]     # split between publishers
+    assert Path(bridge["/floor_mirror/camera/image_raw"][6]).read_bytes() == b"image"
+    assert twin["saliency_node"] == []
+    subs = budget.twin_subscriptions({"saliency_node": [image, event]}, {"/camera/image_raw"})
+    assert subs["saliency_node"] == [["/floor_mirror/camera/image_raw", *image[1:]], event]
