@@ -164,6 +164,7 @@ def floor_node(name: str, subscriptions: Sequence[Sequence], publications: Seque
     from pathlib import Path
 
     import rclpy
+    from rclpy._rclpy_pybind11 import RCLError
     from rclpy.executors import ExternalShutdownException
     from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -177,6 +178,13 @@ def floor_node(name: str, subscriptions: Sequence[Sequence], publications: Seque
                           reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL if transient else DurabilityPolicy.VOLATILE)
 
+    def send(pub: Any, msg: Any) -> None:
+        try:
+            pub.publish(msg)
+        except RCLError:
+            if rclpy.ok():
+                raise        # not the shutdown (Ctrl-C or terminate) racing a timer
+
     class FloorNode(LifecycleNode):
         def on_configure(self, state):
             self._twin_pubs, self._twin_timers = [], []
@@ -187,14 +195,14 @@ def floor_node(name: str, subscriptions: Sequence[Sequence], publications: Seque
                 pub = self.create_publisher(kind, topic, qos(reliable, transient, depth))
                 self._twin_pubs.append((pub, msg, transient))
                 if rate > 0:
-                    self._twin_timers.append(self.create_timer(1.0 / rate, lambda p=pub, m=msg: p.publish(m),
-                                                         autostart=False))
+                    self._twin_timers.append(self.create_timer(1.0 / rate, lambda p=pub, m=msg: send(p, m),
+                                                               autostart=False))
             return TransitionCallbackReturn.SUCCESS
 
         def on_activate(self, state):
             self._twin_subs = [self.create_subscription(get_interface(type_name), topic, lambda m: None,
-                                                  qos(reliable, transient, depth))
-                         for topic, type_name, reliable, transient, depth in subscriptions]
+                                                        qos(reliable, transient, depth))
+                               for topic, type_name, reliable, transient, depth in subscriptions]
             for pub, msg, transient in self._twin_pubs:
                 if transient:
                     pub.publish(msg)     # the latched sample, once
@@ -204,14 +212,17 @@ def floor_node(name: str, subscriptions: Sequence[Sequence], publications: Seque
 
     rclpy.init()
     node = FloorNode(name)
-    node.trigger_configure()
-    node.trigger_activate()
-    executor = DecExecutor()
-    executor.add_node(node)
     try:
+        node.trigger_configure()
+        node.trigger_activate()
+        executor = DecExecutor()
+        executor.add_node(node)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RCLError:
+        if rclpy.ok():
+            raise            # a terminate while the twin was still starting ends it quietly
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -96,3 +96,26 @@ def test_a_wait_spoilt_by_a_destroyed_entity_is_built_again():
         assert wait_for(lambda: (pub.publish(String(data="x")), len(got) >= 3)[1], 15.0, period=0.05), \
             "the executor stopped spinning after a wait raised InvalidHandle"
         assert spoilt and executor.rebuilt_waits == 1
+
+
+def test_a_polled_subscription_wakes_no_callback_and_hands_over_every_message_on_poll():
+    from rclpy.qos import QoSProfile
+
+    with RosHarness() as harness:
+        node = harness.make_node("polled_test")
+        got = []
+        polled = OnDemandSubscription(node, String, "/polled_test/topic", lambda m: got.append(m.data),
+                                      QoSProfile(depth=2), polled=True, depth=20)
+        assert polled.qos.depth == 20 and polled.poll() == 0          # not subscribed: nothing to take
+        polled.acquire()
+        pub = node.create_publisher(String, "/polled_test/topic", 10)
+        assert wait_for(lambda: pub.get_subscription_count() == 1, 15.0)
+        for i in range(5):
+            pub.publish(String(data=str(i)))
+        time.sleep(1.0)
+        assert got == [], "the executor ran a polled subscription's callback"
+        assert wait_for(lambda: (polled.poll(), len(got) == 5)[1], 10.0), got
+        assert got == ["0", "1", "2", "3", "4"] and polled.received
+        assert polled.poll() == 0
+        polled.close()
+        assert not polled.subscribed and polled.poll() == 0

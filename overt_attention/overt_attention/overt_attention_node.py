@@ -41,6 +41,7 @@ MODE_INPUTS = {"scanning": ("faces", "saliency_peaks", "joint_states"), "social"
                "speech_direction"), "seeking": ("faces", "joint_states"), "location": ("joint_states",),
                "disabled": ()}
 INPUT_WARMUP = 0.5    # s a mode waits for the first message of an input it just subscribed to
+JOINTS_DEPTH = 50     # joint states the DDS keeps between two ticks (1 s at 50 Hz)
 INFO_REFRESH = 30.0   # s between camera_info refreshes (each one a new subscription, discovered by every process)
 
 
@@ -140,13 +141,16 @@ class OvertAttentionNode(DecLifecycleNode):
 
     def start(self) -> None:
         # each input only while a mode that reads it runs (_hold_inputs)
+        # the 50 Hz joint states are only read in the tick: polled there (no executor wake-up per message;
+        # JOINTS_DEPTH holds what comes between two ticks, with room for a late one)
         self.inputs = {logical: OnDemandSubscription(self, kind, self.interface(logical), callback,
-                                                     self.interface_qos(logical))
-                       for kind, logical, callback in (
-                           (FaceDetection, "faces", self._on_faces),
-                           (SaliencyPeaks, "saliency_peaks", lambda m: setattr(self, "peaks", m)),
-                           (JointState, "joint_states", self._on_joints),
-                           (Vector3Stamped, "speech_direction", self._on_sound))}
+                                                     self.interface_qos(logical), polled=polled,
+                                                     depth=JOINTS_DEPTH if polled else None)
+                       for kind, logical, callback, polled in (
+                           (FaceDetection, "faces", self._on_faces, False),
+                           (SaliencyPeaks, "saliency_peaks", lambda m: setattr(self, "peaks", m), False),
+                           (JointState, "joint_states", self._on_joints, True),
+                           (Vector3Stamped, "speech_direction", self._on_sound, False))}
         self._input_since = {}
         # only location mode needs the robot's pose: the subscription is held while that mode is on
         self.pose = None
@@ -287,6 +291,9 @@ class OvertAttentionNode(DecLifecycleNode):
         with self._lock:
             mode = self.mode
         self._hold_pose(mode == "location")
+        for sub in self.inputs.values():
+            if sub.polled:
+                sub.poll()     # the joint states since the last tick, into the head history, in order
         warming = self._hold_inputs(mode, now)
         state = AttentionState(mode=mode, target_kind="none")
         state.header.stamp = self.get_clock().now().to_msg()
