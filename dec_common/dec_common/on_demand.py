@@ -26,6 +26,7 @@ import threading
 from typing import Any, Callable, Iterator, Optional
 
 from rclpy.callback_groups import CallbackGroup
+from rclpy.exceptions import InvalidHandle
 
 
 class NeverReadyGroup(CallbackGroup):
@@ -97,8 +98,11 @@ class OnDemandSubscription:
         with self._lock:
             sub = self._sub
             while sub is not None:
-                with sub.handle:
-                    taken = sub.handle.take_message(sub.msg_type, sub.raw)
+                try:
+                    with sub.handle:
+                        taken = sub.handle.take_message(sub.msg_type, sub.raw)
+                except InvalidHandle:      # the node is being destroyed (shutdown): nothing more comes
+                    break
                 if taken is None:
                     break
                 self._on_msg(taken[0])
