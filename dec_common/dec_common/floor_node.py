@@ -165,6 +165,7 @@ def floor_node(name: str, subscriptions: Sequence[Sequence], publications: Seque
 
     import rclpy
     from rclpy._rclpy_pybind11 import RCLError
+    from rclpy.exceptions import InvalidHandle
     from rclpy.executors import ExternalShutdownException
     from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -181,7 +182,7 @@ def floor_node(name: str, subscriptions: Sequence[Sequence], publications: Seque
     def send(pub: Any, msg: Any) -> None:
         try:
             pub.publish(msg)
-        except RCLError:
+        except (RCLError, InvalidHandle):
             if rclpy.ok():
                 raise        # not the shutdown (Ctrl-C or terminate) racing a timer
 
@@ -212,10 +213,10 @@ def floor_node(name: str, subscriptions: Sequence[Sequence], publications: Seque
 
     rclpy.init()
     node = FloorNode(name)
+    executor = DecExecutor()
     try:
         node.trigger_configure()
         node.trigger_activate()
-        executor = DecExecutor()
         executor.add_node(node)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
@@ -224,6 +225,7 @@ def floor_node(name: str, subscriptions: Sequence[Sequence], publications: Seque
         if rclpy.ok():
             raise            # a terminate while the twin was still starting ends it quietly
     finally:
+        executor.shutdown(timeout_sec=2.0)     # no timer callback runs on the publishers being destroyed
         node.destroy_node()
         rclpy.try_shutdown()
 
