@@ -123,25 +123,39 @@ class TopicSampler:
                              reliability=ReliabilityPolicy.RELIABLE if transient else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if transient else DurabilityPolicy.VOLATILE)
             self._counts[topic] = 0
-            self._subs.append(node.create_subscription(get_interface(type_name), topic,
-                                                       lambda data, t=topic: self._received(t, data), qos, raw=True))
+            self._subs.append(node.create_subscription(
+                get_interface(type_name), topic, lambda data, info, t=topic: self._received(t, data, info), qos,
+                raw=True))
+        self._sequence: dict[str, list] = {}     # topic -> [first, last, one writer] publication numbers
 
-    def _received(self, topic: str, data: bytes) -> None:
+    def _received(self, topic: str, data: bytes, info: Mapping[str, Any]) -> None:
+        seq = info.get("publication_sequence_number") if isinstance(info, Mapping) else None
         with self._lock:
             self.samples[topic] = data
             self._counts[topic] += 1
+            if seq is None:
+                return
+            entry = self._sequence.setdefault(topic, [seq, seq, True])
+            entry[2] = entry[2] and seq >= entry[1]      # numbers going back: several writers
+            entry[1] = max(entry[1], seq)
 
     def restart(self) -> None:
         """Count from now (the samples stay): call once discovery is done and latched samples are in."""
         with self._lock:
             self._counts = dict.fromkeys(self._counts, 0)
+            self._sequence = {}
             self._since = time.monotonic()
 
     def rates(self) -> dict[str, float]:
-        """Messages per second of each topic since :meth:`restart` (every publisher of it together)."""
+        """Messages per second of each topic since :meth:`restart` (every publisher of it together). With
+        one writer its publication numbers count what a busy reader dropped too (its history overwritten)."""
         with self._lock:
             elapsed = max(time.monotonic() - self._since, 1e-3)
-            return {topic: count / elapsed for topic, count in self._counts.items()}
+            out = {}
+            for topic, count in self._counts.items():
+                first, last, one_writer = self._sequence.get(topic, (0, 0, False))
+                out[topic] = max(count, last - first + 1 if one_writer and count else 0) / elapsed
+            return out
 
     def close(self) -> None:
         for sub in self._subs:
