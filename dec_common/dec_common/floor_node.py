@@ -226,9 +226,9 @@ def floor_node(name: str, subscriptions: Sequence[Sequence], publications: Seque
             return TransitionCallbackReturn.SUCCESS
 
     rclpy.init()
-    node = FloorNode(name)
-    executor = DecExecutor()
+    node, executor = None, DecExecutor()
     try:
+        node = FloorNode(name)
         node.trigger_configure()
         node.trigger_activate()
         executor.add_node(node)
@@ -240,7 +240,8 @@ def floor_node(name: str, subscriptions: Sequence[Sequence], publications: Seque
             raise            # a terminate while the twin was still starting ends it quietly
     finally:
         executor.shutdown(timeout_sec=2.0)     # no timer callback runs on the publishers being destroyed
-        node.destroy_node()
+        if node is not None:
+            node.destroy_node()
         rclpy.try_shutdown()
 
 
