@@ -25,7 +25,7 @@ from naoqi_bridge.guarded import GuardedCalls
 from naoqi_bridge.naoqi_backend import DEPTH_FOV, DEPTH_OPTICAL_FRAME, NAOQI_LASER, NaoqiBackend
 from naoqi_bridge.parameters import PARAMETERS
 from naoqi_bridge.streams import SensorStreams
-from pepper_sim.backend import SimBackend
+from pepper_sim.backend import ROBOT_AUDIO_WAIT, SimBackend
 
 DEFAULTS = {spec.name: spec.default for spec in PARAMETERS}
 
@@ -161,7 +161,7 @@ def test_sensor_streams_over_the_simulator(tmp_path):
     streams.ground_truth()
     assert "sim_contacts" not in published                 # each contact once
     backend.robot_said("Would you like a tour?")        # the hook reaches the scripted visitors ...
-    backend._hear_robot(time.monotonic() + 2.0)          # ... once the robot is done (no audio played here)
+    backend._hear_robot(time.monotonic() + ROBOT_AUDIO_WAIT + 0.5)   # ... once the robot is done (no audio here)
     assert [text for _, _, text in backend.runner._pending] == ["Yes please, I would love a tour"]
     backend.stop()
 

@@ -146,7 +146,8 @@ class SpeakerSim:
         self._track = WavWriter(self.out_dir / self.TRACK_NAME, TRACK_RATE) if self.out_dir else None
         self._stream: Optional[WavWriter] = None
         self._stream_end = 0.0
-        self.busy_until = 0.0
+        self.busy_until = 0.0            # monotonic s: the end of the sound playing or queued
+        self.sound_started = 0.0         # monotonic s: when the latest sound began after silence
         self.files_written = 0
 
     @property
@@ -173,6 +174,8 @@ class SpeakerSim:
         start = time.monotonic()
         with self._lock:
             path = self._file(label)
+            if start >= self.busy_until:
+                self.sound_started = start
             self.busy_until = max(self.busy_until, start + duration)
         status = "completed"
         while True:
@@ -208,6 +211,8 @@ class SpeakerSim:
             if now > self._stream_end + 0.5:
                 self._end_stream()
             begin = max(now, self._stream_end)
+            if begin >= self.busy_until:
+                self.sound_started = begin
             self._stream_end = begin + duration
             self.busy_until = max(self.busy_until, self._stream_end)
             if self._stream is None and self.out_dir is not None:

@@ -40,7 +40,12 @@ from .scene import Scene, face_in_texture, load_scene, scene_from_environment, v
 
 WHEEL_RADIUS = 0.07
 #: seconds to wait for the robot's audio to start before a visitor takes an utterance as said
-ROBOT_AUDIO_WAIT = 1.5
+ROBOT_AUDIO_WAIT = 3.0
+#: a pause this long in the robot's audio ends its turn (s): a visitor does not answer in the short gaps
+#: between sentences or streamed buffers a loaded machine leaves, but once the robot has stopped speaking
+ROBOT_TURN_PAUSE = 0.8
+#: robot audio that began this long before the robot_speech event (a late event) is still that utterance's
+AUDIO_LEAD = 0.3
 GRAVITY = 9.80665
 PEPPER_VOICE = "en-us+m3"
 #: visitors are circles of this radius for the base's collisions and the laser (m)
@@ -71,7 +76,7 @@ class SimBackend(RobotBackend):
         self.front_camera = colour_camera(camera_type, width, height)
         self.renderer = Renderer(scene, self.front_camera, background_scale=render_scale)
         self._last_render: Optional[tuple] = None   # (camera pose and billboards, (rgb, depth))
-        self._heard: list[list] = []      # [text, when the robot began saying it, its audio was heard playing]
+        self._heard: list[list] = []      # [text, when the robot began saying it] (monotonic s)
         self.mic = MicrophoneSim(noise_rms=scenario.room_noise, seed=scenario.seed, chunk_frames=mic_chunk_frames)
         self.speakers = SpeakerSim(Path(run_dir) / "robot_audio" if run_dir else None,
                                    on_sound=self._echo if speaker_echo_gain > 0 else None)
@@ -288,28 +293,35 @@ class SimBackend(RobotBackend):
         spoken = spoken_text(text)
         samples, rate = espeak(spoken, voice=PEPPER_VOICE)
         progress = WordProgress(text, len(samples) / float(rate), on_word)   # word starts estimated from the audio
-        status, played = self.speakers.play(samples, rate, "speech", should_stop, on_progress=progress.update)
         self.robot_said(spoken)
+        status, played = self.speakers.play(samples, rate, "speech", should_stop, on_progress=progress.update)
         return played
 
     def robot_said(self, text: str) -> None:
         """The robot began to say ``text``: the scripted visitors answer once its audio has ended (they do not
         talk over the robot), or ROBOT_AUDIO_WAIT s later when no robot audio plays (Pepper's own speech)."""
         with self._lock:
-            self._heard.append([text, time.monotonic(), False])
+            self._heard.append([text, time.monotonic()])
 
     def _hear_robot(self, now: float) -> None:
-        """(Physics loop, lock held.) Hand the visitors what the robot has finished saying."""
-        if not self._heard:
+        """(Physics loop, lock held.) Hand the visitors what the robot has finished saying: its audio played
+        and then paused ROBOT_TURN_PAUSE s (the answer's delay counts from the audio's end), or no audio came
+        within ROBOT_AUDIO_WAIT s."""
+        if not self._heard or self.speakers.playing:
             return
-        playing = self.speakers.playing
+        audio_end = self.speakers.busy_until
         for item in list(self._heard):
-            text, since, seen = item
-            if playing:
-                item[2] = True
-            elif seen or now - since > ROBOT_AUDIO_WAIT:
-                self._heard.remove(item)
-                self.runner.robot_said(text, self.sim_time)
+            text, since = item
+            if self.speakers.sound_started >= since - AUDIO_LEAD:
+                if now - audio_end < ROBOT_TURN_PAUSE:
+                    continue
+                ended_at = self.sim_time - (now - audio_end)
+            elif now - since > ROBOT_AUDIO_WAIT:
+                ended_at = self.sim_time
+            else:
+                continue
+            self._heard.remove(item)
+            self.runner.robot_said(text, ended_at)
 
     def led(self, target, mode, rgb, intensity, duration) -> None:
         from naoqi_bridge_msgs.action import RunLed

@@ -80,3 +80,25 @@ def test_a_visitor_leaves_after_the_robot_says_a_keyword(tmp_path):
     bad.write_text("visitors:\n  - {id: a, position: {x: 1, y: 2}, leave_after: {delay: 1}}\n")
     with pytest.raises(ScenarioError, match="leave_after needs 'when'"):
         load_scenario(bad)
+
+
+def test_a_visitor_answers_once_the_robot_has_paused_not_in_a_gap_between_its_buffers(tmp_path):
+    import time
+    scenario = load_scenario(SIM / "visitor_says_stop.yaml")
+    backend = SimBackend(load_scene(SIM / scenario.scene), scenario, tmp_path, width=64, height=48)
+    backend.runner.step(2.5, (1.5, 4.5), 0.01)                    # the visitor has arrived
+    burst = np.zeros((4800, 2), np.int16)                          # 0.1 s of streamed robot audio
+    backend.robot_said("Over here is the smart farming kiosk. Soil sensors send readings to a phone.")
+    backend.speakers.stream(burst)
+    time.sleep(0.15)
+    backend._hear_robot(time.monotonic())                          # a gap of 50 ms: the robot goes on
+    backend.speakers.stream(burst)
+    time.sleep(0.15)
+    backend._hear_robot(time.monotonic() + 0.5)
+    assert backend.runner._pending == []
+    now = time.monotonic() + 0.9
+    backend._hear_robot(now)                                       # a pause: the robot has finished
+    assert [text for _, _, text in backend.runner._pending] == ["Stop please, I have to go"]
+    ended = backend.sim_time - (now - backend.speakers.busy_until)   # the audio's end, in sim time
+    assert backend.runner._pending[0][0] == pytest.approx(ended + 0.4)   # the answer's delay counts from there
+    backend.speakers.close()
