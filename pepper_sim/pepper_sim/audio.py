@@ -174,7 +174,7 @@ class SpeakerSim:
         start = time.monotonic()
         with self._lock:
             path = self._file(label)
-            if start >= self.busy_until:
+            if start > self.busy_until:
                 self.sound_started = start
             self.busy_until = max(self.busy_until, start + duration)
         status = "completed"
@@ -211,7 +211,7 @@ class SpeakerSim:
             if now > self._stream_end + 0.5:
                 self._end_stream()
             begin = max(now, self._stream_end)
-            if begin >= self.busy_until:
+            if begin > self.busy_until:
                 self.sound_started = begin
             self._stream_end = begin + duration
             self.busy_until = max(self.busy_until, self._stream_end)
