@@ -332,7 +332,7 @@ def test_localization_follows_the_true_pose(replay):
     yaw = sorted(math.degrees(e[1]) for e in errors)
     p95 = int(0.95 * (len(errors) - 1))
     print(f"localization error p95 {xy[p95]:.3f} m {yaw[p95]:.2f} deg, max {xy[-1]:.3f} m {yaw[-1]:.2f} deg")
-    # a short drive gives the filter few updates (update_min_d 0.25 m): its estimate stays within the
+    # a short drive gives the filter few updates (update_min_d 0.15 m): its estimate stays within the
     # spread it started with; the accuracy over long drives is the navigation tests' and benchmark's
     assert xy[p95] < 0.20 and yaw[p95] < 3.0, (xy[p95], yaw[p95])
     assert xy[-1] < 0.30 and yaw[-1] < 10.0, (xy[-1], yaw[-1])

@@ -23,6 +23,7 @@ import numpy as np
 from dec_common.occupancy_map import OCCUPIED, OccupancyMap, load_map
 from dec_common.paths import config_dir
 from pepper_navmap.costmap import global_costmap
+from pepper_navmap.evaluation import free_points, random_goals
 from pepper_navmap.planner import GlobalPlanner, PlanningError, grid_shortest_length, warm_up
 
 MAP = config_dir() / "maps" / "dec_exhibition.yaml"
@@ -41,17 +42,6 @@ def random_obstacles(rows: int, cols: int, seed: int, count: int) -> OccupancyMa
         r, c = rng.integers(0, rows), rng.integers(0, cols)
         grid[r:r + rng.integers(3, max(4, rows // 12)), c:c + rng.integers(3, max(4, cols // 12))] = OCCUPIED
     return OccupancyMap(grid, 0.05, (0.0, 0.0, 0.0))
-
-
-def free_points(planner: GlobalPlanner, rng, n: int) -> list[tuple[float, float]]:
-    """Random cells of the largest free region (4-connected, as the planner moves)."""
-    from scipy import ndimage
-    labels, count = ndimage.label(~planner.blocked)
-    largest = np.argmax(np.bincount(labels.ravel())[1:]) + 1 if count else 0
-    rows, cols = np.nonzero(labels == largest)
-    pick = rng.integers(0, len(rows), n)
-    x, y = planner.costmap.cell_to_world(rows[pick], cols[pick])
-    return list(zip(x.tolist(), y.tolist()))
 
 
 def planning_benchmarks() -> list[dict]:
@@ -115,7 +105,6 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
 
     room = load_map(MAP)
     planner = GlobalPlanner(global_costmap(room))
-    rng = np.random.default_rng(seed)
     run_dir = Path(tempfile.mkdtemp(prefix="bench-navmap-"))
     bridge_args = ["-p", "camera_fps:=0.0", "-p", "scenario:=empty_room", "-p", f"output_dir:={run_dir}",
                    "-p", "odom_scale_error:=0.02", "-p", "odom_yaw_drift:=0.01", "-p", "odom_noise:=0.01"]
@@ -153,9 +142,7 @@ def sim_benchmark(n_goals: int, seed: int = 11) -> list[dict]:
             reached, times, goals = 0, [], []
             cpu0 = {k: cpu_seconds(p.pid) for k, p in procs.items()}
             t_start = time.monotonic()
-            for i in range(n_goals):
-                x, y = free_points(planner, rng, 1)[0]
-                theta = float(rng.uniform(-math.pi, math.pi))
+            for i, (x, y, theta) in enumerate(random_goals(planner, n_goals, seed)):
                 goal = NavigateToPose.Goal()
                 goal.pose.header.frame_id = "map"
                 goal.pose.pose.position.x, goal.pose.pose.position.y = x, y

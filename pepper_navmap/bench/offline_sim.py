@@ -28,6 +28,7 @@ from dec_common.occupancy_map import load_map
 from dec_common.paths import config_dir
 from dec_common.pepper import PEPPER_LASER
 from dec_common.transforms import Transform
+from pepper_navmap.evaluation import random_goals
 from pepper_navmap.navigation import FAILED_STATUS, SUCCEEDED_STATUS, Navigation, scan_points
 from pepper_navmap.particle_filter import ParticleFilter
 from pepper_sim.base import BaseSim
@@ -117,17 +118,6 @@ def stamp_delay(rng, jitter: tuple[float, float]) -> float:
     return float(rng.exponential(0.001))
 
 
-def free_points(nav: Navigation, rng, n: int) -> list[tuple[float, float]]:
-    from scipy import ndimage
-    planner = nav.planner
-    labels, count = ndimage.label(~planner.blocked)
-    largest = np.argmax(np.bincount(labels.ravel())[1:]) + 1 if count else 0
-    rows, cols = np.nonzero(labels == largest)
-    pick = rng.integers(0, len(rows), n)
-    x, y = planner.costmap.cell_to_world(rows[pick], cols[pick])
-    return list(zip(x.tolist(), y.tolist()))
-
-
 def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> dict:
     from pepper_navmap.localization_node import LocalizationNode
     from pepper_navmap.navigator_node import NavigatorNode, navigation_params
@@ -137,11 +127,7 @@ def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> 
     nav = Navigation(room, None, *navigation_params(nav_params))
     base = BaseSim(room=room, odom_scale_error=opts.odom_scale_error, odom_yaw_drift=opts.odom_yaw_drift,
                    odom_noise=opts.odom_noise, seed=4)
-    rng = np.random.default_rng(opts.seed)
-    sequence = []
-    for _ in range(opts.first_goal - 1 + opts.goals):
-        gx, gy = free_points(nav, rng, 1)[0]
-        sequence.append((gx, gy, float(rng.uniform(-math.pi, math.pi))))
+    sequence = random_goals(nav.planner, opts.first_goal - 1 + opts.goals, opts.seed)
     start = opts.start if opts.first_goal == 1 or opts.start != Options.start else sequence[opts.first_goal - 2]
     base.place(*start)
     angles = PEPPER_LASER.angles()
@@ -166,7 +152,8 @@ def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> 
     if log:
         log.write("t\tgoal\tphase\ttrue_x\ttrue_y\ttrue_th\test_x\test_y\test_th\terr_m\terr_deg\tparticles\t"
                   "vx\twz\n")
-    errors, goals = [], []
+    errors, goals, contacts = [], [], []
+    goal_worst = [0.0, 0.0]      # this goal's worst position (m) and heading (deg) error
     step_i = 0
     phase = ""
     cmd = (0.0, 0.0)
@@ -175,7 +162,12 @@ def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> 
     def physics_step():
         nonlocal step_i, order, published, last_scan
         now = step_i * dt
-        base.step(dt, (), now)
+        for contact in base.step(dt, (), now):
+            contacts.append({"goal": g + 1, "t": round(now, 2), "what": contact.what,
+                             "true": [round(v, 3) for v in truth_now()],
+                             "estimate": [round(v, 3) for v in published] if published else None,
+                             "speed": round(contact.speed, 3), "cmd": [round(cmd[0], 3), round(cmd[1], 3)],
+                             "phase": phase})
         step_i += 1
         now = step_i * dt
         if step_i % laser_every == 0:
@@ -199,6 +191,7 @@ def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> 
             e_m = math.hypot(published[0] - truth[0], published[1] - truth[1])
             e_deg = math.degrees(abs(wrap_angle(published[2] - truth[2])))
             errors.append((e_m, e_deg))
+            goal_worst[0], goal_worst[1] = max(goal_worst[0], e_m), max(goal_worst[1], e_deg)
             if log:
                 log.write(f"{now:.2f}\t{g}\t{phase}\t{truth[0]:.4f}\t{truth[1]:.4f}\t{truth[2]:.4f}\t"
                           f"{published[0]:.4f}\t{published[1]:.4f}\t{published[2]:.4f}\t{e_m:.4f}\t{e_deg:.3f}\t"
@@ -208,6 +201,7 @@ def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> 
     for g in range(opts.first_goal - 1, len(sequence)):
         gx, gy, gth = sequence[g]
         t0 = step_i * dt
+        goal_worst[:] = [0.0, 0.0]
         status, message, recoveries = None, "", 0
         started = False
         while status is None:
@@ -247,10 +241,15 @@ def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> 
         ok = status == SUCCEEDED_STATUS and d <= 0.20 and dth <= 0.20
         goals.append({"goal": [round(gx, 2), round(gy, 2), round(gth, 2)], "status": status, "ok": ok,
                       "off_m": round(d, 3), "off_deg": round(math.degrees(dth), 1),
-                      "seconds": round(step_i * dt - t0, 1), "recoveries": recoveries, "message": message})
+                      "seconds": round(step_i * dt - t0, 1), "recoveries": recoveries, "message": message,
+                      "worst_err_m": round(goal_worst[0], 3), "worst_err_deg": round(goal_worst[1], 2)})
         if verbose:
             print(f"goal {g + 1}: {status} off {d:.3f} m {math.degrees(dth):.1f} deg {step_i * dt - t0:.1f} s "
-                  f"recoveries {recoveries} {message if not ok else ''}", file=sys.stderr)
+                  f"recoveries {recoveries} localization worst {goal_worst[0]:.3f} m {goal_worst[1]:.2f} deg "
+                  f"{message if not ok else ''}", file=sys.stderr)
+            for contact in contacts:
+                if contact["goal"] == g + 1:
+                    print(f"  contact: {json.dumps(contact)}", file=sys.stderr)
     if log:
         log.close()
     err = np.array(errors)
@@ -261,12 +260,12 @@ def run(opts: Options, log_path: Optional[str] = None, verbose: bool = True) -> 
         "within_pct": float(100.0 * np.mean((err[:, 0] < 0.10) & (err[:, 1] < 3.0))),
         "estimates": len(err), "sim_seconds": round(step_i * dt, 1),
         "wall_seconds": round(time.perf_counter() - t_wall, 1),
-        "contacts": len(base.contacts),
+        "contacts": len(contacts),
         "median_goal_s": float(np.median([g["seconds"] for g in goals])),
         "slowest_goal_s": float(max(g["seconds"] for g in goals)),
         "recoveries": int(sum(g["recoveries"] for g in goals)),
     }
-    return {"summary": summary, "goals": goals}
+    return {"summary": summary, "goals": goals, "contacts": contacts}
 
 
 def main() -> int:

@@ -21,11 +21,13 @@ localization:
     initial_sd_theta: 0.05
     min_particles: 500
     max_particles: 2000
-    alpha1: 0.2
-    alpha2: 0.2
-    alpha3: 0.2
-    alpha4: 0.2
-    alpha5: 0.2
+    # motion noise and update distances are not DEC's AMCL values (0.2, 0.25 m, 0.2 rad): with those the
+    # estimate wandered up to 0.16 m where the laser constrains one direction only (README)
+    alpha1: 0.05
+    alpha2: 0.05
+    alpha3: 0.05
+    alpha4: 0.05
+    alpha5: 0.05
     max_beams: 60
     z_hit: 0.5
     z_rand: 0.5
@@ -33,8 +35,8 @@ localization:
     laser_likelihood_max_dist: 2.0
     beam_model: "product"
     beam_temperature: 1.0
-    update_min_d: 0.25
-    update_min_a: 0.2
+    update_min_d: 0.15
+    update_min_a: 0.15
     resample_interval: 1
     pf_err: 0.05
     pf_z: 0.99
@@ -58,6 +60,7 @@ navigator:
     use_keepout: true
     local_costmap_size: 3.0
     planner_clearance: 0.55
+    planner_min_clearance: 0.4     # not DEC's: hairpins round a door jamb hugged it (README)
     planner_cost_weight: 0.5
     planner_tolerance: 0.5
     allow_unknown: false

@@ -6,6 +6,8 @@ import math
 import threading
 from typing import Optional
 
+import numpy as np
+
 from dec_common.geometry import wrap_angle
 
 
@@ -43,3 +45,26 @@ class PoseTrack:
 def pose_error(a: tuple[float, float, float], b: tuple[float, float, float]) -> tuple[float, float]:
     """(distance m, absolute heading difference rad) between two planar poses."""
     return math.hypot(a[0] - b[0], a[1] - b[1]), abs(wrap_angle(a[2] - b[2]))
+
+
+def free_points(planner, rng: np.random.Generator, n: int) -> list[tuple[float, float]]:
+    """``n`` random cells (centres, map frame) of the largest region the planner's robot may enter
+    (4-connected, as the planner moves); ``planner`` is a pepper_navmap.planner.GlobalPlanner."""
+    from scipy import ndimage
+    labels, count = ndimage.label(~planner.blocked)
+    largest = np.argmax(np.bincount(labels.ravel())[1:]) + 1 if count else 0
+    rows, cols = np.nonzero(labels == largest)
+    pick = rng.integers(0, len(rows), n)
+    x, y = planner.costmap.cell_to_world(rows[pick], cols[pick])
+    return list(zip(x.tolist(), y.tolist()))
+
+
+def random_goals(planner, n: int, seed: int = 11) -> list[tuple[float, float, float]]:
+    """The benchmarks' goal sequence: ``n`` reachable random poses (x, y, theta in [-pi, pi)), the same
+    for the same planner costmap and seed (bench_navmap.py over ROS and offline_sim.py share it)."""
+    rng = np.random.default_rng(seed)
+    goals = []
+    for _ in range(n):
+        x, y = free_points(planner, rng, 1)[0]
+        goals.append((x, y, float(rng.uniform(-math.pi, math.pi))))
+    return goals

@@ -67,7 +67,8 @@ def navigation_params(p: dict[str, Any]) -> tuple[NavigatorParams, ControllerPar
         collision_time=p["collision_time"], xy_goal_tolerance=p["xy_goal_tolerance"],
         yaw_goal_tolerance=p["yaw_goal_tolerance"])
     planner = PlannerParams(cost_weight=p["planner_cost_weight"], clearance_radius=p["planner_clearance"],
-                            goal_tolerance=p["planner_tolerance"], allow_unknown=p["allow_unknown"])
+                            goal_tolerance=p["planner_tolerance"], allow_unknown=p["allow_unknown"],
+                            min_clearance=p["planner_min_clearance"])
     return nav, controller, planner
 
 
@@ -83,6 +84,9 @@ class NavigatorNode(DecLifecycleNode):
         ParamSpec("local_costmap_size", 3.0, "Side of the rolling local costmap (m).", minimum=1.0, maximum=20.0),
         ParamSpec("planner_clearance", 0.55, "The planner keeps this far from obstacles where it can (m).",
                   minimum=0.0, maximum=5.0),
+        ParamSpec("planner_min_clearance", 0.4, "Plans keep at least this far from obstacles (m, cell centres) "
+                  "except near the start and the goal, unless no such path exists (0: off).", minimum=0.0,
+                  maximum=5.0),
         ParamSpec("planner_cost_weight", 0.5, "How much obstacle cost lengthens a planned step.", minimum=0.0,
                   maximum=10.0),
         ParamSpec("planner_tolerance", 0.5, "A blocked goal may move this far to a free cell (m).", minimum=0.0,

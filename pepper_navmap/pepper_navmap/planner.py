@@ -37,6 +37,10 @@ class PlannerParams:
     clearance_radius: float = 0.55    # the planner's own inflation (m): steps closer than this to an
                                       # obstacle cost more, with the costmap's exponential formula
     goal_tolerance: float = 0.5       # NavFn's tolerance: a blocked goal is moved up to this far (m)
+    min_clearance: float = 0.0        # cells closer than this to an obstacle (m, cell centres) are not
+                                      # entered, except within this distance of the start and the goal;
+                                      # where that leaves no path, the plan may come as close as the
+                                      # costmap allows (0: off)
     allow_unknown: bool = False
     smooth: bool = True
     smooth_cost_limit: int = 0        # a shortcut may cross cells up to this planning cost, or up to
@@ -269,18 +273,41 @@ class GlobalPlanner:
                                 f"cell within {tolerance:.2f} m)")
         return near
 
+    def _keep_clear(self, start: tuple[int, int], goal: tuple[int, int]) -> np.ndarray:
+        """The blocked cells plus those within ``min_clearance`` of an obstacle, the latter left open
+        within that distance of the start and the goal cells (a goal near a wall stays reachable)."""
+        clear = self.params.min_clearance
+        tight = self.blocked | (self.distance < clear - 1e-9)
+        n = int(math.ceil(clear / self.costmap.resolution))
+        rows, cols = tight.shape
+        for r0, c0 in (start, goal):
+            lo_r, hi_r, lo_c, hi_c = max(0, r0 - n), min(rows, r0 + n + 1), max(0, c0 - n), min(cols, c0 + n + 1)
+            rr, cc = np.ogrid[lo_r:hi_r, lo_c:hi_c]
+            disc = (rr - r0) ** 2 + (cc - c0) ** 2 <= n * n
+            window = tight[lo_r:hi_r, lo_c:hi_c]
+            window[disc] = self.blocked[lo_r:hi_r, lo_c:hi_c][disc]
+        return tight
+
     def plan(self, start: tuple[float, float], goal: tuple[float, float]) -> Plan:
         t0 = time.perf_counter()
         s = self._endpoint(start[0], start[1], "start", max(self.params.goal_tolerance, 0.5))
         g = self._endpoint(goal[0], goal[1], "goal", self.params.goal_tolerance)
-        cells = _astar(self._cost, self.blocked, np.array(s, dtype=np.int64), np.array(g, dtype=np.int64),
-                       float(self.params.cost_weight))
+        s_arr, g_arr = np.array(s, dtype=np.int64), np.array(g, dtype=np.int64)
+        blocked = self.blocked
+        cells = np.zeros((0, 2), dtype=np.int64)
+        if self.params.min_clearance > 0:
+            tight = self._keep_clear(s, g)
+            cells = _astar(self._cost, tight, s_arr, g_arr, float(self.params.cost_weight))
+            if len(cells):
+                blocked = tight
+        if len(cells) == 0:
+            cells = _astar(self._cost, self.blocked, s_arr, g_arr, float(self.params.cost_weight))
         if len(cells) == 0:
             raise PlanningError(f"no path from ({start[0]:.2f}, {start[1]:.2f}) to ({goal[0]:.2f}, "
                                 f"{goal[1]:.2f}): the goal is not reachable")
         grid_path = cells
         if self.params.smooth:
-            cells = _smooth(self._cost, self.blocked, cells, int(self.params.smooth_cost_limit))
+            cells = _smooth(self._cost, blocked, cells, int(self.params.smooth_cost_limit))
         x, y = self.costmap.cell_to_world(cells[:, 0], cells[:, 1])
         points = np.column_stack([x, y])
         # the exact start and (when reachable without moving it) goal instead of their cell centres

@@ -99,3 +99,42 @@ def test_unknown_space_is_avoided_unless_allowed():
         GlobalPlanner(cm).plan((0.5, 0.5), (2.5, 0.5))
     assert GlobalPlanner(cm, PlannerParams(allow_unknown=True)).plan((0.5, 0.5), (2.5, 0.5)).length == \
         pytest.approx(2.0, abs=0.01)
+
+
+def test_min_clearance_keeps_hairpins_off_a_wall_end_but_not_off_a_goal_or_a_narrow_door():
+    """A U-turn round the end of a thin wall keeps min_clearance from it, a goal next to a wall is still
+    reached, and a passage narrower than twice min_clearance is planned through as before."""
+    grid = np.zeros((100, 100), dtype=np.int16)
+    grid[0, :] = grid[-1, :] = grid[:, 0] = grid[:, -1] = OCCUPIED
+    grid[:60, 50:52] = OCCUPIED                  # a thin wall from the bottom, its end at y 3.0
+    cm = global_costmap(OccupancyMap(grid, 0.05, (0.0, 0.0, 0.0)))
+    start, goal = (3.0, 1.0), (2.0, 1.0)         # either side of the wall, round its end
+    plain = GlobalPlanner(cm).plan(start, goal)
+    kept = GlobalPlanner(cm, PlannerParams(min_clearance=0.4)).plan(start, goal)
+    wall_end = GlobalPlanner(cm).distance
+
+    def end_clearance(plan):
+        pts = densify(plan.points, 0.01)
+        r, c = cm.world_to_cell(pts[:, 0], pts[:, 1])
+        return float(wall_end[r, c][pts[:, 1] > 2.5].min())
+    assert end_clearance(plain) < 0.4 <= end_clearance(kept) + 1e-9
+    # a goal 0.30 m from the outer wall: the last cells may come closer, the rest keeps away
+    near_wall = GlobalPlanner(cm, PlannerParams(min_clearance=0.4)).plan((1.0, 1.0), (4.0, 4.675))
+    assert np.hypot(*(near_wall.points[-1] - [4.0, 4.675])) < 1e-9
+    # a 0.6 m door in a full wall: no path keeps 0.4 m, so the plan goes through it regardless
+    grid[:60, 50:52] = 0
+    grid[:, 50:52] = OCCUPIED
+    grid[40:52, 50:52] = 0
+    door = GlobalPlanner(global_costmap(OccupancyMap(grid, 0.05, (0.0, 0.0, 0.0))), PlannerParams(min_clearance=0.4))
+    through = door.plan(start, goal)
+    assert through.min_clearance < 0.4
+
+
+def test_random_goals_are_reachable_and_repeat_for_a_seed():
+    from pepper_navmap.evaluation import random_goals
+    planner = GlobalPlanner(global_costmap(maze(3)))
+    goals = random_goals(planner, 12, seed=5)
+    assert goals == random_goals(planner, 12, seed=5) and goals != random_goals(planner, 12, seed=6)
+    for x, y, theta in goals:
+        r, c = planner.costmap.world_to_cell(x, y)
+        assert not planner.blocked[r, c] and -np.pi <= theta < np.pi
