@@ -247,8 +247,11 @@ class BehaviorControllerNode(DecLifecycleNode):
         return ActionCall(self.action_clients[role], goal, server_timeout=self.params["server_timeout"])
 
     def call_service(self, role: str, request: Any) -> ServiceCall:
-        return ServiceCall(self.service_clients[role], request, server_timeout=self.params["server_timeout"],
-                           response_timeout=self.params["server_timeout"])
+        # every service the mission calls is idempotent (set a mode, enable, stop): a request whose reply
+        # was lost is sent again (dec_common.calls.ServiceCall resend_after)
+        timeout = self.params["server_timeout"]
+        return ServiceCall(self.service_clients[role], request, server_timeout=timeout, response_timeout=timeout,
+                           resend_after=max(0.5, timeout / 4.0))
 
     def latest(self, role: str) -> tuple[Any, float]:
         return self.latest_msgs.get(role, (None, -1.0))

@@ -66,40 +66,64 @@ class ServiceCall(_Call):
     """One request to a service: waits for the server up to ``server_timeout``, then for the answer."""
 
     def __init__(self, client: Client, request: Any, server_timeout: float = 2.0,
-                 response_timeout: float = 10.0):
+                 response_timeout: float = 10.0, resend_after: Optional[float] = None):
+        """``resend_after``: for an idempotent request only, send it again when no answer came within that
+        many seconds (a reply lost because the server had not yet matched this client's reply reader, as
+        Fast DDS does under load: "client will not receive response"); the first answer to any copy counts."""
         self.client = client
         self.request = request
         self.server_timeout = server_timeout
         self.response_timeout = response_timeout
+        self.resend_after = resend_after
         self.state = CallState.WAITING_FOR_SERVER
         self.response: Any = None
         self.error = ""
+        self.sent = 0
         self._t0 = time.monotonic()
-        self._future = None
+        self._last_sent = self._t0
+        self._futures: list = []
 
     def poll(self) -> CallState:
         """Advance the call; returns its state."""
         now = time.monotonic()
         if self.state is CallState.WAITING_FOR_SERVER:
             if settled(self.client):
-                self._future = self.client.call_async(self.request)
+                self._send(now)
                 self.state, self._t0 = CallState.PENDING, now
             elif not self.client.service_is_ready() and now - self._t0 > self.server_timeout:
                 self.state = CallState.UNAVAILABLE
                 self.error = f"service {self.client.srv_name} not available within {self.server_timeout:.1f} s"
         if self.state is CallState.PENDING:
-            if self._future.done():
-                exc = self._future.exception()
+            done = next((f for f in self._futures if f.done()), None)
+            if done is not None:
+                exc = done.exception()
                 if exc is not None:
                     self.state, self.error = CallState.FAILED, f"service call raised: {exc}"
                 else:
-                    self.response = self._future.result()
+                    self.response = done.result()
                     self.state = CallState.SUCCEEDED
+                self._forget_others(done)
             elif now - self._t0 > self.response_timeout:
-                self._future.cancel()
+                self._forget_others(None)
                 self.state = CallState.TIMEOUT
-                self.error = f"service {self.client.srv_name} did not answer within {self.response_timeout:.1f} s"
+                copies = f" ({self.sent} sends)" if self.sent > 1 else ""
+                self.error = (f"service {self.client.srv_name} did not answer within "
+                              f"{self.response_timeout:.1f} s{copies}")
+            elif self.resend_after is not None and now - self._last_sent >= self.resend_after:
+                self._send(now)
         return self.state
+
+    def _send(self, now: float) -> None:
+        self._futures.append(self.client.call_async(self.request))
+        self.sent += 1
+        self._last_sent = now
+
+    def _forget_others(self, keep: Any) -> None:
+        for future in self._futures:
+            if future is not keep:
+                self.client.remove_pending_request(future)
+                future.cancel()
+        self._futures = [keep] if keep is not None else []
 
 
 class DecActionClient(ActionClient):

@@ -1,10 +1,12 @@
 """DecActionServer (validation with a message, pre-emption, cancel, feedback) and the polled calls."""
 import gc
+import threading
 import time
 import weakref
 
 import pytest
 from action_msgs.msg import GoalStatus
+from rclpy.callback_groups import ReentrantCallbackGroup
 from std_srvs.srv import Trigger
 
 from dec_common.action_server import DecActionServer
@@ -151,6 +153,29 @@ def test_service_call_succeeds(setup):
     server.create_service(Trigger, "/poke", lambda req, resp: Trigger.Response(success=True, message="ok"))
     call = ServiceCall(client_node.create_client(Trigger, "/poke"), Trigger.Request(), server_timeout=10.0)
     assert call.wait() is CallState.SUCCEEDED and call.response.message == "ok"
+
+
+def test_an_idempotent_service_call_is_sent_again_when_its_answer_is_late(setup):
+    """resend_after: the first copy's answer is held back (as a reply lost to an unmatched reader would
+    never come); the copy sent again answers and the call succeeds with it, within the response timeout."""
+    harness, _, client_node, _ = setup
+    server = harness.make_node("late_server")
+    release, requests = threading.Event(), []
+
+    def answer(_req, resp):
+        requests.append(time.monotonic())
+        if len(requests) == 1:
+            release.wait(20.0)
+            return Trigger.Response(success=True, message="first")
+        return Trigger.Response(success=True, message="again")
+    server.create_service(Trigger, "/late", answer, callback_group=ReentrantCallbackGroup())
+    call = ServiceCall(client_node.create_client(Trigger, "/late"), Trigger.Request(), server_timeout=10.0,
+                       response_timeout=20.0, resend_after=0.5)
+    try:
+        assert call.wait() is CallState.SUCCEEDED, call.error
+    finally:
+        release.set()
+    assert call.response.message == "again" and call.sent == 2 and len(requests) == 2
 
 
 def test_a_goal_lost_in_a_server_restart_fails_naming_the_server():

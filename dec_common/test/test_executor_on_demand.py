@@ -31,7 +31,7 @@ def test_subscriptions_run_inline_and_blocking_services_do_not_stall_them():
         node.create_service(Trigger, "/exec_test/slow", slow, callback_group=ReentrantCallbackGroup())
         pub = node.create_publisher(String, "/exec_test/topic", 10)
         call = ServiceCall(node.create_client(Trigger, "/exec_test/slow"), Trigger.Request(), server_timeout=10.0)
-        assert wait_for(lambda: call.poll() is not None and call._future is not None, 15.0)
+        assert wait_for(lambda: call.poll() is not None and call.sent == 1, 15.0)
         assert wait_for(lambda: (pub.publish(String(data="x")), len(got) >= 3)[1], 15.0, period=0.05), \
             "subscriptions stalled while a service callback blocked"
         release.set()

@@ -288,7 +288,8 @@ class GestureExecutionNode(DecLifecycleNode):
         """Ask overt_attention for a mode; False (said once in the log) when it is not running or refuses,
         so the caller moves the head itself."""
         call = ServiceCall(self.attention_client, request, server_timeout=self.params["attention_timeout"],
-                           response_timeout=self.params["attention_timeout"] + 2.0)
+                           response_timeout=self.params["attention_timeout"] + 2.0,
+                           resend_after=1.0)       # setting a mode is idempotent: a lost reply is asked again
         state = call.wait()
         if state is CallState.SUCCEEDED and call.response.success:
             return True

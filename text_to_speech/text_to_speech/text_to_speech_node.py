@@ -292,7 +292,8 @@ class TextToSpeechNode(DecLifecycleNode):
             return
         self._mute_warned = False
         call = ServiceCall(client, SetBool.Request(data=not mute), server_timeout=0.0,
-                           response_timeout=self.params["mute_timeout"])
+                           response_timeout=self.params["mute_timeout"],
+                           resend_after=self.params["mute_timeout"] / 3.0)   # idempotent: a lost reply asked again
         if call.wait(period=0.002) is not CallState.SUCCEEDED:
             self.get_logger().warning(f"{self.interface('speech_set_enabled')}: {call.error}")
 
