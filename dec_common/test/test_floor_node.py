@@ -1,6 +1,7 @@
 """The middleware floor's empty twin: a node's subscriptions read from the graph (topics, types, QoS) come
 back the same from its twin process, which receives the messages and ends cleanly on Ctrl-C; a published
 topic's rate and sample are read live and the twin publishes the sample on the mirror topic."""
+import contextlib
 import time
 
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -10,6 +11,19 @@ from std_msgs.msg import String
 from dec_common.floor_node import floor_command, node_subscriptions
 from dec_common.testing import NodeProcess, RosHarness, wait_for
 
+
+@contextlib.contextmanager
+def running_twin(command):
+    """A floor twin process for the block: alive at its end, then stopped with exit code 0, log removed."""
+    twin = NodeProcess(command)
+    try:
+        yield twin
+        assert twin.alive(), twin.output()
+    finally:
+        code = twin.stop()
+        output = twin.output()
+        twin.cleanup_log()
+    assert code == 0, output
 
 def test_the_twin_has_the_nodes_subscriptions_and_ends_on_ctrl_c():
     with RosHarness() as harness:
@@ -31,19 +45,12 @@ def test_the_twin_has_the_nodes_subscriptions_and_ends_on_ctrl_c():
 
         assert wait_for(lambda: read("floor_original"), 15.0), \
             node_subscriptions(probe, "floor_original", depths=depths)
-        twin = NodeProcess(floor_command("floor_twin", expected))
-        try:
+        with running_twin(floor_command("floor_twin", expected)) as twin:
             assert wait_for(lambda: read("floor_twin"), 60.0), (node_subscriptions(probe, "floor_twin", depths=depths),
                                                                  twin.output())
             pub = probe.create_publisher(Image, "/floor_test/image", 5)
             assert wait_for(lambda: pub.get_subscription_count() == 2, 10.0)
             pub.publish(Image(height=1, width=1, encoding="mono8", step=1, data=b"\0"))
-            assert twin.alive(), twin.output()
-        finally:
-            code = twin.stop()
-            output = twin.output()
-            twin.cleanup_log()
-        assert code == 0, output
 
 
 def test_the_twin_publishes_a_sample_of_each_topic_on_its_mirror_at_the_rate(tmp_path):
@@ -76,14 +83,7 @@ def test_the_twin_publishes_a_sample_of_each_topic_on_its_mirror_at_the_rate(tmp
         received = []
         mirror = mirrored("/floor_test/camera")
         probe.create_subscription(Image, mirror, received.append, 10)
-        twin = NodeProcess(floor_command("floor_publisher_twin", [],
-                                         [[mirror, "sensor_msgs/msg/Image", True, False, 2, 20.0, str(sample_file)]]))
-        try:
+        with running_twin(floor_command("floor_publisher_twin", [], [[mirror, "sensor_msgs/msg/Image", True, False,
+                                                                     2, 20.0, str(sample_file)]])) as twin:
             assert wait_for(lambda: len(received) >= 5, 60.0), twin.output()
             assert (received[-1].width, received[-1].height, len(received[-1].data)) == (64, 48, 64 * 48 * 3)
-            assert twin.alive(), twin.output()
-        finally:
-            code = twin.stop()
-            output = twin.output()
-            twin.cleanup_log()
-        assert code == 0, output
