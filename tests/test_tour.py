@@ -49,8 +49,13 @@ def _assert_only_the_test_reads_ground_truth(graph_check: str) -> None:
     test's probe seen on the true pose (the check looked at the running subscribers)."""
     rows = [line.split() for line in graph_check.splitlines()]
     assert not [r for r in rows if r[:3] == ["reads", "ground", "truth"]], graph_check[-3000:]
+    assert _probe_seen_on_pose(graph_check), graph_check[-3000:]
+
+
+def _probe_seen_on_pose(graph_check: str) -> bool:
+    rows = [line.split() for line in graph_check.splitlines()]
     pose = [r for r in rows if "/sim/robot_pose" in r and r[:2] == ["truth", "readers"]]
-    assert pose and "/tour_probe" in [w.rstrip(",") for w in pose[0]], graph_check[-3000:]
+    return bool(pose) and "/tour_probe" in [w.rstrip(",") for w in pose[0]]
 
 
 def test_the_tour_runs_to_the_end(tmp_path):
@@ -89,8 +94,12 @@ def test_the_tour_runs_to_the_end(tmp_path):
     probe.create_subscription(TourEvent, "/behavior_controller/events", on_event, 50)
     try:
         assert up.wait(150), "".join(lines)[-2500:]
-        graph = subprocess.run([sys.executable, "-m", "dec_launch.cli", "graph", "check", "--profile", "tour_sim",
-                                "--no-ground-truth"], capture_output=True, text=True, timeout=60, env=ros_env())
+        for _ in range(3):   # a loaded machine: the new participant may learn the probe's endpoint late
+            graph = subprocess.run([sys.executable, "-m", "dec_launch.cli", "graph", "check", "--profile",
+                                    "tour_sim", "--no-ground-truth", "--spin-time", "20"],
+                                   capture_output=True, text=True, timeout=90, env=ros_env())
+            if graph.returncode != 0 or _probe_seen_on_pose(graph.stdout):
+                break
         tf = subprocess.run([sys.executable, "-m", "dec_launch.cli", "tf", "echo", "map", "CameraTop_optical_frame",
                              "--times", "1", "--timeout", "30"], capture_output=True, text=True, timeout=90,
                             env=ros_env())

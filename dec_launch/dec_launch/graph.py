@@ -62,8 +62,11 @@ class CliNode:
             return
         last, stable_since = None, time.monotonic()
         while time.monotonic() < end:
-            now = (tuple(self.node.get_node_names_and_namespaces()), tuple(self.node.get_topic_names_and_types()),
-                   tuple(self.node.get_service_names_and_types()))
+            topics = self.node.get_topic_names_and_types()
+            # endpoints are announced after their participant: a graph is settled when their counts are
+            now = (tuple(self.node.get_node_names_and_namespaces()), tuple(topics),
+                   tuple(self.node.get_service_names_and_types()),
+                   tuple((self.node.count_publishers(name), self.node.count_subscribers(name)) for name, _ in topics))
             if now != last:
                 last, stable_since = now, time.monotonic()
             elif time.monotonic() - stable_since > 1.0 and len(now[0]) > 1:

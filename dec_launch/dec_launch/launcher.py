@@ -217,23 +217,36 @@ class Launcher:
         except subprocess.TimeoutExpired:
             self._reaper.kill()
 
+    def _running_names(self) -> list[str]:
+        """Every node name in the graph, once per node (two nodes of one name appear twice)."""
+        return [(ns.rstrip("/") + "/" + n) for n, ns in self._ros_node.get_node_names_and_namespaces()]
+
+    def _duplicate_error(self, found: set[str]) -> LaunchError:
+        domain = os.environ.get("ROS_DOMAIN_ID", "0")
+        return LaunchError(
+            f"nodes with the names {', '.join(sorted(found))} already run in ROS domain {domain}: another "
+            f"launch of this system is probably running. Stop it, use another ROS_DOMAIN_ID or a "
+            f"namespace, or pass --allow-duplicates to start anyway")
+
     def _refuse_duplicates(self) -> None:
         """Fail start-up when nodes of this profile's names already run in this ROS domain."""
         wanted = {spec.fqn for spec in self.profile.nodes}
         found: set[str] = set()
         deadline = time.monotonic() + DISCOVERY_WAIT
         while time.monotonic() < deadline and found != wanted:
-            names = {(ns.rstrip("/") + "/" + n) for n, ns in self._ros_node.get_node_names_and_namespaces()}
+            names = set(self._running_names())
             if wanted & names and not found:   # the others follow within an announcement period or two
                 deadline = time.monotonic() + 2 * DISCOVERY_WAIT
             found = wanted & names
             time.sleep(0.1)
         if found:
-            domain = os.environ.get("ROS_DOMAIN_ID", "0")
-            raise LaunchError(
-                f"nodes with the names {', '.join(sorted(found))} already run in ROS domain {domain}: another "
-                f"launch of this system is probably running. Stop it, use another ROS_DOMAIN_ID or a "
-                f"namespace, or pass --allow-duplicates to start anyway")
+            raise self._duplicate_error(found)
+
+    def _duplicates_seen_late(self) -> set[str]:
+        """After a failed start-up: this profile's names that the graph now shows twice (ours and another
+        launch's), i.e. duplicates that discovery had not announced within the start-up wait."""
+        names = self._running_names()
+        return {fqn for fqn in (spec.fqn for spec in self.profile.nodes) if names.count(fqn) > 1}
 
     # ------------------------------------------------------------------ lifecycle
     def _start_ros(self) -> None:
@@ -363,6 +376,15 @@ class Launcher:
         if not self.allow_duplicates:
             self._refuse_duplicates()
         self._start_reaper()
+        try:
+            self._start_nodes()
+        except LaunchError:
+            late = set() if self.allow_duplicates else self._duplicates_seen_late()
+            if late:
+                raise self._duplicate_error(late) from None
+            raise
+
+    def _start_nodes(self) -> None:
         t0 = time.monotonic()
         for node in self.nodes:
             self._spawn(node)
