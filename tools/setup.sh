@@ -171,4 +171,7 @@ if ! colcon --log-base "$ROOT/log" build --symlink-install --event-handlers cons
 fi
 grep -E "^(Summary|Finished|Failed)" "$colcon_log" || true
 rm -f "$colcon_log"
+# numba kernels compiled once for this machine, so the nodes that use them do not hold numba's LLVM
+log "kernels compiled ahead of time (dec_common.aot)"
+(set +u; source "$ROOT/install/setup.bash"; set -u; "$VENV/bin/python" -m dec_common.aot build) || log "not compiled: numba's JIT is used"
 log "done: source install/setup.bash, or prefix commands with ./dec"

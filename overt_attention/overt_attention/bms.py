@@ -10,10 +10,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Optional
+from typing import Callable, Optional
 
 import cv2
 import numpy as np
+
+from .bms_kernels import KERNELS, hybrid, normalised_sum, range_maps
 
 
 @dataclass
@@ -47,98 +49,11 @@ def _channels(rgb: np.ndarray, space: str) -> list[np.ndarray]:
 def _reconstruct_hybrid(seed: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """Grayscale reconstruction by dilation (8-connected) with Vincent's hybrid algorithm (a raster
     scan, an anti-raster scan, then a FIFO propagation): O(pixels) instead of one dilation per pixel of
-    geodesic distance. Compiled with numba. If its queue ever overflowed, the iterative reconstruction
+    geodesic distance (``bms_kernels.hybrid``, compiled). If its queue ever overflowed, the iterative reconstruction
     finishes from where it got (any marker between seed and result converges to the same result)."""
     mask = np.ascontiguousarray(mask, dtype=np.uint8)
     j, complete = _hybrid(np.minimum(seed, mask).astype(np.uint8), mask)
     return j if complete else _reconstruct(j, mask, dilate=True)
-
-
-def _hybrid_python(j: np.ndarray, mask: np.ndarray):
-    h, w = j.shape
-    for y in range(h):
-        for x in range(w):
-            m = j[y, x]
-            for dy, dx in ((-1, -1), (-1, 0), (-1, 1), (0, -1)):
-                yy, xx = y + dy, x + dx
-                if 0 <= yy < h and 0 <= xx < w and j[yy, xx] > m:
-                    m = j[yy, xx]
-            j[y, x] = min(m, mask[y, x])
-    capacity = h * w * 4
-    queue_y = np.empty(capacity, np.int32)
-    queue_x = np.empty(capacity, np.int32)
-    head = 0
-    count = 0
-    complete = True
-    for y in range(h - 1, -1, -1):
-        for x in range(w - 1, -1, -1):
-            m = j[y, x]
-            for dy, dx in ((1, 1), (1, 0), (1, -1), (0, 1)):
-                yy, xx = y + dy, x + dx
-                if 0 <= yy < h and 0 <= xx < w and j[yy, xx] > m:
-                    m = j[yy, xx]
-            j[y, x] = min(m, mask[y, x])
-            for dy, dx in ((1, 1), (1, 0), (1, -1), (0, 1)):
-                yy, xx = y + dy, x + dx
-                if 0 <= yy < h and 0 <= xx < w and j[yy, xx] < j[y, x] and j[yy, xx] < mask[yy, xx]:
-                    if count < capacity:
-                        i = (head + count) % capacity
-                        queue_y[i], queue_x[i] = y, x
-                        count += 1
-                    else:
-                        complete = False
-                    break
-    while count > 0:
-        y, x = queue_y[head], queue_x[head]
-        head = (head + 1) % capacity
-        count -= 1
-        for dy in (-1, 0, 1):
-            for dx in (-1, 0, 1):
-                yy, xx = y + dy, x + dx
-                if (dy != 0 or dx != 0) and 0 <= yy < h and 0 <= xx < w and j[yy, xx] < j[y, x] \
-                        and j[yy, xx] != mask[yy, xx]:
-                    j[yy, xx] = min(j[y, x], mask[yy, xx])
-                    if count < capacity:
-                        i = (head + count) % capacity
-                        queue_y[i], queue_x[i] = yy, xx
-                        count += 1
-                    else:
-                        complete = False
-    return j, complete
-
-
-def _normalised_sum_python(flat: np.ndarray) -> np.ndarray:
-    """For binary maps as the columns of ``flat`` (pixels x maps, uint8 0/1): the sum of the maps, each
-    divided by its L2 norm (the square root of its count); empty maps add nothing."""
-    n, c = flat.shape
-    counts = np.zeros(c, np.int64)
-    for i in range(n):
-        for k in range(c):
-            counts[k] += flat[i, k]
-    weights = np.zeros(c, np.float32)
-    for k in range(c):
-        if counts[k] > 0:
-            weights[k] = 1.0 / np.sqrt(np.float32(counts[k]))
-    out = np.zeros(n, np.float32)
-    for i in range(n):
-        acc = np.float32(0.0)
-        for k in range(c):
-            acc += weights[k] * flat[i, k]      # branch-free, so the compiler vectorises it
-        out[i] = acc
-    return out
-
-
-def _range_maps_python(k_above: np.ndarray, k_ch: np.ndarray, k_below: np.ndarray, n: int) -> np.ndarray:
-    """The 2n surrounded maps per pixel from the three threshold indices (see ``_boolean_maps``)."""
-    size = k_ch.shape[0]
-    out = np.zeros((size, 2 * n), np.uint8)
-    for i in range(size):
-        a, c, b = k_above[i], k_ch[i], k_below[i]
-        for k in range(a, c):
-            out[i, k] = 1
-        for k in range(c, b):
-            out[i, n + k] = 1
-    return out
 
 
 def _normalised_sum_numpy(flat: np.ndarray) -> np.ndarray:
@@ -148,17 +63,23 @@ def _normalised_sum_numpy(flat: np.ndarray) -> np.ndarray:
     return values @ weights
 
 
-try:
-    from numba import njit
-    _hybrid = njit(cache=True, nogil=True)(_hybrid_python)
-    _normalised_sum = njit(cache=True, nogil=True, fastmath=True)(_normalised_sum_python)
-    _range_maps = njit(cache=True, nogil=True)(_range_maps_python)
-    HAVE_NUMBA = True
-except ImportError:            # the slower, equally exact numpy paths below are used instead
-    _hybrid = None
-    _normalised_sum = _normalised_sum_numpy
-    _range_maps = None
-    HAVE_NUMBA = False
+def _compiled_kernels() -> tuple[str, Optional[Callable], Callable, Optional[Callable]]:
+    """The kernels compiled ahead of time (no numba in this process), else numba's JIT, else numpy."""
+    from dec_common import aot
+    module = aot.load(KERNELS)
+    if module is not None:
+        return "ahead of time", module.hybrid, module.normalised_sum, module.range_maps
+    try:
+        from numba import njit
+    except ImportError:            # the slower, equally exact numpy paths below are used instead
+        return "numpy", None, _normalised_sum_numpy, None
+    return ("numba JIT", njit(cache=True, nogil=True)(hybrid), njit(cache=True, nogil=True, fastmath=True)(
+        normalised_sum), njit(cache=True, nogil=True)(range_maps))
+
+
+#: how the kernels were compiled: "ahead of time" (dec_common.aot), "numba JIT" or "numpy" (none)
+KERNEL_SOURCE, _hybrid, _normalised_sum, _range_maps = _compiled_kernels()
+HAVE_COMPILED = _hybrid is not None
 
 
 def _border_levels(ch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -170,7 +91,7 @@ def _border_levels(ch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     reconstruction."""
     seed = np.zeros_like(ch)
     seed[0], seed[-1], seed[:, 0], seed[:, -1] = ch[0], ch[-1], ch[:, 0], ch[:, -1]
-    if HAVE_NUMBA:
+    if HAVE_COMPILED:
         above = _reconstruct_hybrid(seed, ch)
         inverse = 255 - ch                      # reconstruction by erosion = dilation of the complement
         seed = np.zeros_like(inverse)
@@ -220,7 +141,7 @@ def _boolean_maps(ch: np.ndarray, above: np.ndarray, below: np.ndarray, t0: int,
     k(x) = ceil((x - t0) / step), and in not-B_k iff ch[p] <= t_k < below[p], k in [k(ch), k(below))."""
     k_ch, k_above, k_below = (np.clip(np.ceil((x.astype(np.float32) - t0) / step), 0, n).astype(np.intp).ravel()
                               for x in (ch, above, below))
-    if HAVE_NUMBA:
+    if HAVE_COMPILED:
         return _range_maps(k_above, k_ch, k_below, n).reshape(ch.shape + (2 * n,))
     table = _range_table(n)
     out = np.empty((ch.size, 2), table.dtype)

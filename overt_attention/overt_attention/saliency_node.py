@@ -15,6 +15,7 @@ from dec_common.lifecycle_node import DecNode, spin_node
 from dec_common.parameters import ParamSpec
 from dec_interfaces.msg import SaliencyPeaks, SalientPoint
 
+from . import bms
 from .bms import depth_weights, find_peaks, saliency_map
 
 MAP_SIZE = (160, 120)        # fixed, as in the DEC implementation
@@ -55,8 +56,14 @@ class SaliencyNode(DecNode):
     def __init__(self, **kwargs: Any):
         super().__init__("saliency_node", **kwargs)
         p = self.params
-        # compile (or load from cache) the numba kernels before the first frame
+        # load the compiled kernels (numba's JIT compiles or loads its cache here) before the first frame
         saliency_map(np.random.default_rng(0).integers(0, 255, (12, 16, 3), dtype=np.uint8))
+        if bms.KERNEL_SOURCE == "ahead of time":
+            self.get_logger().info("BMS kernels compiled ahead of time (no numba in this process)")
+        else:
+            self.get_logger().warning(
+                f"BMS kernels: {bms.KERNEL_SOURCE}, not compiled ahead of time ({bms.KERNELS.path()} is missing; "
+                "build it with 'python -m dec_common.aot build' to save about 150 MB of numba and LLVM)")
         names = self.interfaces
         color = names.name("color_image", compressed=p["use_compressed"])
         self._latest: dict[str, Any] = {}

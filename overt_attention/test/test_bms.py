@@ -74,7 +74,7 @@ def test_compiled_paths_equal_the_numpy_ones():
     from skimage import data
 
     from overt_attention import bms
-    assert bms.HAVE_NUMBA
+    assert bms.HAVE_COMPILED
     rng = np.random.default_rng(1)
     for img in (data.coffee(), data.astronaut(), rng.integers(0, 255, (120, 160, 3), dtype=np.uint8)):
         for ch in bms._channels(cv2.resize(img, (160, 120)), "lab"):
@@ -84,11 +84,11 @@ def test_compiled_paths_equal_the_numpy_ones():
         above, below = bms._border_levels(ch)
         t0, n = int(ch.min()), len(range(int(ch.min()), int(ch.max()), 8))
         compiled = bms._boolean_maps(ch, above, below, t0, 8, n)
-        bms.HAVE_NUMBA = False
+        bms.HAVE_COMPILED = False
         try:
             assert np.array_equal(compiled, bms._boolean_maps(ch, above, below, t0, 8, n))   # the table gather
         finally:
-            bms.HAVE_NUMBA = True
+            bms.HAVE_COMPILED = True
     flat = (rng.random((500, 40)) > 0.6).astype(np.uint8)
     flat[:, 3] = 0                                          # an empty map adds nothing
     assert np.allclose(bms._normalised_sum(flat), bms._normalised_sum_numpy(flat), atol=1e-5)
@@ -112,3 +112,30 @@ def test_saliency_reads_raw_and_compressed_colour_and_depth():
     for msg in (Image(height=24, width=32, encoding="rgb8", step=96, data=rgb.tobytes()),
                 CompressedImage(format="png", data=jpeg.tobytes())):
         assert image_msg_to_rgb(msg)[5, 5, 0] == 200
+
+
+def test_ahead_of_time_kernels_equal_the_jit_ones(tmp_path):
+    """The kernels as the set-up compiles them (dec_common.aot, no numba in the node) give what numba's JIT
+    gives: the reconstruction and the maps exactly, the sum within float rounding."""
+    import cv2
+    from numba import njit
+    from skimage import data
+
+    from dec_common import aot
+    from overt_attention import bms, bms_kernels
+    aot.build(bms_kernels.KERNELS, tmp_path)
+    compiled = aot.load(bms_kernels.KERNELS, tmp_path)
+    assert compiled is not None
+    jit_hybrid, jit_maps = njit(bms_kernels.hybrid), njit(bms_kernels.range_maps)
+    rng = np.random.default_rng(2)
+    for img in (data.coffee(), rng.integers(0, 255, (120, 160, 3), dtype=np.uint8)):
+        for ch in bms._channels(cv2.resize(img, (160, 120)), "lab"):
+            seed = np.zeros_like(ch)
+            seed[0], seed[-1], seed[:, 0], seed[:, -1] = ch[0], ch[-1], ch[:, 0], ch[:, -1]
+            a, a_done = compiled.hybrid(seed.copy(), ch)
+            b, b_done = jit_hybrid(seed.copy(), ch)
+            assert a_done and b_done and np.array_equal(a, b)
+            k = [np.clip(x.astype(np.intp).ravel() // 8, 0, 32) for x in (a, ch, np.full_like(ch, 255))]
+            assert np.array_equal(compiled.range_maps(*k, 32), jit_maps(*k, 32))
+    flat = (rng.random((500, 40)) > 0.6).astype(np.uint8)
+    assert np.allclose(compiled.normalised_sum(flat), bms._normalised_sum_numpy(flat), atol=1e-5)
