@@ -118,6 +118,7 @@ class TopicSampler:
         self._counts: dict[str, int] = {}
         self._subs = []
         self._since = time.monotonic()
+        self._sequence: dict[str, list] = {}     # topic -> [first, last, one writer] publication numbers
         for topic, type_name, _reliable, transient, *_ in topics:
             qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50,
                              reliability=ReliabilityPolicy.RELIABLE if transient else ReliabilityPolicy.BEST_EFFORT,
@@ -126,7 +127,6 @@ class TopicSampler:
             self._subs.append(node.create_subscription(
                 get_interface(type_name), topic, lambda data, info, t=topic: self._received(t, data, info), qos,
                 raw=True))
-        self._sequence: dict[str, list] = {}     # topic -> [first, last, one writer] publication numbers
 
     def _received(self, topic: str, data: bytes, info: Mapping[str, Any]) -> None:
         seq = info.get("publication_sequence_number") if isinstance(info, Mapping) else None

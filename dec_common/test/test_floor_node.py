@@ -87,3 +87,23 @@ def test_the_twin_publishes_a_sample_of_each_topic_on_its_mirror_at_the_rate(tmp
                                                                      2, 20.0, str(sample_file)]])) as twin:
             assert wait_for(lambda: len(received) >= 5, 60.0), twin.output()
             assert (received[-1].width, received[-1].height, len(received[-1].data)) == (64, 48, 64 * 48 * 3)
+
+
+def test_the_sampler_counts_a_message_that_arrives_while_it_subscribes():
+    """A busy topic can deliver before the sampler has made its other subscriptions (an executor already
+    spins the node): the callback must find the sampler ready (it once raised and stopped that executor)."""
+    from dec_common.floor_node import TopicSampler
+
+    class DeliveringNode:          # delivers one message from inside create_subscription
+        def create_subscription(self, msg_type, topic, callback, qos, raw=False):
+            callback(b"\x00\x01", {"publication_sequence_number": 7})
+            return topic
+
+        def destroy_subscription(self, sub):
+            pass
+
+    sampler = TopicSampler(DeliveringNode(), [["/a", "std_msgs/msg/String", True, False],
+                                              ["/b", "std_msgs/msg/String", True, False]])
+    assert sampler.samples == {"/a": b"\x00\x01", "/b": b"\x00\x01"}
+    assert all(rate > 0 for rate in sampler.rates().values())
+    sampler.close()

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import sys
 import threading
 import time
 from typing import Optional
@@ -34,8 +35,10 @@ class CliNode:
     def _spin(self) -> None:
         try:
             self.executor.spin()
-        except Exception:
-            pass
+        except Exception as exc:   # a callback's error ends the spinning: say so (not after shutdown)
+            if self.context.ok():
+                print(f"[cli] {self.node.get_name()} stopped spinning: {type(exc).__name__}: {exc}",
+                      file=sys.stderr)
 
     def close(self) -> None:
         # stop the spinning thread before destroying what it waits on

@@ -3,7 +3,8 @@
 A goal runs in its own thread at ``control_rate``: the robot's pose from ``localization``, obstacles from
 the laser, people from ``persons`` (in the map frame, or any frame the tf buffer can transform), the
 command on ``cmd_vel``, every new path on ``plan``, feedback (current pose, distance remaining, navigation
-time, estimated time remaining, recoveries). A newer goal pre-empts the running one; cancel stops the
+time, estimated time remaining, recoveries). Pose, laser and tf are polled by the goal's loop, not
+delivered by the executor. A newer goal pre-empts the running one; cancel stops the
 robot. Nothing runs between goals.
 """
 from __future__ import annotations
@@ -22,6 +23,7 @@ from sensor_msgs.msg import LaserScan
 
 from dec_common.action_server import DecActionServer, GoalContext
 from dec_common.lifecycle_node import DecLifecycleNode, spin_node
+from dec_common.on_demand import OnDemandSubscription
 from dec_common.parameters import ParamSpec
 from dec_common.transforms import Transform, TransformBuffer, TransformError, add_tf_message
 from dec_interfaces.action import NavigateToPose
@@ -38,6 +40,8 @@ except ImportError:
     TFMessage = None
 
 Result = NavigateToPose.Result
+#: /tf messages kept between two polls (odometry, joint frames and localization: about 3 at 20 Hz polls)
+TF_POLL_DEPTH = 50
 
 
 def _duration(seconds: float) -> Duration:
@@ -143,6 +147,7 @@ class NavigatorNode(DecLifecycleNode):
         super().__init__("navigator", **kwargs)
         self.cmd_pub = self.plan_pub = self.server = None
         self.subs_ = []
+        self.polled_: list[OnDemandSubscription] = []
         self.nav: Optional[Navigation] = None
         self.buffer = TransformBuffer(cache_time=10.0, tolerance=0.5)
         self._lock = threading.Lock()
@@ -180,27 +185,41 @@ class NavigatorNode(DecLifecycleNode):
         sub = self.create_subscription
         self.subs_ = [
             sub(OccupancyGrid, self.interface("map"), self._on_map, self.interface_qos("map"), callback_group=group),
-            sub(Odometry, self.interface("localization"), self._on_pose, self.interface_qos("localization"),
-                callback_group=group),
-            sub(LaserScan, self.interface("laser"), self._on_scan, self.interface_qos("laser"), callback_group=group),
             sub(PersonDetection, self.interface("persons"), self._on_persons, self.interface_qos("persons"),
                 callback_group=group)]
         if self.params["use_keepout"]:
             self.subs_.append(sub(OccupancyGrid, self.interface("keepout_mask"), self._on_keepout,
                                   self.interface_qos("keepout_mask"), callback_group=group))
+        # pose, laser and tf come at 10-40 Hz and only a goal's loop reads them: polled by that loop, so a
+        # message wakes no executor thread (the wake-ups were most of the navigator's CPU while driving)
+        self.polled_ = [
+            OnDemandSubscription(self, Odometry, self.interface("localization"), self._on_pose,
+                                 self.interface_qos("localization"), polled=True),
+            OnDemandSubscription(self, LaserScan, self.interface("laser"), self._on_scan,
+                                 self.interface_qos("laser"), polled=True)]
         if TFMessage is not None:
-            self.subs_.append(sub(TFMessage, self.interface("tf"), lambda m: add_tf_message(self.buffer, m.transforms),
-                                  self.interface_qos("tf"), callback_group=group))
             self.subs_.append(sub(TFMessage, self.interface("tf_static"),
                                   lambda m: add_tf_message(self.buffer, m.transforms, static=True),
                                   self.interface_qos("tf_static"), callback_group=group))
+            self.polled_.append(OnDemandSubscription(
+                self, TFMessage, self.interface("tf"), lambda m: add_tf_message(self.buffer, m.transforms),
+                self.interface_qos("tf"), polled=True, depth=TF_POLL_DEPTH))
+        for polled in self.polled_:
+            polled.acquire()
+
+    def _poll_inputs(self) -> None:
+        """Take the pose, scans and transforms that came since the last poll (oldest first)."""
+        for polled in self.polled_:
+            polled.poll()
 
     def stop(self) -> None:
         if self.server is not None:
             self.server.stop_active()
         for s in self.subs_:
             self.destroy_subscription(s)
-        self.subs_ = []
+        for polled in self.polled_:
+            polled.close()
+        self.subs_, self.polled_ = [], []
 
     def release(self) -> None:
         if self.server is not None:
@@ -240,6 +259,7 @@ class NavigatorNode(DecLifecycleNode):
         gf = self.params["global_frame"]
         transform: Optional[Transform] = None
         if frame and frame != gf:
+            self._poll_inputs()
             try:
                 transform = self.buffer.lookup(gf, frame)
             except TransformError:
@@ -281,6 +301,7 @@ class NavigatorNode(DecLifecycleNode):
         while time.monotonic() < deadline:
             if ctx.stop_requested:
                 return "stopped before it began"
+            self._poll_inputs()
             if self._occupancy is not None and self._pose_fresh():
                 return None
             time.sleep(0.05)
@@ -366,6 +387,7 @@ class NavigatorNode(DecLifecycleNode):
                     self._halt()
                     reason = "canceled" if ctx.handle.is_cancel_requested else "pre-empted by a newer goal"
                     return False, reason, failure
+                self._poll_inputs()
                 now = time.monotonic()
                 if self.params["goal_timeout"] > 0 and now - started > self.params["goal_timeout"]:
                     self._halt()
