@@ -18,6 +18,7 @@ speech_event:
     beam_size: 1
     language: "en"
     mute_while_speaking: true        # also mute while text_to_speech/speaking is true
+    barge_in_window: 5.0             # s: speech that interrupted the robot answers a goal this soon after
     publish_vad_prob: true
     voice_activity_period: 1.0       # voice activity is republished at this period (s), besides on changes
     direction_enabled: true

@@ -46,6 +46,8 @@ class UtteranceRecord:
     ended: float = 0.0
     transcribed: float = 0.0
     duration_s: float = 0.0
+    barge_in: bool = False               # begun while the robot spoke (see Segmenter)
+    claimed: bool = False                # the answer of a recognition goal
 
 
 @dataclass
@@ -88,6 +90,7 @@ class SpeechListener:
         self._enabled = True
         self._robot_speaking = False
         self.mute_while_speaking = True
+        self.barge_in_window = 5.0          # s: a barge-in that ended this recently answers the next goal
         self._lock = threading.Condition()
         self._records: "OrderedDict[int, UtteranceRecord]" = OrderedDict()
         self._queue: "queue.Queue[Optional[tuple]]" = queue.Queue()
@@ -107,6 +110,11 @@ class SpeechListener:
 
     def set_robot_speaking(self, speaking: bool) -> None:
         self._robot_speaking = bool(speaking)
+
+    @property
+    def muted(self) -> bool:
+        """Recognition is off only because the robot is speaking."""
+        return self._enabled and self.mute_while_speaking and self._robot_speaking
 
     @property
     def voice_active(self) -> bool:
@@ -166,7 +174,7 @@ class SpeechListener:
         if self.cb.vad_prob:
             self.cb.vad_prob(prob)
         with self._lock:    # goals read the segmenter's current utterance under the same lock
-            events = self.segmenter.push(frame, prob, self.enabled)
+            events = self.segmenter.push(frame, prob, self.enabled, self.muted)
         if not self.segmenter.in_speech and prob < self.config.neg_threshold and not events:
             self._noise.append(frame)
         self._handle(events)
@@ -192,6 +200,7 @@ class SpeechListener:
                         rec.ended, rec.duration_s = now, event.duration_s
                         rec.status = STATUS_TRANSCRIBING if event.transcribe else "dropped"
                         rec.reason = event.reason
+                        rec.barge_in = event.barge_in
                     self._lock.notify_all()
                 if event.transcribe:
                     noise = np.concatenate(self._noise) if self._noise else np.zeros(0, np.float32)
@@ -241,11 +250,14 @@ class SpeechListener:
     def recognize(self, wait: float, should_stop: Callable[[], bool] = lambda: False,
                   feedback: Callable[[str], None] = lambda status: None, poll: float = 0.05) -> Outcome:
         """Wait up to ``wait`` s for speech to start (an utterance already under way counts, from its
-        start), then until it ends and is transcribed. An utterance that is dropped (too short, heard while
-        recognition was off) does not end the goal: it goes on waiting for the rest of ``wait``."""
+        start; so does a barge-in that ended within ``barge_in_window`` s and answered no goal yet), then
+        until it ends and is transcribed. An utterance that is dropped (too short, heard while recognition
+        was off) does not end the goal: it goes on waiting for the rest of ``wait``."""
         deadline = self.clock() + wait
         with self._lock:
             target = self.segmenter.current_id
+            if target is None:
+                target = self._recent_barge_in()
             first = target if target is not None else self.segmenter.next_id
         status = None
         while True:
@@ -265,6 +277,7 @@ class SpeechListener:
                     outcome = Outcome("error", message=rec.reason, utterance=rec.id)
                 elif rec is not None and rec.status == "done":
                     outcome = Outcome("ok", rec.text, rec.confidence, utterance=rec.id)
+                    rec.claimed = True
                 if outcome is None:
                     now_status = STATUS_WAITING if rec is None else rec.status
                 elif status != STATUS_TRANSCRIBING:   # a quick transcription still reports its stage
@@ -276,6 +289,15 @@ class SpeechListener:
                     continue
             status = now_status
             feedback(status)
+
+    def _recent_barge_in(self) -> Optional[int]:
+        """The newest unclaimed barge-in that ended within the window (call with the lock held)."""
+        now = self.clock()
+        for rec in reversed(self._records.values()):
+            if rec.barge_in and not rec.claimed and rec.status in (STATUS_TRANSCRIBING, "done") and \
+                    now - rec.ended <= self.barge_in_window:
+                return rec.id
+        return None
 
     def close(self) -> None:
         """Stop the transcription thread (after what is queued)."""

@@ -63,6 +63,9 @@ class SpeechEventNode(DecLifecycleNode):
         ParamSpec("language", "en", "Recognition language at start (name or code)."),
         ParamSpec("mute_while_speaking", True, "Also stop transcribing while tts_speaking is true (besides "
                   "set_enabled); voice activity keeps running for barge-in."),
+        ParamSpec("barge_in_window", 5.0, "A barge-in (speech begun while the robot spoke, going on after it "
+                  "stopped) is transcribed whole, and one that ended up to this long before a recognition "
+                  "goal is that goal's answer (s; 0: only goals under way take it).", minimum=0.0, maximum=60.0),
         ParamSpec("publish_vad_prob", True, "Publish the speech probability of every 32 ms frame."),
         ParamSpec("voice_activity_period", 1.0, "Voice activity is also republished at this period (s).",
                   minimum=0.1, maximum=60.0),
@@ -111,6 +114,7 @@ class SpeechEventNode(DecLifecycleNode):
                                        language_code(params["language"]), params["direction_enabled"],
                                        params["direction_period"], params["noise_reduction"])
         self.listener.mute_while_speaking = params["mute_while_speaking"]
+        self.listener.barge_in_window = params["barge_in_window"]
         for key, logical, mtype in (("text", "speech_text", String), ("prob", "vad_speech_prob", Float32),
                                     ("activity", "voice_activity", Bool),
                                     ("direction", "speech_direction", Vector3Stamped)):

@@ -104,6 +104,7 @@ class End:
     duration_s: float
     reason: str                       # silence | max_duration | too_short | disabled | reset
     transcribe: bool
+    barge_in: bool = False            # begun while the robot spoke, and the robot stopped before it ended
 
 
 @dataclass
@@ -112,6 +113,7 @@ class _Utterance:
     frames: list = field(default_factory=list)
     voiced: list = field(default_factory=list)     # per frame: p >= neg_threshold
     enabled: list = field(default_factory=list)    # per frame: recognition on
+    muted: list = field(default_factory=list)      # per frame: off only because the robot was speaking
     onset_index: int = 0
     last_voiced: int = 0
     silence: int = 0
@@ -124,7 +126,9 @@ class Segmenter:
     count as silence, frames at p >= speech_threshold reset the count, frames in between neither count nor
     reset; min_silence of silence ends the utterance, max_speech ends it regardless; an utterance shorter
     than min_speech (onset to last voiced frame) is dropped. Only speech heard while recognition was on is
-    transcribed: the run of enabled frames at the end, when it holds min_speech of voiced frames."""
+    transcribed: the run of enabled frames at the end, when it holds min_speech of voiced frames. A
+    barge-in, an utterance begun while recognition was muted for the robot's speech and still going on
+    when the robot stopped (typically because it was interrupted), is transcribed whole."""
 
     def __init__(self, config: VadConfig = VadConfig()):
         self.config = config
@@ -153,8 +157,9 @@ class Segmenter:
         x = np.asarray(frame, dtype=np.float32)
         return float(np.sqrt(np.mean(x * x))) < self.config.intensity_threshold
 
-    def push(self, frame: np.ndarray, prob: float, enabled: bool = True) -> list:
-        """Feed one 512-sample frame and its speech probability; returns Onset / End events."""
+    def push(self, frame: np.ndarray, prob: float, enabled: bool = True, muted: bool = False) -> list:
+        """Feed one 512-sample frame and its speech probability; returns Onset / End events. ``enabled``:
+        recognition on; ``muted``: off only because the robot is speaking (a barge-in may begin)."""
         cfg = self.config
         events: list = []
         u = self._current
@@ -162,21 +167,23 @@ class Segmenter:
             if prob >= cfg.speech_threshold:
                 u = _Utterance(id=self._next_id)
                 self._next_id += 1
-                for f, en in self._pre:
+                for f, en, mu in self._pre:
                     u.frames.append(f)
                     u.voiced.append(False)
                     u.enabled.append(en)
+                    u.muted.append(mu)
                 self._pre.clear()
                 u.onset_index = len(u.frames)
                 self._current = u
                 events.append(Onset(u.id))
             else:
-                self._pre.append((np.asarray(frame, dtype=np.float32), enabled))
+                self._pre.append((np.asarray(frame, dtype=np.float32), enabled, muted))
                 return events
         u.frames.append(np.asarray(frame, dtype=np.float32))
         voiced = prob >= cfg.neg_threshold
         u.voiced.append(voiced)
         u.enabled.append(enabled)
+        u.muted.append(muted)
         if voiced:
             u.last_voiced = len(u.frames) - 1
         if prob >= cfg.speech_threshold:
@@ -204,12 +211,16 @@ class Segmenter:
         last = min(len(u.frames), u.last_voiced + 1 + self._tail)
         duration = (u.last_voiced + 1 - u.onset_index) * FRAME_S
         transcribe, why = True, reason
+        onset = min(u.onset_index, len(u.frames) - 1)
+        barge_in = u.muted[onset] and any(u.enabled[onset:])
         if u.last_voiced + 1 - u.onset_index < self._min_frames:
             transcribe, why = False, "too_short"
+        elif barge_in:
+            pass                      # the whole utterance, from its pre-speech frames
         elif not u.enabled[u.last_voiced]:
             transcribe, why = False, "disabled"
         start = 0
-        if transcribe:
+        if transcribe and not barge_in:
             # the last run of enabled frames (recognition switched on mid-utterance: only what followed)
             start = last - 1
             while start > 0 and u.enabled[start - 1]:
@@ -217,4 +228,4 @@ class Segmenter:
             if start > 0 and sum(u.voiced[start:last]) < self._min_frames:
                 transcribe, why = False, "disabled"
         audio = np.concatenate(u.frames[start:last]) if u.frames else np.zeros(0, np.float32)
-        return End(u.id, audio, duration, why, transcribe)
+        return End(u.id, audio, duration, why, transcribe, barge_in and transcribe)

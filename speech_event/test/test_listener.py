@@ -191,6 +191,34 @@ def test_disabled_recognition_still_reports_voice_activity(vad, say):
     assert len(events.texts) == 1 and events.activity == [True, False] * 3
 
 
+def test_an_utterance_that_interrupted_the_robot_is_whole_and_answers_the_next_goal(vad, say):
+    """Barge-in: the visitor starts while the robot speaks (muted), the robot stops; the utterance is
+    transcribed from its start, and a goal that begins after it ended (within barge_in_window) takes it;
+    a second goal does not take it again."""
+    rec = FakeRecognizer()
+    listener, events = make(vad, rec)
+    listener.set_robot_speaking(True)
+    speech = say("Stop please, I have to leave now")
+    feed(listener, np.concatenate([silence(0.5), speech[:4000]]))
+    assert listener.voice_active
+    listener.set_robot_speaking(False)                 # text_to_speech's barge-in
+    feed(listener, np.concatenate([speech[4000:], silence(1.5)]))
+    assert wait_until(lambda: len(rec.heard) == 1)
+    assert rec.heard[0] > len(speech) / 16000 - 0.1     # the whole utterance, not only what followed the stop
+    outcome = listener.recognize(0.3)
+    assert outcome.status == "ok" and outcome.utterance == 1
+    assert listener.recognize(0.3).status == "timeout"   # taken once
+    # outside the window, or an ordinary utterance that is over: not a later goal's answer
+    listener.barge_in_window = 0.0
+    listener.set_robot_speaking(True)
+    feed(listener, np.concatenate([silence(0.3), speech[:4000]]))
+    listener.set_robot_speaking(False)
+    feed(listener, np.concatenate([speech[4000:], silence(1.5)]))
+    assert wait_until(lambda: len(rec.heard) == 2)
+    assert listener.recognize(0.3).status == "timeout"
+    listener.close()
+
+
 def test_whisper_transcribes_the_utterance(vad, say):
     from speech_event.recognizer import Recognizer
     listener, events = make(vad, Recognizer())

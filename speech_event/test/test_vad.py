@@ -8,11 +8,12 @@ from speech_event.vad import FRAME, End, Onset, Segmenter, SileroVad, VadConfig
 SILENT = np.zeros(FRAME, np.float32)
 
 
-def run(segmenter, probs, enabled=None):
+def run(segmenter, probs, enabled=None, muted=None):
     events = []
     for i, p in enumerate(probs):
         frame = np.full(FRAME, i, np.float32)      # frame i holds the value i: the audio says which frames
-        events += segmenter.push(frame, p, True if enabled is None else enabled[i])
+        events += segmenter.push(frame, p, True if enabled is None else enabled[i],
+                                 False if muted is None else muted[i])
     return events
 
 
@@ -72,7 +73,7 @@ def test_only_speech_heard_while_enabled_is_transcribed():
     events = run(seg, [0.9] * 20 + [0.1] * 30, enabled=[False] * 50)
     assert [type(e) for e in events] == [Onset, End]
     assert events[1].reason == "disabled" and not events[1].transcribe
-    # switched on mid-utterance (barge-in): only what followed, when it holds enough speech
+    # switched on mid-utterance (set_enabled): only what followed, when it holds enough speech
     seg = Segmenter(cfg)
     events = run(seg, [0.9] * 40 + [0.1] * 30, enabled=[False] * 15 + [True] * 55)
     assert events[1].transcribe and frames_in(events[1])[0] == 15
@@ -83,6 +84,31 @@ def test_only_speech_heard_while_enabled_is_transcribed():
     seg = Segmenter(cfg)
     events = run(seg, [0.9] * 20 + [0.1] * 30, enabled=[True] * 10 + [False] * 40)
     assert not events[1].transcribe
+
+
+def test_a_barge_in_is_transcribed_whole():
+    """Begun while recognition was muted for the robot's speech, still going on when the robot stopped."""
+    cfg = VadConfig()
+    pre = cfg.frames(cfg.pre_speech_ms)
+    probs = [0.1] * 10 + [0.9] * 20 + [0.1] * 30
+    robot_stops = 14                               # 4 frames after the onset (frame 10)
+    seg = Segmenter(cfg)
+    events = run(seg, probs, enabled=[False] * robot_stops + [True] * 46, muted=[True] * robot_stops + [False] * 46)
+    end = events[-1]
+    assert end.transcribe and end.barge_in
+    assert frames_in(end)[0] == 10 - min(pre, 10)   # from the pre-speech frames, not from the robot's stop
+    # the word was over before the robot stopped, only the silence came after: still the whole of it
+    seg = Segmenter(cfg)
+    events = run(seg, probs, enabled=[False] * 32 + [True] * 28, muted=[True] * 32 + [False] * 28)
+    assert events[-1].transcribe and events[-1].barge_in
+    # the robot spoke on to the end: nothing (its own voice, or nobody listening)
+    seg = Segmenter(cfg)
+    events = run(seg, probs, enabled=[False] * 60, muted=[True] * 60)
+    assert not events[-1].transcribe and not events[-1].barge_in and events[-1].reason == "disabled"
+    # recognition switched off by set_enabled (not muted): no barge-in, the tail rule holds
+    seg = Segmenter(cfg)
+    events = run(seg, probs, enabled=[False] * 32 + [True] * 28)
+    assert not events[-1].transcribe and not events[-1].barge_in
 
 
 def test_flush_ends_without_transcribing():
