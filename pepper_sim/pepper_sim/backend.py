@@ -302,6 +302,7 @@ class SimBackend(RobotBackend):
         talk over the robot), or ROBOT_AUDIO_WAIT s later when no robot audio plays (Pepper's own speech)."""
         with self._lock:
             self._heard.append([text, time.monotonic()])
+            self.runner.robot_began(text, self.sim_time)
 
     def _hear_robot(self, now: float) -> None:
         """(Physics loop, lock held.) Hand the visitors what the robot has finished saying: its audio played

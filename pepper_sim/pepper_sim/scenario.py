@@ -35,7 +35,8 @@ class Utterance:
     text: str
     at: float = 0.0          # s (for "says")
     when: str = ""           # keyword in the robot's utterance (for "answers")
-    delay: float = 1.0       # s after the robot stops speaking
+    delay: float = 1.0       # s after the robot stops speaking (over_robot: after it began)
+    over_robot: bool = False  # an answer that interrupts: spoken while the robot still speaks (barge-in)
 
 
 @dataclass
@@ -100,8 +101,11 @@ def _utterances(items, where: str, kind: str) -> list[Utterance]:
             raise ScenarioError(f"{w}: needs a non-empty 'text'")
         if kind == "answers" and not isinstance(item.get("when"), str):
             raise ScenarioError(f"{w}: needs 'when' (a keyword of the robot's question)")
+        over_robot = item.get("over_robot", False)
+        if not isinstance(over_robot, bool):
+            raise ScenarioError(f"{w}: 'over_robot' must be true or false, got {over_robot!r}")
         out.append(Utterance(text=item["text"], at=_num(item, "at", w, 0.0), when=str(item.get("when", "")).lower(),
-                             delay=_num(item, "delay", w, 1.0)))
+                             delay=_num(item, "delay", w, 1.0), over_robot=over_robot))
     return out
 
 
@@ -345,17 +349,25 @@ class ScenarioRunner:
         v.y += dy / dist * step
         return False
 
+    def robot_began(self, text: str, started_at: float) -> None:
+        """The robot began to say ``text`` at ``started_at``: queue the answers that interrupt it."""
+        self._answer(text, started_at, over_robot=True)
+
     def robot_said(self, text: str, ended_at: float) -> None:
         """The robot finished saying ``text`` at ``ended_at``: queue the visitors' answers to it."""
+        self._answer(text, ended_at, over_robot=False)
+
+    def _answer(self, text: str, at: float, over_robot: bool) -> None:
         lowered = text.lower()
+        ended_at = at
         for v in self.scenario.visitors:
             if not v.present or v.leaving:
                 continue
-            if v.leave_after is not None and v.leave_after.when in lowered:
+            if not over_robot and v.leave_after is not None and v.leave_after.when in lowered:
                 v.leave_at = min(v.leave_at, ended_at + v.leave_after.delay)
             for i, ans in enumerate(v.answers):
                 key = (v.id, i)
-                if key in self._answered or ans.when not in lowered:
+                if key in self._answered or ans.over_robot != over_robot or ans.when not in lowered:
                     continue
                 self._answered.add(key)
                 self._pending.append((ended_at + ans.delay, v, ans.text))

@@ -180,6 +180,20 @@ def test_scenario_runner_arrivals_speech_answers_and_leaving():
     assert not runner.present() and leaver.gone
 
 
+def test_an_answer_over_the_robot_comes_while_it_speaks():
+    """over_robot: the delay counts from the robot's start, and the end of its speech does not queue it."""
+    runner = ScenarioRunner(load_scenario(SIM / "visitor_interrupts.yaml"))
+    runner.step(2.5, (1.5, 4.5), 0.01)
+    runner.robot_began("Would you like a tour?", started_at=2.6)     # an ordinary answer: not yet
+    runner.robot_said("Would you like a tour?", ended_at=4.0)
+    assert [text for _, text in runner.step(5.1, (1.5, 4.5), 0.01)] == ["Oh, yes please"]
+    runner.robot_began("Over here is the smart farming kiosk. Soil sensors send readings.", started_at=20.0)
+    assert runner.step(22.9, (1.5, 4.5), 0.01) == []
+    assert [text for _, text in runner.step(23.1, (1.5, 4.5), 0.01)] == ["Stop please, I have to go"]
+    runner.robot_said("Over here is the smart farming kiosk. Soil sensors send readings.", ended_at=24.0)
+    assert runner.step(30.0, (1.5, 4.5), 0.01) == []                  # said once
+
+
 def leader_view(runner):
     return runner.present()[0].view
 
