@@ -289,9 +289,10 @@ def bag_messages(topic: str, cls) -> list:
 
 def test_the_bags_tf_is_the_odometry():
     """odom -> base_footprint on the bag's /tf is its odometry, stamp for stamp (as the bridge publishes it)."""
-    odometry = {_t(m.header.stamp): m.pose.pose for m in bag_messages("/naoqi_driver/odom", Odometry)}
+    messages = bag_messages("/naoqi_driver/odom", Odometry)
+    odometry = {_t(m.header.stamp): m.pose.pose for m in messages}   # a stalled physics step repeats a stamp
     odom_tf = [t for m in bag_messages("/tf", TFMessage) for t in m.transforms if t.header.frame_id == "odom"]
-    assert {t.child_frame_id for t in odom_tf} == {"base_footprint"} and len(odom_tf) == len(odometry) > 200
+    assert {t.child_frame_id for t in odom_tf} == {"base_footprint"} and len(odom_tf) == len(messages) > 200
     for t in odom_tf:
         pose = odometry[_t(t.header.stamp)]
         assert (t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)) == \
