@@ -165,6 +165,14 @@ def twin_subscriptions(subs: dict[str, list], mirrored_topics: set[str]) -> dict
             for name, endpoints in subs.items()}
 
 
+def _announced(node, name: str) -> bool:
+    """Whether the graph shows the node's endpoints (every node publishes at least /rosout)."""
+    try:
+        return bool(node.get_publisher_names_and_types_by_node(name, "/"))
+    except Exception:     # not discovered yet
+        return False
+
+
 def graph_floors(node_names: list[str], folder: Path, settle: float = 6.0,
                  sample_s: float = 4.0) -> dict[str, tuple[list, list]]:
     """Each node's twin endpoints, (subscriptions, publications), from the live graph; the published
@@ -173,6 +181,8 @@ def graph_floors(node_names: list[str], folder: Path, settle: float = 6.0,
     from dec_launch.graph import CliNode
 
     with CliNode("budget_probe") as cli:
+        # every node with its endpoints (a loaded machine announces them late), then a quiet graph
+        cli.settle(60.0, until=lambda: all(_announced(cli.node, name) for name in node_names))
         cli.settle(settle)
         subs = {name: node_subscriptions(cli.node, name) for name in node_names}
         pubs = {name: node_publications(cli.node, name) for name in node_names}

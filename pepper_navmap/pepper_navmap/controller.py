@@ -257,22 +257,33 @@ class RegulatedPurePursuit:
 
 class ProgressChecker:
     """Nav2's pose progress checker: the robot must move ``radius`` m or turn ``angle`` rad within
-    ``time_allowance`` s, else ``check`` returns False."""
+    ``time_allowance`` s, else ``check`` returns False. Turning alone counts for at most
+    ``turning_allowance`` s (3 x time_allowance by default): a robot that only turns back and forth (its way
+    ahead held up by a visitor or an obstacle the controller keeps turning away from) makes no progress."""
 
-    def __init__(self, radius: float = 0.5, angle: float = 0.5, time_allowance: float = 10.0):
+    def __init__(self, radius: float = 0.5, angle: float = 0.5, time_allowance: float = 10.0,
+                 turning_allowance: Optional[float] = None):
         self.radius = radius
         self.angle = angle
         self.time_allowance = time_allowance
+        self.turning_allowance = 3.0 * time_allowance if turning_allowance is None else turning_allowance
         self._ref: Optional[tuple[float, float, float, float]] = None
+        self._moved: Optional[tuple[float, float, float]] = None     # (t, x, y) of the last translation
 
     def reset(self) -> None:
         self._ref = None
+        self._moved = None
 
     def check(self, now: float, x: float, y: float, th: float) -> bool:
         if self._ref is None:
             self._ref = (now, x, y, th)
+            self._moved = (now, x, y)
             return True
         t0, x0, y0, th0 = self._ref
+        if math.hypot(x - self._moved[1], y - self._moved[2]) >= self.radius:
+            self._moved = (now, x, y)
+        elif now - self._moved[0] > self.turning_allowance:
+            return False
         if math.hypot(x - x0, y - y0) >= self.radius or abs(wrap_angle(th - th0)) >= self.angle:
             self._ref = (now, x, y, th)
             return True

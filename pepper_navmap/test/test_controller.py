@@ -81,3 +81,18 @@ def test_progress_checker():
     assert check.check(9.5, 0.6, 0.0, 0.0)            # progress: the clock restarts
     assert check.check(19.0, 0.6, 0.0, 0.4)
     assert not check.check(20.0, 0.7, 0.0, 0.4)
+
+
+def test_turning_back_and_forth_without_moving_is_no_progress():
+    """Each turn of 0.6 rad counts (Nav2's pose checker), but not for longer than the turning allowance."""
+    check = ProgressChecker(radius=0.5, angle=0.5, time_allowance=10.0)
+    assert check.turning_allowance == 30.0
+    t, heading = 0.0, 0.0
+    while t < 30.0:
+        assert check.check(t, 0.0, 0.0, heading), t
+        t, heading = t + 5.0, 0.6 - heading             # left, right, left ... in place
+    assert check.check(30.0, 0.1, 0.0, heading)         # still inside the allowance
+    assert not check.check(31.0, 0.1, 0.0, 0.6 - heading)
+    check.reset()                                       # a recovery or a new plan starts it again
+    assert check.check(32.0, 0.0, 0.0, 0.0)
+    assert check.check(40.0, 0.6, 0.0, 0.0) and check.check(65.0, 0.6, 0.0, 0.6)   # it moved at 40 s
