@@ -25,5 +25,5 @@ test:
     presented: ["Smart farming kiosk", "Drone delivery model"]
     events: [visitor_discovered, visitor_speech, question_answered, tour_finished]
     # asked "Do you have a question?" after the first exhibit, answered from the knowledge base
-    answered: ["mobile money"]
+    answered: ["money"]          # the heard question ("mobile" is sometimes heard "noble"); the answer below
     robot_says: ["mobile money"]

@@ -112,9 +112,10 @@ class SpeechListener:
         self._robot_speaking = bool(speaking)
 
     @property
-    def muted(self) -> bool:
-        """Recognition is off only because the robot is speaking."""
-        return self._enabled and self.mute_while_speaking and self._robot_speaking
+    def robot_speaking(self) -> bool:
+        """The robot is speaking (tts_speaking): speech that begins now may be a barge-in. text_to_speech
+        also switches recognition off for its playback (set_enabled), so this is read on its own."""
+        return self._robot_speaking
 
     @property
     def voice_active(self) -> bool:
@@ -174,7 +175,7 @@ class SpeechListener:
         if self.cb.vad_prob:
             self.cb.vad_prob(prob)
         with self._lock:    # goals read the segmenter's current utterance under the same lock
-            events = self.segmenter.push(frame, prob, self.enabled, self.muted)
+            events = self.segmenter.push(frame, prob, self.enabled, self._robot_speaking)
         if not self.segmenter.in_speech and prob < self.config.neg_threshold and not events:
             self._noise.append(frame)
         self._handle(events)

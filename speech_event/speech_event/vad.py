@@ -113,7 +113,7 @@ class _Utterance:
     frames: list = field(default_factory=list)
     voiced: list = field(default_factory=list)     # per frame: p >= neg_threshold
     enabled: list = field(default_factory=list)    # per frame: recognition on
-    muted: list = field(default_factory=list)      # per frame: off only because the robot was speaking
+    muted: list = field(default_factory=list)      # per frame: the robot was speaking
     onset_index: int = 0
     last_voiced: int = 0
     silence: int = 0
@@ -127,8 +127,8 @@ class Segmenter:
     reset; min_silence of silence ends the utterance, max_speech ends it regardless; an utterance shorter
     than min_speech (onset to last voiced frame) is dropped. Only speech heard while recognition was on is
     transcribed: the run of enabled frames at the end, when it holds min_speech of voiced frames. A
-    barge-in, an utterance begun while recognition was muted for the robot's speech and still going on
-    when the robot stopped (typically because it was interrupted), is transcribed whole."""
+    barge-in, an utterance begun while the robot spoke and still going on when recognition came back on
+    after it (the robot stopped, typically because it was interrupted), is transcribed whole."""
 
     def __init__(self, config: VadConfig = VadConfig()):
         self.config = config
@@ -159,7 +159,7 @@ class Segmenter:
 
     def push(self, frame: np.ndarray, prob: float, enabled: bool = True, muted: bool = False) -> list:
         """Feed one 512-sample frame and its speech probability; returns Onset / End events. ``enabled``:
-        recognition on; ``muted``: off only because the robot is speaking (a barge-in may begin)."""
+        recognition on; ``muted``: the robot is speaking (speech that begins now may be a barge-in)."""
         cfg = self.config
         events: list = []
         u = self._current

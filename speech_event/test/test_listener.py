@@ -197,11 +197,13 @@ def test_an_utterance_that_interrupted_the_robot_is_whole_and_answers_the_next_g
     a second goal does not take it again."""
     rec = FakeRecognizer()
     listener, events = make(vad, rec)
+    listener.set_enabled(False)                        # text_to_speech mutes recognition while it plays
     listener.set_robot_speaking(True)
     speech = say("Stop please, I have to leave now")
     feed(listener, np.concatenate([silence(0.5), speech[:4000]]))
     assert listener.voice_active
-    listener.set_robot_speaking(False)                 # text_to_speech's barge-in
+    listener.set_robot_speaking(False)                 # text_to_speech's barge-in: it stops, and unmutes
+    listener.set_enabled(True)
     feed(listener, np.concatenate([speech[4000:], silence(1.5)]))
     assert wait_until(lambda: len(rec.heard) == 1)
     assert rec.heard[0] > len(speech) / 16000 - 0.1     # the whole utterance, not only what followed the stop
