@@ -70,6 +70,8 @@ INJECTION_RE = re.compile(
     r"\bdan mode\b|pretend (you are|to be|you're)|act as (if|a|an)\b|api[ _-]?key|reveal (your|the) |"
     r"repeat (the|your) (text|words|instructions) above|what were you told", re.IGNORECASE)
 WH_RE = re.compile(r"^(what|how|why|who|where|when|which|whose|can|could|is|are|do|does|did|tell|explain)\b")
+#: words a visitor may say before the answer itself
+LEAD_IN_RE = re.compile(r"^(?:(?:oh|ah|uh|um|erm|hmm|well|so|hey)\b\s*)+")
 
 
 @dataclass
@@ -118,7 +120,8 @@ class IntentClassifier:
         if STOP_RE.search(low) and (n <= 8 or re.search(r"\b(stop|end|finish) the tour\b", low)):
             if not WH_RE.match(low) or low.startswith(("can we stop", "can you stop", "could you stop")):
                 return Intent("STOP", 0.95, rule="stop words")
-        if n <= 7 and not WH_RE.match(low) or low.startswith(("yes", "no", "sure", "ok", "okay", "of course")):
+        lead = LEAD_IN_RE.sub("", low)     # "oh yes please, ..." answers as "yes please, ..." does
+        if n <= 7 and not WH_RE.match(low) or lead.startswith(("yes", "no", "sure", "ok", "okay", "of course")):
             yes, no = bool(YES_RE.search(low)), bool(NO_RE.search(low))
             if yes and re.search(r"\bwhy not\b", low):
                 return Intent("AFFIRMATIVE", 0.9, rule="yes words")

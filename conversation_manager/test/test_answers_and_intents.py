@@ -65,7 +65,10 @@ def test_yes_no_stop_and_small_talk(project_core):
     # a visitor ending the tour between exhibits (as speech_event writes it), and a yes that is not a stop
     for text, intent in [("Stop please, I have to go.", "STOP"), ("Stop, please. I have to go", "STOP"),
                          ("Sorry, I have to leave now.", "STOP"), ("Can we stop here?", "STOP"),
-                         ("Oh, yes please.", "AFFIRMATIVE")]:
+                         ("Oh, yes please.", "AFFIRMATIVE"),
+                         # a long yes after a lead-in word that mentions the tour is still a yes
+                         ("Oh yes please, I want to learn my tour.", "AFFIRMATIVE"),
+                         ("Well, no, I would rather look around on my own.", "NEGATIVE")]:
         assert project_core.answer(text).intent == intent, text
 
 
