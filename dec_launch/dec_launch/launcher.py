@@ -239,8 +239,27 @@ class Launcher:
                 deadline = time.monotonic() + 2 * DISCOVERY_WAIT
             found = wanted & names
             time.sleep(0.1)
-        if found:
-            raise self._duplicate_error(found)
+        ghosts = {fqn for fqn in found if fqn in self._managed_names() and not self._answers(fqn)}
+        if ghosts:   # a killed process's participant stays in the graph until its lease runs out
+            self.say(f"WARNING {', '.join(sorted(ghosts))} in the graph but not answering get_state (a node that "
+                     f"died without leaving): not a running duplicate")
+        if found - ghosts:
+            raise self._duplicate_error(found - ghosts)
+
+    def _managed_names(self) -> set[str]:
+        return {spec.fqn for spec in self.profile.nodes if spec.managed}
+
+    def _answers(self, fqn: str, timeout: float = 3.0) -> bool:
+        """Whether a lifecycle node of this name answers get_state within ``timeout`` s."""
+        from dec_common.lifecycle_client import LifecycleClient
+        client = LifecycleClient(self._ros_node, fqn)
+        try:
+            client.get_state(timeout=timeout)
+            return True
+        except TimeoutError:
+            return False
+        finally:
+            client.destroy()
 
     def _duplicates_seen_late(self) -> set[str]:
         """After a failed start-up: this profile's names that the graph now shows twice (ours and another

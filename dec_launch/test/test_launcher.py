@@ -159,3 +159,23 @@ def test_duplicate_launch_is_refused_and_a_killed_launcher_leaves_nothing(tmp_pa
         assert wait_for(lambda: not reapers(os.environ["ROS_DOMAIN_ID"]), 30.0), "the reaper did not finish"
         left = sorted(name for name in ours & shm_files() if name.endswith("_el") and not held(name))
         assert not left, f"shared-memory files of dead processes left behind: {left}"
+
+
+def test_a_name_in_the_graph_that_does_not_answer_is_not_a_duplicate(tmp_path, monkeypatch):
+    """A killed node's participant can stay in the graph until its lease runs out: a name that does not answer
+    get_state is warned about and started; one that answers refuses the launch."""
+    import io
+
+    from dec_launch.launcher import Launcher, LaunchError
+    from dec_launch.profile import load_profile
+
+    out = io.StringIO()
+    launcher = Launcher(load_profile("heartbeat_trio"), run_dir=tmp_path, echo=False, out=out)
+    monkeypatch.setattr("dec_launch.launcher.DISCOVERY_WAIT", 0.2)
+    monkeypatch.setattr(launcher, "_running_names", lambda: ["/beat_a", "/dec_launch_1"])
+    monkeypatch.setattr(launcher, "_answers", lambda fqn, timeout=3.0: False)
+    launcher._refuse_duplicates()                               # a ghost: no error
+    assert "/beat_a in the graph but not answering get_state" in out.getvalue()
+    monkeypatch.setattr(launcher, "_answers", lambda fqn, timeout=3.0: True)
+    with pytest.raises(LaunchError, match="already run in ROS domain"):
+        launcher._refuse_duplicates()
