@@ -89,6 +89,7 @@ class SpeechListener:
         self._pending = np.zeros(0, dtype=np.float32)
         self._enabled = True
         self._robot_speaking = False
+        self._robot_began = float("-inf")   # when the robot last began to speak
         self.mute_while_speaking = True
         self.barge_in_window = 5.0          # s: a barge-in that ended this recently answers the next goal
         self._lock = threading.Condition()
@@ -109,6 +110,8 @@ class SpeechListener:
         self._enabled = bool(on)
 
     def set_robot_speaking(self, speaking: bool) -> None:
+        if speaking and not self._robot_speaking:
+            self._robot_began = self.clock()
         self._robot_speaking = bool(speaking)
 
     @property
@@ -292,11 +295,12 @@ class SpeechListener:
             feedback(status)
 
     def _recent_barge_in(self) -> Optional[int]:
-        """The newest unclaimed barge-in that ended within the window (call with the lock held)."""
+        """The newest unclaimed barge-in that ended within the window, the robot silent since (it has not
+        asked anything newer that this could not be the answer to). Call with the lock held."""
         now = self.clock()
         for rec in reversed(self._records.values()):
             if rec.barge_in and not rec.claimed and rec.status in (STATUS_TRANSCRIBING, "done") and \
-                    now - rec.ended <= self.barge_in_window:
+                    now - rec.ended <= self.barge_in_window and rec.ended > self._robot_began:
                 return rec.id
         return None
 

@@ -210,13 +210,22 @@ def test_an_utterance_that_interrupted_the_robot_is_whole_and_answers_the_next_g
     outcome = listener.recognize(0.3)
     assert outcome.status == "ok" and outcome.utterance == 1
     assert listener.recognize(0.3).status == "timeout"   # taken once
+    # the robot spoke again after it (a new question): not that question's answer
+    listener.set_robot_speaking(True)
+    feed(listener, np.concatenate([silence(0.3), speech[:4000]]))
+    listener.set_robot_speaking(False)
+    feed(listener, np.concatenate([speech[4000:], silence(1.5)]))
+    assert wait_until(lambda: len(rec.heard) == 2)
+    listener.set_robot_speaking(True)
+    listener.set_robot_speaking(False)
+    assert listener.recognize(0.3).status == "timeout"
     # outside the window, or an ordinary utterance that is over: not a later goal's answer
     listener.barge_in_window = 0.0
     listener.set_robot_speaking(True)
     feed(listener, np.concatenate([silence(0.3), speech[:4000]]))
     listener.set_robot_speaking(False)
     feed(listener, np.concatenate([speech[4000:], silence(1.5)]))
-    assert wait_until(lambda: len(rec.heard) == 2)
+    assert wait_until(lambda: len(rec.heard) == 3)
     assert listener.recognize(0.3).status == "timeout"
     listener.close()
 
